@@ -1,0 +1,12 @@
+# Writes every glsl/*.glsl file into a C++ header as a raw string, keyed by file name.
+separate_arguments(IN)
+set(content "// Generated from glsl/*.glsl by cmake/EmbedGlsl.cmake. Do not edit.\n#pragma once\n#include <string_view>\nnamespace glp::glsl_files {\n")
+foreach(f ${IN})
+  get_filename_component(name ${f} NAME_WE)
+  file(READ ${f} text)
+  string(APPEND content "inline constexpr std::string_view ${name} = R\"glsl_src(${text})glsl_src\";\n")
+endforeach()
+string(APPEND content "}  // namespace glp::glsl_files\n")
+file(WRITE ${OUT}.tmp "${content}")
+file(COPY_FILE ${OUT}.tmp ${OUT} ONLY_IF_DIFFERENT)
+file(REMOVE ${OUT}.tmp)

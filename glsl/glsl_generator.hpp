@@ -1,0 +1,86 @@
+// The project's GLSL reimplementation of GL 2.1 §2.14.1 fixed-function lighting.
+//
+// A program is generated from a scene's lighting STATE (like Mesa's ffvertex_prog.c):
+// disabled lights and features produce no code at all, terms whose inputs are zero
+// in the state (ref::makePlan's has_* flags) are omitted, and the remaining choices
+// (local/infinite viewer, Phong/Blinn, spot, attenuation, two-sided, colour material,
+// separate specular, normalize/rescale) are specialised. Values (colours, eye-space
+// light positions, matrices) are uniforms, so the per-term passes of makePasses(),
+// which differ from the scene state only in zeroed colours, reuse one program and
+// change only uniform values. The lighting functions are the twins in lighting.glsl.
+#pragma once
+#include <array>
+#include <string>
+#include <vector>
+#include "gl_state.hpp"
+
+namespace glp {
+
+/// Planted bug classes, for tests that check the checker. Each changes exactly the
+/// one thing its name says, and only where the state exercises it.
+enum class GlslBug {
+  None,
+  SpecularWithoutFacingTest,  // specular even when n·VP <= 0 (f_i dropped)
+  AttenuationOffAmbient,      // the light's ambient term is not attenuated
+  SpotIgnoredOnDirectional,   // spot factor forced to 1 for directional lights
+  BackFaceFrontNormal,        // back faces keep +n (still the back material)
+  RescaleAsNormalize,         // GL_RESCALE_NORMAL implemented as GL_NORMALIZE
+  HalfVectorWrongViewer,      // local viewer when the state says infinite, and vice versa
+};
+
+/// "none", "specular-without-facing-test", "attenuation-off-ambient", ...
+std::string glslBugName(GlslBug bug);
+
+struct GlslOptions {
+  /// PerVertex: lights in the vertex shader, flat colour to the fragment shader (the
+  /// parity target: GL lights per vertex). PerFragment: flat eye position, normal and
+  /// colour go to the fragment shader, which lights.
+  enum class Stage { PerVertex, PerFragment } stage = Stage::PerVertex;
+  GlslBug bug = GlslBug::None;
+};
+
+/// A uniform the generated program declares.
+struct GlslUniform {
+  enum class Type { Bool, Float, Vec3, Vec4, Mat3, Mat4 };
+  std::string name;
+  Type type = Type::Float;
+};
+
+/// A uniform's value for one pass (column-major for matrices; `value.size()` is
+/// 1, 1, 3, 4, 9 or 16 by type; Bool is 0 or 1).
+struct GlslUniformValue {
+  std::string name;
+  GlslUniform::Type type = GlslUniform::Type::Float;
+  std::vector<float> value;
+};
+
+/// Vertex attribute locations the program expects (bound before linking).
+inline constexpr unsigned kGlslPositionLocation = 0;  // vec3 in_position_obj
+inline constexpr unsigned kGlslNormalLocation = 1;    // vec3 in_normal_obj
+inline constexpr unsigned kGlslColorLocation = 2;     // vec4 in_color (only with colour material)
+
+struct GlslProgramSource {
+  std::string vertex, fragment;  // #version 330 core; fragment output "out_color" at 0
+  std::string key;               // identifies the program (same key = same sources)
+  std::vector<GlslUniform> uniforms;  // every uniform declared, in declaration order
+  bool uses_color = false;       // declares in_color (colour material tracks a property)
+};
+
+/// Generates the program for `state` (the SCENE state; see the file comment).
+GlslProgramSource generateGlsl(const LightingState& state, const GlslOptions& options);
+
+/// The values of `program`'s uniforms for one pass: colours from `pass_state`, light
+/// positions and spot directions taken to eye space in float from pass_state.eyeFromLight
+/// as glLight does, the normal matrix, and `clamp` (Pass::clamp) for the output clamp.
+std::vector<GlslUniformValue> glslUniformValues(const GlslProgramSource& program,
+                                                const LightingState& pass_state,
+                                                const dmat4& eyeFromObject,
+                                                const dmat4& clipFromEye, bool clamp);
+
+/// Eye-space light position as glLight(GL_POSITION) stores it: M * p in float.
+glm::vec4 lightPositionEye(const Light& light, const dmat4& eyeFromLight);
+/// Eye-space unit spot direction as glLight(GL_SPOT_DIRECTION) stores it: the upper 3x3
+/// of M times d in float, then normalized in float.
+glm::vec3 spotDirectionEye(const Light& light, const dmat4& eyeFromLight);
+
+}  // namespace glp

@@ -1,0 +1,144 @@
+// The reference rasterizer that places the aligned samples (see samples.hpp).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "samples.hpp"
+
+namespace glp {
+
+void SampleSet::resize(size_t n) {
+  px.resize(n);
+  py.resize(n);
+  for (auto& v : pos_obj) v.resize(n);
+  for (auto& v : nrm_obj) v.resize(n);
+  for (auto& v : color) v.resize(n);
+  front_facing.resize(n);
+  for (auto& v : tri_a_obj) v.resize(n);
+  for (auto& v : tri_b_obj) v.resize(n);
+}
+
+namespace {
+
+struct Hit {
+  double depth = std::numeric_limits<double>::infinity();  // NDC z at the sample point
+  uint32_t triangle = 0;
+  double b0 = 0, b1 = 0, b2 = 0;  // perspective-correct barycentrics
+  bool front = true;
+  bool hit = false;
+};
+
+}  // namespace
+
+SampleSet rasterizeSamples(const Mesh& mesh, const glm::dmat4& eyeFromObject,
+                           const glm::dmat4& clipFromEye, int width, int height) {
+  const glm::dmat4 clipFromObject = clipFromEye * eyeFromObject;
+  const glm::dmat4 objectFromClip = glm::inverse(clipFromObject);
+  std::vector<Hit> hits(static_cast<size_t>(width) * static_cast<size_t>(height));
+
+  for (uint32_t t = 0; t < mesh.triangles.size(); ++t) {
+    const glm::uvec3 tri = mesh.triangles[t];
+    glm::dvec4 clip[3];
+    glm::dvec3 win[3];  // window x, y and NDC z
+    bool behind = false;
+    for (int k = 0; k < 3; ++k) {
+      clip[k] = clipFromObject * glm::dvec4(glm::dvec3(mesh.positions[tri[k]]), 1.0);
+      // No near-plane clipping: a triangle reaching behind the eye is left out
+      // (documented limitation; scenes keep meshes in front of the near plane).
+      if (!(clip[k].w > 0)) behind = true;
+      const glm::dvec3 ndc = glm::dvec3(clip[k]) / clip[k].w;
+      win[k] = {(ndc.x + 1.0) * 0.5 * width, (ndc.y + 1.0) * 0.5 * height, ndc.z};
+    }
+    if (behind) continue;
+    // Twice the signed window-space area: > 0 is counter-clockwise = front (glFrontFace CCW).
+    const double area = (win[1].x - win[0].x) * (win[2].y - win[0].y) -
+                        (win[2].x - win[0].x) * (win[1].y - win[0].y);
+    if (area == 0 || !std::isfinite(area)) continue;
+    const double xmin = std::min({win[0].x, win[1].x, win[2].x});
+    const double xmax = std::max({win[0].x, win[1].x, win[2].x});
+    const double ymin = std::min({win[0].y, win[1].y, win[2].y});
+    const double ymax = std::max({win[0].y, win[1].y, win[2].y});
+    const int x0 = std::max(0, static_cast<int>(std::floor(xmin - kSampleOffset)));
+    const int x1 = std::min(width - 1, static_cast<int>(std::ceil(xmax - kSampleOffset)));
+    const int y0 = std::max(0, static_cast<int>(std::floor(ymin - kSampleOffset)));
+    const int y1 = std::min(height - 1, static_cast<int>(std::ceil(ymax - kSampleOffset)));
+    for (int y = y0; y <= y1; ++y) {
+      for (int x = x0; x <= x1; ++x) {
+        const double sx = x + kSampleOffset, sy = y + kSampleOffset;
+        // Screen-space barycentrics from edge functions.
+        const double e0 = (win[2].x - win[1].x) * (sy - win[1].y) - (win[2].y - win[1].y) * (sx - win[1].x);
+        const double e1 = (win[0].x - win[2].x) * (sy - win[2].y) - (win[0].y - win[2].y) * (sx - win[2].x);
+        const double e2 = (win[1].x - win[0].x) * (sy - win[0].y) - (win[1].y - win[0].y) * (sx - win[0].x);
+        const double l0 = e0 / area, l1 = e1 / area, l2 = e2 / area;
+        if (l0 < 0 || l1 < 0 || l2 < 0) continue;
+        const double z = l0 * win[0].z + l1 * win[1].z + l2 * win[2].z;
+        if (z < -1 || z > 1) continue;
+        Hit& h = hits[static_cast<size_t>(y) * width + x];
+        if (!(z < h.depth)) continue;
+        // Perspective-correct barycentrics: the exact ray/triangle intersection.
+        const double p0 = l0 / clip[0].w, p1 = l1 / clip[1].w, p2 = l2 / clip[2].w;
+        const double sum = p0 + p1 + p2;
+        h = {z, t, p0 / sum, p1 / sum, p2 / sum, area > 0, true};
+      }
+    }
+  }
+
+  SampleSet s;
+  s.width = width;
+  s.height = height;
+  size_t n = 0;
+  for (const Hit& h : hits) n += h.hit ? 1 : 0;
+  s.resize(n);
+  const bool has_normals = mesh.normals.size() == mesh.positions.size();
+  const bool has_colors = mesh.colors.size() == mesh.positions.size();
+  size_t i = 0;
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      const Hit& h = hits[static_cast<size_t>(y) * width + x];
+      if (!h.hit) continue;
+      const glm::uvec3 tri = mesh.triangles[h.triangle];
+      const double b[3] = {h.b0, h.b1, h.b2};
+      glm::dvec3 p(0), nsum(0);
+      glm::dvec4 c(0);
+      double nlen = 0;
+      for (int k = 0; k < 3; ++k) {
+        p += b[k] * glm::dvec3(mesh.positions[tri[k]]);
+        if (has_normals) {
+          const glm::dvec3 nk(mesh.normals[tri[k]]);
+          nsum += b[k] * nk;
+          nlen += b[k] * glm::length(nk);
+        }
+        c += b[k] * (has_colors ? glm::dvec4(mesh.colors[tri[k]]) : glm::dvec4(1.0));
+      }
+      // The interpolated normal keeps the direction of the interpolation and the
+      // (interpolated) length of the vertex normals, so unit-normal meshes give unit
+      // sample normals and "normal_length" scenes keep their non-unit length.
+      const double nl = glm::length(nsum);
+      const glm::dvec3 normal = nl > 0 ? nsum * (nlen / nl) : nsum;
+      s.px[i] = x;
+      s.py[i] = y;
+      for (int k = 0; k < 3; ++k) {
+        s.pos_obj[k][i] = static_cast<float>(p[k]);
+        s.nrm_obj[k][i] = static_cast<float>(normal[k]);
+      }
+      for (int k = 0; k < 4; ++k) s.color[k][i] = static_cast<float>(c[k]);
+      s.front_facing[i] = h.front ? 1 : 0;
+      // Corners of the tiny triangle at the sample's depth.
+      auto unproject = [&](double wx, double wy) {
+        const glm::dvec4 ndc(2.0 * wx / width - 1.0, 2.0 * wy / height - 1.0, h.depth, 1.0);
+        const glm::dvec4 o = objectFromClip * ndc;
+        return glm::dvec3(o) / o.w;
+      };
+      const glm::dvec3 a = unproject(x + kSampleOffset, y + kCornerNear);
+      const glm::dvec3 bb = unproject(x + kCornerNear, y + kSampleOffset);
+      for (int k = 0; k < 3; ++k) {
+        s.tri_a_obj[k][i] = static_cast<float>(a[k]);
+        s.tri_b_obj[k][i] = static_cast<float>(bb[k]);
+      }
+      ++i;
+    }
+  }
+  return s;
+}
+
+}  // namespace glp

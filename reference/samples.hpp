@@ -1,0 +1,46 @@
+// Aligned lighting samples: one per covered pixel, shared by every evaluator.
+//
+// The reference rasterizer intersects the ray through window point
+// (x + 0.75, y + 0.75) of pixel (x, y) with the nearest mesh triangle and
+// interpolates object-space position, normal and colour there (perspective-correct
+// barycentrics = exact ray/triangle intersection). The GL evaluators draw, for each
+// sample, a tiny flat-shaded triangle whose provoking (last) vertex IS the sample and
+// whose other two corners lie at window offsets (0.75,0.10) and (0.10,0.75) of the
+// pixel at the same depth, so the pixel centre (x+0.5, y+0.5) lies strictly inside
+// and no other pixel centre does. The triangle is wound counter-clockwise in window
+// space when the source triangle faces front, clockwise otherwise, so two-sided
+// lighting picks the same face in every evaluator. Every evaluator therefore lights
+// exactly the same float inputs; the measured error is lighting error only.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <vector>
+#include <glm/glm.hpp>
+#include "mesh.hpp"
+
+namespace glp {
+
+/// Structure of arrays (vectorizable). All vectors have size().
+struct SampleSet {
+  int width = 0, height = 0;
+  std::vector<int32_t> px, py;                 // pixel of the sample
+  std::array<std::vector<float>, 3> pos_obj;   // object-space position (w = 1)
+  std::array<std::vector<float>, 3> nrm_obj;   // object-space normal (glNormal)
+  std::array<std::vector<float>, 4> color;     // glColor (per-vertex colour)
+  std::vector<uint8_t> front_facing;           // facing of the source triangle in window space
+  std::array<std::vector<float>, 3> tri_a_obj; // object-space corner at window offset (0.75,0.10)
+  std::array<std::vector<float>, 3> tri_b_obj; // object-space corner at window offset (0.10,0.75)
+  size_t size() const { return px.size(); }
+  void resize(size_t n);
+};
+
+/// Sample window offset inside the pixel, and the tiny triangle's other corners.
+inline constexpr float kSampleOffset = 0.75f;
+inline constexpr float kCornerNear = 0.10f;
+
+/// Rasterizes `mesh` (depth-tested, no culling) into one sample per covered pixel,
+/// GL viewport convention (0,0) = lower-left, window x = (ndc_x + 1) * width / 2.
+SampleSet rasterizeSamples(const Mesh& mesh, const glm::dmat4& eyeFromObject,
+                           const glm::dmat4& clipFromEye, int width, int height);
+
+}  // namespace glp

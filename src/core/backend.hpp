@@ -1,0 +1,49 @@
+// The evaluator interface. Every evaluator (the reference in some precision,
+// fixed-function GL through OSMesa or EGL, the project's GLSL through EGL) takes
+// the same scene, the same aligned samples and the same passes, and returns one
+// RGBA value per sample per pass. Adding a backend never touches the comparison
+// or the report.
+#pragma once
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+#include "errors.hpp"
+#include "samples.hpp"
+#include "scene.hpp"
+#include "terms.hpp"
+
+namespace glp {
+
+struct RenderOutput {
+  /// passes[p] holds 4 floats (RGBA) per sample, in SampleSet order.
+  std::vector<std::vector<float>> passes;
+  std::string renderer;      // GL_RENDERER (or "reference double" ...)
+  std::string version;       // GL_VERSION / shading language version, if any
+  double setup_ms = 0;       // context creation, state, shader compile
+  double render_ms = 0;      // draw + finish, all passes
+  double readback_ms = 0;    // glReadPixels, all passes
+};
+
+class Backend {
+ public:
+  virtual ~Backend() = default;
+  /// Stable id used on the command line and in reports, e.g. "ff-osmesa-llvmpipe".
+  virtual std::string id() const = 0;
+  /// Short human description.
+  virtual std::string description() const = 0;
+  /// Why this backend cannot evaluate `scene` at all (e.g. the Phong model has no
+  /// fixed-function counterpart), or nullopt. Reported as status "n/a".
+  virtual std::optional<std::string> notApplicable(const Scene&) const { return std::nullopt; }
+  /// Why this backend cannot run on this machine (library left out at configure
+  /// time, no context), or nullopt. Cheap to call; may create a context once.
+  virtual std::optional<std::string> unavailableReason() { return std::nullopt; }
+  /// Renders every pass. Throws BackendUnavailable or BackendError.
+  virtual RenderOutput render(const Scene& scene, const SampleSet& samples,
+                              const std::vector<Pass>& passes) = 0;
+};
+
+/// All backends compiled into this build, in report order.
+std::vector<std::unique_ptr<Backend>> makeAllBackends();
+
+}  // namespace glp

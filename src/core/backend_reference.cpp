@@ -1,0 +1,51 @@
+#include "backend_reference.hpp"
+
+#include <chrono>
+
+#include "evaluate_samples.hpp"
+
+namespace glp {
+namespace {
+
+template <class T> class ReferenceBackend final : public Backend {
+ public:
+  explicit ReferenceBackend(std::string id, std::string precision)
+      : id_(std::move(id)), precision_(std::move(precision)) {}
+  std::string id() const override { return id_; }
+  std::string description() const override {
+    return "reference evaluator (C++, " + precision_ + ")";
+  }
+  RenderOutput render(const Scene& scene, const SampleSet& samples,
+                      const std::vector<Pass>& passes) override {
+    using clock = std::chrono::steady_clock;
+    const auto t0 = clock::now();
+    // The equation is evaluated term by term directly from the full state; by
+    // linearity this equals rendering each pass (tests/unit/test_terms.cpp checks it).
+    const ref::SampleEvaluation<T> ev =
+        ref::evaluateSamples<T>(scene.state, scene.eyeFromObject, samples);
+    RenderOutput out;
+    out.renderer = "glparity reference (" + precision_ + ")";
+    out.passes.resize(passes.size());
+    for (size_t p = 0; p < passes.size(); ++p) {
+      size_t t = 0;
+      while (t < ev.terms.size() && !(ev.terms[t] == passes[p].term)) ++t;
+      if (t == ev.terms.size()) throw BackendError(id_, "pass " + passes[p].term.label() + " has no term");
+      out.passes[p].assign(ev.values[t].begin(), ev.values[t].end());
+    }
+    out.render_ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
+    return out;
+  }
+
+ private:
+  std::string id_, precision_;
+};
+
+}  // namespace
+
+std::vector<std::unique_ptr<Backend>> makeReferenceBackends() {
+  std::vector<std::unique_ptr<Backend>> v;
+  v.push_back(std::make_unique<ReferenceBackend<float>>("reference-float", "float"));
+  return v;
+}
+
+}  // namespace glp

@@ -1,0 +1,28 @@
+// A scene: mesh, camera, image size and the whole GL lighting state.
+// Parsed from JSON (see README "Scene files").
+#pragma once
+#include <string>
+#include <vector>
+#include "gl_state.hpp"
+#include "mesh.hpp"
+#include "mesh_io.hpp"
+
+namespace glp {
+
+struct Scene {
+  std::string name;         // file stem, plus "/variant" for variants
+  std::string source_path;  // the scene file
+  Mesh mesh;
+  glm::dmat4 eyeFromObject{1.0};  // modelview at draw time
+  glm::dmat4 clipFromEye{1.0};    // projection
+  int width = 256, height = 256;
+  LightingState state;
+};
+
+/// Loads a scene file; a file with a "variants" array yields one Scene per variant
+/// (each variant is a JSON merge patch applied to the base object). Throws InputError.
+std::vector<Scene> loadSceneFile(const std::string& path);
+/// Same, from JSON text (`path` is used for messages and to resolve mesh paths).
+std::vector<Scene> parseScene(const std::string& json_text, const std::string& path);
+
+}  // namespace glp

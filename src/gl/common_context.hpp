@@ -1,0 +1,64 @@
+// A current GL context with a float RGBA colour buffer of width x height, made
+// through OSMesa or EGL. Each is made in an isolated child process (see
+// common_isolate.hpp): Mesa creates its screen, and so picks llvmpipe or softpipe
+// from GALLIUM_DRIVER / LIBGL_ALWAYS_SOFTWARE, once per process.
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+#include "gl_api.hpp"
+
+namespace glp::gl {
+
+class GlContext {
+ public:
+  virtual ~GlContext() = default;
+  /// Entry points resolved through this context's getProc.
+  const Api& api() const { return api_; }
+  /// GL_RENDERER, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)".
+  std::string renderer() const { return getString(api_, GL_RENDERER); }
+  /// GL_VERSION, e.g. "4.5 (Compatibility Profile) Mesa 22.3.6".
+  std::string version() const { return getString(api_, GL_VERSION); }
+  int width() const { return width_; }
+  int height() const { return height_; }
+  /// Which path made it: "osmesa" or "egl-surfaceless" / "egl-device".
+  virtual std::string platform() const = 0;
+
+ protected:
+  Api api_;
+  int width_ = 0, height_ = 0;
+};
+
+/// OSMesa, compatibility profile, colour buffer GL_FLOAT RGBA (OSMesaMakeCurrent
+/// with type GL_FLOAT), no depth/stencil/accum. Row 0 of the buffer is the bottom.
+/// Throws BackendUnavailable (backend "osmesa") with the reason when it cannot be
+/// made or when OSMesa was left out at configure time.
+std::unique_ptr<GlContext> createOsmesaContext(int width, int height);
+
+struct EglOptions {
+  bool core_profile = false;  // else compatibility profile
+  int major = 0, minor = 0;   // 0.0 = the implementation's default version
+  /// Empty: EGL_MESA_platform_surfaceless. Otherwise an EGL device (platform
+  /// EGL_EXT_platform_device) named by its index in listEglDevices() ("0") or by
+  /// its DRM device file ("/dev/dri/renderD128").
+  std::string device;
+};
+
+/// EGL context, no surface; a complete RGBA32F framebuffer object of width x height
+/// is bound as draw and read framebuffer, the viewport covers it. Throws
+/// BackendUnavailable (backend "egl") with the failing call and EGL error.
+std::unique_ptr<GlContext> createEglContext(const EglOptions& options, int width, int height);
+
+/// EGL devices (EGL_EXT_device_enumeration), one line each: "index: drm-file
+/// (extensions)". Initializes EGL in the calling process, so call it from an
+/// isolated child when the process will make contexts later. Empty when EGL or the
+/// extension is missing.
+std::vector<std::string> listEglDevices();
+
+/// GL_RGBA32F, GL_CLAMP_* and friends, which older headers may lack.
+inline constexpr GLenum kRgba32f = 0x8814;
+inline constexpr GLenum kClampVertexColor = 0x891A;
+inline constexpr GLenum kClampFragmentColor = 0x891B;
+inline constexpr GLenum kClampReadColor = 0x891C;
+
+}  // namespace glp::gl

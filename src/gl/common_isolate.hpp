@@ -1,0 +1,51 @@
+// Runs a callable in a forked child process (fork without exec).
+//
+// Why: Mesa creates its screen, and with it picks llvmpipe or softpipe from
+// GALLIUM_DRIVER / LIBGL_ALWAYS_SOFTWARE, once per process; a child per render
+// lets one process use both drivers, and a driver crash or hang stays in the child.
+// The parent must never have made a GL context itself (nor initialized EGL).
+//
+// Results come back through a MAP_SHARED | MAP_ANONYMOUS buffer mapped before the
+// fork, sized by the caller: `float_count` floats plus a small header (timings,
+// renderer and version strings, error message).
+#pragma once
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace glp::gl {
+
+struct IsolateOptions {
+  std::string backend;     // the id errors name, e.g. "ff-osmesa-llvmpipe"
+  double timeout_s = 300;  // wall clock; then the child is killed (SIGKILL)
+  /// Environment set in the child before the callable runs (an empty value unsets).
+  std::vector<std::pair<std::string, std::string>> env;
+};
+
+/// What the callable fills in the child.
+struct ChildOutput {
+  float* data = nullptr;  // float_count floats, zero-initialized, in shared memory
+  size_t count = 0;
+  std::string renderer, version;  // truncated to 255 bytes on the way back
+  double setup_ms = 0, render_ms = 0, readback_ms = 0;
+};
+
+/// What the parent gets back.
+struct IsolatedResult {
+  std::vector<float> data;
+  std::string renderer, version;
+  double setup_ms = 0, render_ms = 0, readback_ms = 0;
+};
+
+/// Forks, runs `body` in the child and waits. Rethrows in the parent, naming
+/// `options.backend`: BackendUnavailable thrown by the body as BackendUnavailable,
+/// any other exception as BackendError with its message; a signal as BackendError
+/// "crashed with signal N (name)"; an exit without a report as BackendError
+/// "exited with status N"; the timeout as BackendError "timeout after T s".
+/// Throws BackendError when mmap or fork fail.
+IsolatedResult runIsolated(const IsolateOptions& options, size_t float_count,
+                           const std::function<void(ChildOutput&)>& body);
+
+}  // namespace glp::gl
