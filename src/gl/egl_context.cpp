@@ -73,6 +73,19 @@ std::string deviceString(const Devices& d, EGLDeviceEXT dev, EGLint name) {
 class EglContext final : public GlContext {
  public:
   EglContext(const EglOptions& o, int w, int h) {
+    try {
+      init(o, w, h);
+    } catch (...) {
+      release();  // the destructor does not run for a throwing constructor
+      throw;
+    }
+  }
+
+  ~EglContext() override { release(); }
+  std::string platform() const override { return platform_; }
+
+ private:
+  void init(const EglOptions& o, int w, int h) {
     if (w <= 0 || h <= 0)
       throw BackendUnavailable("egl", "bad framebuffer size " + std::to_string(w) + "x" + std::to_string(h));
     width_ = w;
@@ -112,10 +125,6 @@ class EglContext final : public GlContext {
     makeFramebuffer();
   }
 
-  ~EglContext() override { release(); }
-  std::string platform() const override { return platform_; }
-
- private:
   void openDisplay(const EglOptions& o) {
     const char* client = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
     if (o.device.empty()) {
@@ -168,8 +177,8 @@ class EglContext final : public GlContext {
 
   void release() {
     if (ctx_ != EGL_NO_CONTEXT) {
-      if (fbo_) api_.DeleteFramebuffers(1, &fbo_);
-      if (rbo_) api_.DeleteRenderbuffers(1, &rbo_);
+      if (fbo_ && api_.DeleteFramebuffers) api_.DeleteFramebuffers(1, &fbo_);
+      if (rbo_ && api_.DeleteRenderbuffers) api_.DeleteRenderbuffers(1, &rbo_);
       eglMakeCurrent(dpy_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
       eglDestroyContext(dpy_, ctx_);
       ctx_ = EGL_NO_CONTEXT;

@@ -1,0 +1,315 @@
+// Generates the GLSL lighting program from a lighting state (see glsl_generator.hpp).
+#include "glsl_generator.hpp"
+
+#include <cstdint>
+#include <cstdio>
+#include <map>
+#include <set>
+
+#include "glsl_sources.hpp"
+#include "lighting.hpp"
+
+namespace glp {
+
+namespace {
+
+using Type = GlslUniform::Type;
+
+const char* typeName(Type t) {
+  switch (t) {
+    case Type::Bool: return "bool";
+    case Type::Float: return "float";
+    case Type::Vec3: return "vec3";
+    case Type::Vec4: return "vec4";
+    case Type::Mat3: return "mat3";
+    case Type::Mat4: return "mat4";
+  }
+  return "float";
+}
+
+const char* boolText(bool b) { return b ? "true" : "false"; }
+
+/// The twin functions of lighting.glsl, split at their "//@ name" lines, in file order.
+std::vector<std::pair<std::string, std::string>> twinBlocks() {
+  std::vector<std::pair<std::string, std::string>> blocks;
+  const std::string_view src = glsl_files::lighting;
+  size_t pos = src.find("//@ ");
+  while (pos != std::string_view::npos) {
+    const size_t name_end = src.find('\n', pos);
+    const size_t next = src.find("\n//@ ", name_end);
+    const std::string name(src.substr(pos + 4, name_end - pos - 4));
+    const size_t end = next == std::string_view::npos ? src.size() : next + 1;
+    blocks.emplace_back(name, std::string(src.substr(name_end + 1, end - name_end - 1)));
+    pos = next == std::string_view::npos ? next : next + 1;
+  }
+  return blocks;
+}
+
+/// The twin functions `code` calls, with the ones they call, in lighting.glsl's order
+/// (which defines callees before callers).
+std::string twinsUsedBy(const std::string& code) {
+  const auto blocks = twinBlocks();
+  std::set<std::string> used;
+  std::string scanned = code;
+  for (bool grew = true; grew;) {
+    grew = false;
+    for (const auto& [name, text] : blocks) {
+      if (used.count(name) || scanned.find(name + "(") == std::string::npos) continue;
+      used.insert(name);
+      scanned += text;
+      grew = true;
+    }
+  }
+  std::string out;
+  for (const auto& [name, text] : blocks)
+    if (used.count(name)) out += text.substr(0, text.find_last_not_of('\n') + 1) + "\n\n";
+  return out;
+}
+
+std::string hexHash(const std::string& text) {
+  uint64_t h = 1469598103934665603ull;  // FNV-1a: a stable key, not a security hash
+  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+class Generator {
+ public:
+  Generator(const LightingState& s, const GlslOptions& o)
+      : s_(s), o_(o), plan_(ref::makePlan<double>(s, dmat4(1.0))) {}
+
+  GlslProgramSource run();
+
+ private:
+  bool bug(GlslBug b) const { return o_.bug == b; }
+  /// Declares `name` in the lighting stage (once) and returns it.
+  std::string uni(const std::string& name, Type t) {
+    if (declared_.insert(name).second) lighting_uniforms_.push_back({name, t});
+    return name;
+  }
+  std::string shadeFunction(bool back);
+  void emitLight(std::string& f, const ref::LightPlan<double>& L, const std::string& face);
+  std::string finishFunction() const;
+
+  const LightingState& s_;
+  GlslOptions o_;
+  ref::Plan<double> plan_;
+  std::set<std::string> declared_;
+  std::vector<GlslUniform> lighting_uniforms_;
+  bool uses_color_ = false;
+};
+
+// Emits the three terms of one light (§2.14.1), only those the plan keeps.
+void Generator::emitLight(std::string& f, const ref::LightPlan<double>& L, const std::string& face) {
+  const std::string p = "light" + std::to_string(L.index) + "_";
+  const std::string u = "u_" + p;
+  const bool positional = lightPositionEye(s_.lights[L.index], s_.eyeFromLight).w != 0.0f;
+  const bool attenuated =
+      positional && !(L.k0 == 1.0 && L.k1 == 0.0 && L.k2 == 0.0);  // k = (1,0,0) gives 1
+  const bool spot = !L.cutoff180 && !(bug(GlslBug::SpotIgnoredOnDirectional) && !positional);
+
+  f += "  {  // light " + std::to_string(L.index) + "\n";
+  f += "    float " + p + "d;\n";
+  f += "    vec3 " + p + "vp = lightVector(" + uni(u + "position", Type::Vec4) + ", V, " + p + "d);\n";
+  if (attenuated) {
+    const std::string k = uni(u + "k", Type::Vec3);
+    f += "    float " + p + "att = attenuationFactor(true, " + k + ".x, " + k + ".y, " + k + ".z, " + p + "d);\n";
+  }
+  if (spot) {
+    f += "    float " + p + "spot = spotFactor(dot(-" + p + "vp, " + uni(u + "spot_direction", Type::Vec3) +
+         "), " + uni(u + "cos_cutoff", Type::Float) + ", " + uni(u + "spot_exponent", Type::Float) +
+         ", false);\n";
+  }
+  // att_i * spot_i, or nothing when both are 1 by construction.
+  std::string factor;
+  if (attenuated && spot) {
+    f += "    float " + p + "att_spot = " + p + "att * " + p + "spot;\n";
+    factor = p + "att_spot * ";
+  } else if (attenuated) {
+    factor = p + "att * ";
+  } else if (spot) {
+    factor = p + "spot * ";
+  }
+  std::string sum;
+  if (L.has_ambient) {
+    // The planted bug leaves attenuation off the ambient term (spot still applies).
+    const std::string amb_factor =
+        bug(GlslBug::AttenuationOffAmbient) && attenuated ? (spot ? p + "spot * " : "") : factor;
+    f += "    vec3 " + p + "ambient = " + amb_factor + "(a_cm * " + uni(u + "ambient", Type::Vec3) + ");\n";
+    sum = p + "ambient";
+  }
+  if (L.has_diffuse || L.has_specular) f += "    float " + p + "n_dot_vp = dot(n, " + p + "vp);\n";
+  if (L.has_diffuse) {
+    f += "    vec3 " + p + "diffuse = " + factor + "max(" + p + "n_dot_vp, 0.0) * (d_cm * " +
+         uni(u + "diffuse", Type::Vec3) + ");\n";
+    sum += (sum.empty() ? "" : " + ") + p + "diffuse";
+  }
+  if (!sum.empty()) f += "    pri += " + sum + ";\n";
+  if (L.has_specular) {
+    if (plan_.phong) {
+      f += "    vec3 " + p + "r = reflectVector(n, " + p + "vp);\n";
+      f += "    float " + p + "n_dot_h = dot(" + p + "r, to_eye);\n";
+    } else {
+      const bool local = plan_.local_viewer != bug(GlslBug::HalfVectorWrongViewer);
+      f += "    vec3 " + p + "h = halfVector(" + p + "vp, V, " + boolText(local) + ");\n";
+      f += "    float " + p + "n_dot_h = dot(n, " + p + "h);\n";
+    }
+    // The planted bug drops f_i: the facing argument is forced positive.
+    const std::string facing = bug(GlslBug::SpecularWithoutFacingTest) ? "1.0" : p + "n_dot_vp";
+    f += "    vec3 " + p + "specular = " + factor + "specularFactor(" + facing + ", max(" + p +
+         "n_dot_h, 0.0), " + uni("u_" + face + "_shininess", Type::Float) + ") * (s_cm * " +
+         uni(u + "specular", Type::Vec3) + ");\n";
+    f += std::string("    ") + (plan_.separate_specular ? "sec" : "pri") + " += " + p + "specular;\n";
+  }
+  f += "  }\n";
+}
+
+// One face's lighting: returns the colour that leaves the vertex (or fragment) stage.
+std::string Generator::shadeFunction(bool back) {
+  const ref::FaceMaterial<double>& m = back ? plan_.back : plan_.front;
+  const std::string face = back ? "back" : "front";
+  const std::string mat = "u_" + face + "_";
+  bool need_ambient = plan_.has_scene_ambient, need_diffuse = false, need_specular = false;
+  for (const auto& L : plan_.lights) {
+    need_ambient = need_ambient || L.has_ambient;
+    need_diffuse = need_diffuse || L.has_diffuse;
+    need_specular = need_specular || L.has_specular;
+  }
+  auto pick = [&](bool tracked, const std::string& name, Type t, const char* swizzle) {
+    if (tracked) {
+      uses_color_ = true;
+      return std::string("color") + swizzle;
+    }
+    return uni(mat + name, t) + (t == Type::Vec4 ? swizzle : "");
+  };
+
+  std::string f = "vec4 shade_" + face + "(vec3 V, vec3 n" + (s_.color_material.enabled ? ", vec4 color" : "") + ") {\n";
+  std::string body;
+  // Lit alpha is d_cm's alpha (§2.14.1).
+  body += "  float alpha = " + pick(m.track_diffuse, "diffuse", Type::Vec4, ".a") + ";\n";
+  body += "  vec3 pri = vec3(0.0);\n";
+  if (plan_.separate_specular) body += "  vec3 sec = vec3(0.0);\n";
+  if (need_ambient) body += "  vec3 a_cm = " + pick(m.track_ambient, "ambient", Type::Vec3, ".rgb") + ";\n";
+  if (need_diffuse) body += "  vec3 d_cm = " + pick(m.track_diffuse, "diffuse", Type::Vec4, ".rgb") + ";\n";
+  if (need_specular) body += "  vec3 s_cm = " + pick(m.track_specular, "specular", Type::Vec3, ".rgb") + ";\n";
+  if (plan_.has_emission)
+    body += "  pri += " + pick(m.track_emission, "emission", Type::Vec3, ".rgb") + ";  // e_cm\n";
+  if (plan_.has_scene_ambient) body += "  pri += a_cm * " + uni("u_scene_ambient", Type::Vec3) + ";  // a_cm a_cs\n";
+  if (need_specular && plan_.phong) {
+    const bool local = plan_.local_viewer != bug(GlslBug::HalfVectorWrongViewer);
+    body += std::string("  vec3 to_eye = ") + (local ? "normalizeVec(-V)" : "vec3(0.0, 0.0, 1.0)") + ";\n";
+  }
+  for (const auto& L : plan_.lights) emitLight(body, L, face);
+  body += std::string("  return finishColor(pri, ") + (plan_.separate_specular ? "sec, " : "") + "alpha);\n";
+  return f + body + "}\n\n";
+}
+
+// Per-term passes are unclamped; the Sum pass clamps as GL does: clamp(clamp(pri) +
+// clamp(sec)) with the clamped lit alpha (reference/lighting_impl.hpp).
+std::string Generator::finishFunction() const {
+  if (plan_.separate_specular) {
+    return "vec4 finishColor(vec3 pri, vec3 sec, float alpha) {\n"
+           "  if (u_clamp) return vec4(clamp(clamp(pri, 0.0, 1.0) + clamp(sec, 0.0, 1.0), 0.0, 1.0),\n"
+           "                           clamp(alpha, 0.0, 1.0));\n"
+           "  return vec4(pri + sec, alpha);\n"
+           "}\n\n";
+  }
+  return "vec4 finishColor(vec3 pri, float alpha) {\n"
+         "  if (u_clamp) return clamp(vec4(pri, alpha), 0.0, 1.0);\n"
+         "  return vec4(pri, alpha);\n"
+         "}\n\n";
+}
+
+std::string declare(const std::vector<GlslUniform>& us) {
+  std::string out;
+  for (const auto& u : us) out += std::string("uniform ") + typeName(u.type) + " " + u.name + ";\n";
+  return out;
+}
+
+GlslProgramSource Generator::run() {
+  const bool per_vertex = o_.stage == GlslOptions::Stage::PerVertex;
+  const bool two = plan_.two_side;
+  uni("u_clamp", Type::Bool);
+  std::string shade = finishFunction() + shadeFunction(false);
+  if (two) shade += shadeFunction(true);
+  const std::string color_arg = s_.color_material.enabled ? ", color" : "";
+  // Back faces use the back material and -n (§2.14.1); the planted bug keeps +n.
+  const std::string back_n = bug(GlslBug::BackFaceFrontNormal) ? "n" : "-n";
+
+  const std::vector<GlslUniform> vertex_uniforms = {{"u_clipFromObject", Type::Mat4},
+                                                    {"u_eyeFromObject", Type::Mat4},
+                                                    {"u_eyeFromObjectInv", Type::Mat3}};
+  const bool rescale = plan_.rescale && !plan_.normalize;
+  const bool normalize = plan_.normalize || (rescale && bug(GlslBug::RescaleAsNormalize));
+  std::string vs_main =
+      "void main() {\n"
+      "  vec4 V4 = u_eyeFromObject * vec4(in_position_obj, 1.0);\n"
+      "  vec3 V = V4.xyz / V4.w;\n"
+      "  vec3 n = eyeNormal(u_eyeFromObjectInv, in_normal_obj, " +
+      std::string(boolText(rescale && !normalize)) + ", " + boolText(normalize) + ");\n";
+  std::string vs_io =
+      "layout(location = 0) in vec3 in_position_obj;\n"
+      "layout(location = 1) in vec3 in_normal_obj;\n";
+  if (uses_color_) vs_io += "layout(location = 2) in vec4 in_color;\n";
+  const std::string vcolor = uses_color_ ? "in_color" : "vec4(0.0)";
+  std::string fs_io, fs_main = "void main() {\n";
+  std::string vs_body, fs_body;
+  if (per_vertex) {
+    vs_io += "flat out vec4 v_front;\n";
+    fs_io += "flat in vec4 v_front;\n";
+    vs_main += "  v_front = shade_front(V, n" + (color_arg.empty() ? "" : ", " + vcolor) + ");\n";
+    if (two) {
+      vs_io += "flat out vec4 v_back;\n";
+      fs_io += "flat in vec4 v_back;\n";
+      vs_main += "  v_back = shade_back(V, " + back_n + (color_arg.empty() ? "" : ", " + vcolor) + ");\n";
+      fs_main += "  out_color = gl_FrontFacing ? v_front : v_back;\n";
+    } else {
+      fs_main += "  out_color = v_front;\n";
+    }
+    vs_body = shade;
+  } else {
+    vs_io += "flat out vec3 v_position_eye;\nflat out vec3 v_normal_eye;\n";
+    fs_io += "flat in vec3 v_position_eye;\nflat in vec3 v_normal_eye;\n";
+    vs_main += "  v_position_eye = V;\n  v_normal_eye = n;\n";
+    if (!color_arg.empty()) {
+      vs_io += "flat out vec4 v_color;\n";
+      fs_io += "flat in vec4 v_color;\n";
+      vs_main += "  v_color = " + vcolor + ";\n";
+    }
+    const std::string c = color_arg.empty() ? "" : ", v_color";
+    fs_main += "  vec3 V = v_position_eye, n = v_normal_eye;\n";
+    if (two) {
+      fs_main += "  out_color = gl_FrontFacing ? shade_front(V, n" + c + ") : shade_back(V, " + back_n + c + ");\n";
+    } else {
+      fs_main += "  out_color = shade_front(V, n" + c + ");\n";
+    }
+    fs_body = shade;
+  }
+  vs_main += "  gl_Position = u_clipFromObject * vec4(in_position_obj, 1.0);\n}\n";
+  fs_main += "}\n";
+  fs_io += "layout(location = 0) out vec4 out_color;\n";
+
+  const std::string header = "#version 330 core\n// Generated by glparity (glsl/glsl_generator.cpp).\n";
+  GlslProgramSource out;
+  std::vector<GlslUniform> vs_uniforms = vertex_uniforms;
+  if (per_vertex) vs_uniforms.insert(vs_uniforms.end(), lighting_uniforms_.begin(), lighting_uniforms_.end());
+  const std::string vs_code = vs_body + vs_main;
+  out.vertex = header + vs_io + declare(vs_uniforms) + "\n" + twinsUsedBy(vs_code) + vs_code;
+  const std::string fs_code = fs_body + fs_main;
+  out.fragment = header + fs_io + (per_vertex ? "" : declare(lighting_uniforms_)) + "\n" +
+                 twinsUsedBy(fs_code) + fs_code;
+  out.uniforms = vertex_uniforms;
+  out.uniforms.insert(out.uniforms.end(), lighting_uniforms_.begin(), lighting_uniforms_.end());
+  out.uses_color = uses_color_;
+  out.key = std::string(per_vertex ? "vertex-" : "fragment-") + hexHash(out.vertex + '\0' + out.fragment);
+  return out;
+}
+
+}  // namespace
+
+GlslProgramSource generateGlsl(const LightingState& state, const GlslOptions& options) {
+  return Generator(state, options).run();
+}
+
+}  // namespace glp

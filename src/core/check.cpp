@@ -1,0 +1,78 @@
+#include "check.hpp"
+
+#include <chrono>
+
+#include "images.hpp"
+#include "tolerance.hpp"
+
+namespace glp {
+
+CaseResult checkScene(const Scene& scene, const std::vector<Backend*>& backends,
+                      const CheckOptions& options, CheckData* data) {
+  using clock = std::chrono::steady_clock;
+  CaseResult cr;
+  cr.scene_name = scene.name;
+  cr.scene_path = scene.source_path;
+  cr.model = modelName(scene.state.specular_model);
+  cr.width = scene.width;
+  cr.height = scene.height;
+
+  CheckData local;
+  CheckData& d = data ? *data : local;
+  d.samples = rasterizeSamples(scene.mesh, scene.eyeFromObject, scene.clipFromEye, scene.width,
+                               scene.height);
+  cr.samples = d.samples.size();
+  const auto t0 = clock::now();
+  d.reference = ref::evaluateSamples<double>(scene.state, scene.eyeFromObject, d.samples);
+  cr.reference_ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
+  const CaseTolerance tol = deriveTolerances(scene, d.samples, d.reference);
+  const std::vector<Pass> passes = makePasses(scene.state);
+
+  if (!options.out_dir.empty()) {
+    cr.images_dir = caseImageDir(options.out_dir, scene);
+    writeReferenceImages(options.out_dir, scene, d.samples, d.reference);
+  }
+
+  for (Backend* b : backends) {
+    BackendStatus bs;
+    bs.id = b->id();
+    bs.description = b->description();
+    std::vector<TermComparison> results;
+    if (auto why = b->notApplicable(scene)) {
+      bs.available = true;
+      bs.reason = *why;
+      results = notCompared(d.reference, tol, bs.id, Status::NotApplicable, *why);
+    } else if (auto why = b->unavailableReason()) {
+      bs.available = false;
+      bs.reason = *why;
+      results = notCompared(d.reference, tol, bs.id, Status::Skip, *why);
+    } else {
+      bs.available = true;
+      try {
+        RenderOutput out = b->render(scene, d.samples, passes);
+        bs.renderer = out.renderer;
+        bs.version = out.version;
+        bs.setup_ms = out.setup_ms;
+        bs.render_ms = out.render_ms;
+        bs.readback_ms = out.readback_ms;
+        results = compareEvaluator(scene, d.samples, d.reference, tol, out, bs.id);
+        if (!options.out_dir.empty())
+          writeEvaluatorImages(options.out_dir, scene, d.samples, d.reference, tol, out, bs.id);
+        d.outputs.emplace_back(bs.id, std::move(out));
+      } catch (const BackendUnavailable& e) {
+        bs.available = false;
+        bs.reason = e.what();
+        results = notCompared(d.reference, tol, bs.id, Status::Skip, e.what());
+      } catch (const BackendError& e) {
+        bs.reason = e.what();
+        results = notCompared(d.reference, tol, bs.id, Status::Fail, e.what());
+      }
+    }
+    bs.status = statusName(overallStatus(results, bs.id));
+    cr.backends.push_back(std::move(bs));
+    for (auto& r : results) cr.results.push_back(std::move(r));
+  }
+  return cr;
+}
+
+}  // namespace glp

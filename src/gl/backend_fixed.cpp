@@ -1,0 +1,300 @@
+#include "backend_fixed.hpp"
+
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <cstdlib>
+#include <optional>
+#include <glm/gtc/type_ptr.hpp>
+
+#include "common_context.hpp"
+#include "common_draw.hpp"
+#include "common_isolate.hpp"
+#include "errors.hpp"
+
+namespace glp {
+namespace {
+
+using gl::Api;
+using clock_type = std::chrono::steady_clock;
+
+double msSince(clock_type::time_point t0) {
+  return std::chrono::duration<double, std::milli>(clock_type::now() - t0).count();
+}
+
+std::array<float, 4> f4(const dvec4& v) {
+  return {float(v.x), float(v.y), float(v.z), float(v.w)};
+}
+
+GLenum glFace(Face f) {
+  switch (f) {
+    case Face::Front: return GL_FRONT;
+    case Face::Back: return GL_BACK;
+    case Face::FrontAndBack: return GL_FRONT_AND_BACK;
+  }
+  return GL_FRONT_AND_BACK;
+}
+
+GLenum glColorMaterialMode(ColorMaterialMode m) {
+  switch (m) {
+    case ColorMaterialMode::Emission: return GL_EMISSION;
+    case ColorMaterialMode::Ambient: return GL_AMBIENT;
+    case ColorMaterialMode::Diffuse: return GL_DIFFUSE;
+    case ColorMaterialMode::Specular: return GL_SPECULAR;
+    case ColorMaterialMode::AmbientAndDiffuse: return GL_AMBIENT_AND_DIFFUSE;
+  }
+  return GL_AMBIENT_AND_DIFFUSE;
+}
+
+/// Throws BackendError naming `where` when glGetError reports anything.
+void checkGl(const Api& g, const std::string& where) {
+  GLenum e = g.GetError();
+  if (e == GL_NO_ERROR) return;
+  std::string all = gl::errorName(e);
+  for (int k = 0; k < 8 && (e = g.GetError()) != GL_NO_ERROR; ++k) all += ", " + gl::errorName(e);
+  throw BackendError("gl", "GL error after " + where + ": " + all);
+}
+
+void loadMatrix(const Api& g, GLenum mode, const dmat4& m) {
+  const glm::mat4 f(m);  // GL stores matrices in float: round once, here
+  g.MatrixMode(mode);
+  g.LoadMatrixf(glm::value_ptr(f));
+}
+
+void setMaterial(const Api& g, GLenum face, const Material& m) {
+  g.Materialfv(face, GL_AMBIENT, f4(m.ambient).data());
+  g.Materialfv(face, GL_DIFFUSE, f4(m.diffuse).data());
+  g.Materialfv(face, GL_SPECULAR, f4(m.specular).data());
+  g.Materialfv(face, GL_EMISSION, f4(m.emission).data());
+  g.Materialf(face, GL_SHININESS, float(m.shininess));
+}
+
+/// Sets the whole legacy lighting state of one pass with the real GL calls.
+void setLightingState(const Api& g, const LightingState& s, bool clamp) {
+  g.Enable(GL_LIGHTING);
+  // Positions and spot directions go through the modelview current at glLight time.
+  loadMatrix(g, GL_MODELVIEW, s.eyeFromLight);
+  for (int i = 0; i < kMaxLights; ++i) {
+    const GLenum id = GLenum(GL_LIGHT0 + i);
+    const Light& L = s.lights[i];
+    if (!L.enabled) {
+      g.Disable(id);
+      continue;
+    }
+    g.Enable(id);
+    g.Lightfv(id, GL_AMBIENT, f4(L.ambient).data());
+    g.Lightfv(id, GL_DIFFUSE, f4(L.diffuse).data());
+    g.Lightfv(id, GL_SPECULAR, f4(L.specular).data());
+    g.Lightfv(id, GL_POSITION, f4(L.position).data());
+    const float dir[3] = {float(L.spot_direction.x), float(L.spot_direction.y), float(L.spot_direction.z)};
+    g.Lightfv(id, GL_SPOT_DIRECTION, dir);
+    g.Lightf(id, GL_SPOT_EXPONENT, float(L.spot_exponent));
+    g.Lightf(id, GL_SPOT_CUTOFF, float(L.spot_cutoff));
+    g.Lightf(id, GL_CONSTANT_ATTENUATION, float(L.constant_attenuation));
+    g.Lightf(id, GL_LINEAR_ATTENUATION, float(L.linear_attenuation));
+    g.Lightf(id, GL_QUADRATIC_ATTENUATION, float(L.quadratic_attenuation));
+  }
+  // Colour material off first: with it on, glMaterial on tracked properties would be
+  // overwritten by the current colour. Then glColorMaterial before the enable.
+  g.Disable(GL_COLOR_MATERIAL);
+  setMaterial(g, GL_FRONT, s.front);
+  setMaterial(g, GL_BACK, s.back);
+  if (s.color_material.enabled) {
+    g.ColorMaterial(glFace(s.color_material.face), glColorMaterialMode(s.color_material.mode));
+    g.Enable(GL_COLOR_MATERIAL);
+  }
+  g.LightModelfv(GL_LIGHT_MODEL_AMBIENT, f4(s.model.ambient).data());
+  g.LightModeli(GL_LIGHT_MODEL_LOCAL_VIEWER, s.model.local_viewer ? 1 : 0);
+  g.LightModeli(GL_LIGHT_MODEL_TWO_SIDE, s.model.two_side ? 1 : 0);
+  g.LightModeli(GL_LIGHT_MODEL_COLOR_CONTROL,
+                s.model.separate_specular ? GL_SEPARATE_SPECULAR_COLOR : GL_SINGLE_COLOR);
+  if (s.normalize) g.Enable(GL_NORMALIZE);
+  else g.Disable(GL_NORMALIZE);
+  if (s.rescale_normal) g.Enable(GL_RESCALE_NORMAL);
+  else g.Disable(GL_RESCALE_NORMAL);
+  // Term passes read raw, unclamped terms; a clamping Sum pass clamps the lit colours
+  // (vertex clamp) and the primary + secondary colour sum (fragment clamp), as GL 2.1
+  // does. The read clamp is on for it too: Mesa 22 OSMesa treats its GL_FLOAT buffer
+  // as fixed point and so skips the fragment clamp (measured: the sum with separate
+  // specular reached 1.27); clamping on read restores what an 8-bit buffer would
+  // hold and is a no-op where the fragment clamp works (EGL RGBA32F FBO).
+  g.ClampColor(gl::kClampVertexColor, clamp ? GL_TRUE : GL_FALSE);
+  g.ClampColor(gl::kClampFragmentColor, clamp ? GL_TRUE : GL_FALSE);
+  g.ClampColor(gl::kClampReadColor, clamp ? GL_TRUE : GL_FALSE);
+}
+
+/// Makes the context this backend asks for and checks that the driver is the one
+/// requested (GALLIUM_DRIVER is only a request).
+std::unique_ptr<gl::GlContext> makeContext(FixedFunctionBackend::Platform p, const std::string& driver,
+                                           int w, int h) {
+  std::unique_ptr<gl::GlContext> ctx;
+  if (p == FixedFunctionBackend::Platform::Osmesa) {
+    ctx = gl::createOsmesaContext(w, h);
+  } else {
+    // The implementation's default compatibility version first (llvmpipe 4.5);
+    // softpipe tops out at 3.3 compatibility, so fall back to explicit versions.
+    const std::array<std::pair<int, int>, 4> versions{{{0, 0}, {3, 3}, {3, 0}, {2, 1}}};
+    std::string first_error;
+    for (auto [major, minor] : versions) {
+      try {
+        ctx = gl::createEglContext(gl::EglOptions{false, major, minor, ""}, w, h);
+        break;
+      } catch (const BackendUnavailable& e) {
+        if (first_error.empty()) first_error = e.what();
+      }
+    }
+    if (!ctx) throw BackendUnavailable("egl", first_error);
+  }
+  const std::string renderer = ctx->renderer();
+  if (renderer.find(driver) == std::string::npos)
+    throw BackendUnavailable(ctx->platform(), "asked for Gallium driver " + driver + " but got renderer '" +
+                                                  renderer + "'");
+  if (!ctx->api().ClampColor)
+    throw BackendUnavailable(ctx->platform(), "glClampColor is missing (GL " + ctx->version() +
+                                                  "); unclamped term passes need GL 3.0");
+  return ctx;
+}
+
+gl::IsolateOptions isolateOptions(const std::string& id, const std::string& driver, double timeout_s,
+                                  bool egl) {
+  gl::IsolateOptions o;
+  o.backend = id;
+  o.timeout_s = timeout_s;
+  o.env = {{"GALLIUM_DRIVER", driver}, {"LIBGL_ALWAYS_SOFTWARE", "1"}};
+  // glvnd would otherwise let a GPU vendor (e.g. NVIDIA's) claim the surfaceless
+  // platform first; the software drivers live in Mesa's vendor library.
+  const char* mesa_vendor = "/usr/share/glvnd/egl_vendor.d/50_mesa.json";
+  if (egl && !std::getenv("__EGL_VENDOR_LIBRARY_FILENAMES") && access(mesa_vendor, R_OK) == 0)
+    o.env.emplace_back("__EGL_VENDOR_LIBRARY_FILENAMES", mesa_vendor);
+  return o;
+}
+
+}  // namespace
+
+FixedFunctionBackend::FixedFunctionBackend(Platform platform, std::string driver)
+    : platform_(platform), driver_(std::move(driver)) {}
+
+std::string FixedFunctionBackend::id() const {
+  return std::string(platform_ == Platform::Osmesa ? "ff-osmesa-" : "ff-egl-") + driver_;
+}
+
+std::string FixedFunctionBackend::description() const {
+  return "legacy GL lighting (glLight/glMaterial) on Mesa " + driver_ +
+         (platform_ == Platform::Osmesa ? " through OSMesa, GL_FLOAT colour buffer"
+                                        : " through EGL surfaceless, compatibility profile, RGBA32F FBO");
+}
+
+std::optional<std::string> FixedFunctionBackend::notApplicable(const Scene& scene) const {
+  if (scene.state.specular_model != SpecularModel::Phong) return std::nullopt;
+  for (const TermId& t : activeTerms(scene.state))
+    if (t.kind == TermKind::Specular) return "the Phong R·V model has no fixed-function counterpart";
+  return std::nullopt;
+}
+
+std::optional<std::string> FixedFunctionBackend::unavailableReason() {
+  if (unavailable_) return *unavailable_;
+  const Platform p = platform_;
+  const std::string driver = driver_;
+  try {
+    gl::runIsolated(isolateOptions(id(), driver_, 60, p == Platform::Egl), 0,
+                    [&](gl::ChildOutput& out) {
+                      auto ctx = makeContext(p, driver, 4, 4);
+                      out.renderer = ctx->renderer();
+                    });
+    unavailable_ = std::optional<std::string>();
+  } catch (const std::exception& e) {
+    unavailable_ = std::optional<std::string>(e.what());
+  }
+  return *unavailable_;
+}
+
+RenderOutput FixedFunctionBackend::render(const Scene& scene, const SampleSet& samples,
+                                          const std::vector<Pass>& passes) {
+  const size_t n = samples.size();
+  const Platform p = platform_;
+  const std::string driver = driver_;
+  auto body = [&](gl::ChildOutput& out) {
+    const auto t_setup = clock_type::now();
+    auto ctx = makeContext(p, driver, scene.width, scene.height);
+    const Api& g = ctx->api();
+    out.renderer = ctx->renderer();
+    out.version = ctx->version();
+    checkGl(g, "context creation");
+    const gl::SampleTriangles tris = gl::buildSampleTriangles(samples, false);
+    std::optional<gl::SampleTriangles> black;  // built only when a pass needs it
+    std::vector<float> rgba(size_t(scene.width) * size_t(scene.height) * 4);
+    g.Disable(GL_DEPTH_TEST);
+    g.Disable(GL_CULL_FACE);
+    g.Disable(GL_BLEND);
+    g.ShadeModel(GL_FLAT);
+    if (g.ProvokingVertex) g.ProvokingVertex(GL_LAST_VERTEX_CONVENTION);
+    g.PixelStorei(GL_PACK_ALIGNMENT, 1);
+    g.ClearColor(0, 0, 0, 0);
+    g.EnableClientState(GL_VERTEX_ARRAY);
+    g.EnableClientState(GL_NORMAL_ARRAY);
+    g.EnableClientState(GL_COLOR_ARRAY);
+    checkGl(g, "fixed state setup");
+    out.setup_ms += msSince(t_setup);
+
+    for (size_t k = 0; k < passes.size(); ++k) {
+      const Pass& pass = passes[k];
+      const std::string label = "pass " + std::to_string(k) + " (" + pass.term.label() + ")";
+      const auto t0 = clock_type::now();
+      loadMatrix(g, GL_PROJECTION, scene.clipFromEye);
+      setLightingState(g, pass.state, pass.clamp);
+      loadMatrix(g, GL_MODELVIEW, scene.eyeFromObject);
+      const gl::SampleTriangles* t = &tris;
+      if (pass.zero_vertex_color) {
+        if (!black) black = gl::buildSampleTriangles(samples, true);
+        t = &*black;
+      }
+      g.VertexPointer(3, GL_FLOAT, 0, t->position.data());
+      g.NormalPointer(GL_FLOAT, 0, t->normal.data());
+      g.ColorPointer(4, GL_FLOAT, 0, t->color.data());
+      checkGl(g, "lighting state setup of " + label);
+      out.setup_ms += msSince(t0);
+
+      const auto t1 = clock_type::now();
+      g.Clear(GL_COLOR_BUFFER_BIT);
+      g.DrawArrays(GL_TRIANGLES, 0, GLsizei(t->vertexCount()));
+      g.Finish();
+      checkGl(g, "glDrawArrays of " + label);
+      out.render_ms += msSince(t1);
+
+      const auto t2 = clock_type::now();
+      g.ReadPixels(0, 0, scene.width, scene.height, GL_RGBA, GL_FLOAT, rgba.data());
+      checkGl(g, "glReadPixels of " + label);
+      gl::extractSamples(rgba.data(), rgba.size(), scene.width, scene.height, samples,
+                         out.data + k * n * 4);
+      out.readback_ms += msSince(t2);
+    }
+  };
+  gl::IsolatedResult r =
+      gl::runIsolated(isolateOptions(id(), driver_, timeout_s_, p == Platform::Egl), passes.size() * n * 4, body);
+  RenderOutput out;
+  out.passes.resize(passes.size());
+  for (size_t k = 0; k < passes.size(); ++k)
+    out.passes[k].assign(r.data.begin() + std::ptrdiff_t(k * n * 4), r.data.begin() + std::ptrdiff_t((k + 1) * n * 4));
+  out.renderer = r.renderer;
+  out.version = r.version;
+  out.setup_ms = r.setup_ms;
+  out.render_ms = r.render_ms;
+  out.readback_ms = r.readback_ms;
+  return out;
+}
+
+std::vector<std::unique_ptr<Backend>> makeFixedFunctionBackends() {
+  std::vector<std::unique_ptr<Backend>> v;
+#ifdef GLP_HAVE_OSMESA
+  v.push_back(std::make_unique<FixedFunctionBackend>(FixedFunctionBackend::Platform::Osmesa, "llvmpipe"));
+  v.push_back(std::make_unique<FixedFunctionBackend>(FixedFunctionBackend::Platform::Osmesa, "softpipe"));
+#endif
+#ifdef GLP_HAVE_EGL
+  v.push_back(std::make_unique<FixedFunctionBackend>(FixedFunctionBackend::Platform::Egl, "llvmpipe"));
+  v.push_back(std::make_unique<FixedFunctionBackend>(FixedFunctionBackend::Platform::Egl, "softpipe"));
+#endif
+  return v;
+}
+
+}  // namespace glp

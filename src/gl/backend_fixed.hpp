@@ -1,0 +1,50 @@
+// Real legacy GL lighting (glLight*, glMaterial*, glLightModel*, glColorMaterial)
+// evaluated by Mesa through OSMesa or EGL, llvmpipe or softpipe. Each render runs
+// in an isolated child process (common_isolate.hpp) that picks the driver through
+// GALLIUM_DRIVER before making its context. Colours land in a float RGBA buffer,
+// unclamped in the term passes (glClampColor FALSE), clamped in a clamping Sum pass.
+#pragma once
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+#include "backend.hpp"
+
+namespace glp {
+
+class FixedFunctionBackend : public Backend {
+ public:
+  enum class Platform { Osmesa, Egl };
+  /// `driver` is the Gallium driver name: "llvmpipe" or "softpipe".
+  FixedFunctionBackend(Platform platform, std::string driver);
+
+  /// "ff-osmesa-llvmpipe", "ff-osmesa-softpipe", "ff-egl-llvmpipe", "ff-egl-softpipe".
+  std::string id() const override;
+  std::string description() const override;
+  /// The article's Phong R·V specular has no fixed-function counterpart: n/a when the
+  /// scene uses it and has a specular term.
+  std::optional<std::string> notApplicable(const Scene& scene) const override;
+  /// Probes once, in an isolated child, whether the context can be made with the
+  /// requested driver; the answer is cached.
+  std::optional<std::string> unavailableReason() override;
+  /// Renders every pass in one isolated child (context of scene.width x height).
+  /// Throws BackendUnavailable (no context, wrong driver) or BackendError (a GL
+  /// error, naming the call site; a crash; the timeout).
+  RenderOutput render(const Scene& scene, const SampleSet& samples,
+                      const std::vector<Pass>& passes) override;
+
+  /// Wall-clock limit for one render's child process (default 300 s).
+  void setTimeout(double seconds) { timeout_s_ = seconds; }
+
+ private:
+  Platform platform_;
+  std::string driver_;
+  double timeout_s_ = 300;
+  std::optional<std::optional<std::string>> unavailable_;  // cached probe
+};
+
+/// The fixed-function backends compiled into this build (OSMesa ones only with
+/// OSMesa, EGL ones only with EGL), llvmpipe before softpipe.
+std::vector<std::unique_ptr<Backend>> makeFixedFunctionBackends();
+
+}  // namespace glp

@@ -1,0 +1,312 @@
+#include "backend_glsl.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <map>
+#include <optional>
+
+#include "errors.hpp"
+
+#ifdef GLP_HAVE_EGL
+#include "common_context.hpp"
+#include "common_draw.hpp"
+#include "common_isolate.hpp"
+#endif
+
+namespace glp {
+
+namespace {
+
+bool nonZero(const dvec4& c) { return c.x != 0 || c.y != 0 || c.z != 0; }
+void takeIfNonZero(dvec4& dst, const dvec4& scene) {
+  if (nonZero(scene)) dst = scene;
+}
+void takeMaterial(Material& dst, const Material& scene) {
+  takeIfNonZero(dst.ambient, scene.ambient);
+  takeIfNonZero(dst.diffuse, scene.diffuse);
+  takeIfNonZero(dst.specular, scene.specular);
+  takeIfNonZero(dst.emission, scene.emission);
+}
+
+}  // namespace
+
+LightingState glslProgramState(const LightingState& pass_state, const LightingState& scene_state) {
+  LightingState s = pass_state;
+  takeIfNonZero(s.model.ambient, scene_state.model.ambient);
+  takeMaterial(s.front, scene_state.front);
+  takeMaterial(s.back, scene_state.back);
+  for (int i = 0; i < kMaxLights; ++i) {
+    takeIfNonZero(s.lights[i].ambient, scene_state.lights[i].ambient);
+    takeIfNonZero(s.lights[i].diffuse, scene_state.lights[i].diffuse);
+    takeIfNonZero(s.lights[i].specular, scene_state.lights[i].specular);
+  }
+  return s;
+}
+
+GlslBackend::GlslBackend(GlslOptions::Stage stage, std::string driver, GlslBug bug)
+    : options_{stage, bug}, driver_(std::move(driver)) {}
+
+std::string GlslBackend::id() const {
+  std::string id = std::string(options_.stage == GlslOptions::Stage::PerVertex ? "glsl-vertex-" : "glsl-fragment-") + driver_;
+  if (options_.bug != GlslBug::None) id += "+bug-" + glslBugName(options_.bug);
+  return id;
+}
+
+std::string GlslBackend::description() const {
+  std::string d = std::string("the project's GLSL lighting, ") +
+                  (options_.stage == GlslOptions::Stage::PerVertex ? "per vertex" : "per fragment") +
+                  ", on Mesa " + driver_ + " through EGL surfaceless, core 3.3, RGBA32F FBO";
+  if (options_.bug != GlslBug::None) d += " (planted bug: " + glslBugName(options_.bug) + ")";
+  return d;
+}
+
+#ifndef GLP_HAVE_EGL
+
+std::optional<std::string> GlslBackend::unavailableReason() {
+  return "built without EGL";
+}
+
+RenderOutput GlslBackend::render(const Scene&, const SampleSet&, const std::vector<Pass>&) {
+  throw BackendUnavailable(id(), "built without EGL");
+}
+
+std::vector<std::unique_ptr<Backend>> makeGlslBackends() { return {}; }
+
+#else
+
+namespace {
+
+using gl::Api;
+using clock_type = std::chrono::steady_clock;
+
+double msSince(clock_type::time_point t0) {
+  return std::chrono::duration<double, std::milli>(clock_type::now() - t0).count();
+}
+
+void checkGl(const Api& g, const std::string& backend, const std::string& where) {
+  GLenum e = g.GetError();
+  if (e == GL_NO_ERROR) return;
+  std::string all = gl::errorName(e);
+  for (int k = 0; k < 8 && (e = g.GetError()) != GL_NO_ERROR; ++k) all += ", " + gl::errorName(e);
+  throw BackendError(backend, "GL error after " + where + ": " + all);
+}
+
+std::unique_ptr<gl::GlContext> makeContext(const std::string& driver, int w, int h) {
+  // Core 3.3: softpipe's highest core version, and enough for the generated GLSL.
+  auto ctx = gl::createEglContext(gl::EglOptions{true, 3, 3, ""}, w, h);
+  const std::string renderer = ctx->renderer();
+  if (renderer.find(driver) == std::string::npos)
+    throw BackendUnavailable(ctx->platform(), "asked for Gallium driver " + driver + " but got renderer '" +
+                                                  renderer + "'");
+  return ctx;
+}
+
+gl::IsolateOptions isolateOptions(const std::string& id, const std::string& driver, double timeout_s) {
+  gl::IsolateOptions o;
+  o.backend = id;
+  o.timeout_s = timeout_s;
+  o.env = {{"GALLIUM_DRIVER", driver}, {"LIBGL_ALWAYS_SOFTWARE", "1"}};
+  // As in backend_fixed.cpp: keep glvnd from handing the surfaceless platform to a GPU
+  // vendor library; the software drivers live in Mesa's.
+  const char* mesa_vendor = "/usr/share/glvnd/egl_vendor.d/50_mesa.json";
+  if (!std::getenv("__EGL_VENDOR_LIBRARY_FILENAMES") && access(mesa_vendor, R_OK) == 0)
+    o.env.emplace_back("__EGL_VENDOR_LIBRARY_FILENAMES", mesa_vendor);
+  return o;
+}
+
+GLuint compileShader(const Api& g, GLenum type, const std::string& src, const std::string& backend,
+                     const std::string& key) {
+  const GLuint sh = g.CreateShader(type);
+  const char* text = src.c_str();
+  g.ShaderSource(sh, 1, &text, nullptr);
+  g.CompileShader(sh);
+  GLint ok = 0, len = 0;
+  g.GetShaderiv(sh, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    g.GetShaderiv(sh, GL_INFO_LOG_LENGTH, &len);
+    std::string log(size_t(std::max(len, 1)), '\0');
+    g.GetShaderInfoLog(sh, GLsizei(log.size()), nullptr, log.data());
+    g.DeleteShader(sh);
+    throw BackendError(backend, std::string(type == GL_VERTEX_SHADER ? "vertex" : "fragment") +
+                                    " shader of program " + key + " does not compile: " + log.c_str());
+  }
+  return sh;
+}
+
+/// A linked program and its uniform locations.
+struct Program {
+  GLuint id = 0;
+  GlslProgramSource source;
+  std::map<std::string, GLint> location;
+};
+
+Program linkProgram(const Api& g, GlslProgramSource src, const std::string& backend) {
+  const GLuint vs = compileShader(g, GL_VERTEX_SHADER, src.vertex, backend, src.key);
+  const GLuint fs = compileShader(g, GL_FRAGMENT_SHADER, src.fragment, backend, src.key);
+  Program p;
+  p.id = g.CreateProgram();
+  g.AttachShader(p.id, vs);
+  g.AttachShader(p.id, fs);
+  g.LinkProgram(p.id);
+  g.DeleteShader(vs);
+  g.DeleteShader(fs);
+  GLint ok = 0, len = 0;
+  g.GetProgramiv(p.id, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    g.GetProgramiv(p.id, GL_INFO_LOG_LENGTH, &len);
+    std::string log(size_t(std::max(len, 1)), '\0');
+    g.GetProgramInfoLog(p.id, GLsizei(log.size()), nullptr, log.data());
+    throw BackendError(backend, "program " + src.key + " does not link: " + log.c_str());
+  }
+  // -1 for uniforms the compiler removed (e.g. an unused matrix): setting them is a no-op.
+  for (const GlslUniform& u : src.uniforms) p.location[u.name] = g.GetUniformLocation(p.id, u.name.c_str());
+  p.source = std::move(src);
+  return p;
+}
+
+void setUniforms(const Api& g, const Program& p, const std::vector<GlslUniformValue>& values) {
+  using T = GlslUniform::Type;
+  for (const GlslUniformValue& v : values) {
+    const GLint loc = p.location.at(v.name);
+    if (loc < 0) continue;
+    switch (v.type) {
+      case T::Bool: g.Uniform1i(loc, v.value[0] != 0.0f ? 1 : 0); break;
+      case T::Float: g.Uniform1f(loc, v.value[0]); break;
+      case T::Vec3: g.Uniform3fv(loc, 1, v.value.data()); break;
+      case T::Vec4: g.Uniform4fv(loc, 1, v.value.data()); break;
+      case T::Mat3: g.UniformMatrix3fv(loc, 1, GL_FALSE, v.value.data()); break;
+      case T::Mat4: g.UniformMatrix4fv(loc, 1, GL_FALSE, v.value.data()); break;
+    }
+  }
+}
+
+/// A vertex buffer of the interleaved tiny triangles and its VAO (attributes 0, 1, 2).
+struct Geometry {
+  GLuint vao = 0, vbo = 0;
+  GLsizei count = 0;
+};
+
+Geometry uploadGeometry(const Api& g, const SampleSet& samples, bool zero_vertex_color) {
+  const std::vector<float> v = gl::buildInterleavedSampleTriangles(samples, zero_vertex_color);
+  Geometry geo;
+  geo.count = GLsizei(v.size() / gl::kInterleavedStride);
+  g.GenVertexArrays(1, &geo.vao);
+  g.BindVertexArray(geo.vao);
+  g.GenBuffers(1, &geo.vbo);
+  g.BindBuffer(GL_ARRAY_BUFFER, geo.vbo);
+  g.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(v.size() * sizeof(float)), v.data(), GL_STATIC_DRAW);
+  const GLsizei stride = GLsizei(gl::kInterleavedStride * sizeof(float));
+  auto offset = [](size_t floats) { return reinterpret_cast<const void*>(floats * sizeof(float)); };
+  g.VertexAttribPointer(kGlslPositionLocation, 3, GL_FLOAT, GL_FALSE, stride, offset(0));
+  g.VertexAttribPointer(kGlslNormalLocation, 3, GL_FLOAT, GL_FALSE, stride, offset(gl::kInterleavedNormalOffset));
+  g.VertexAttribPointer(kGlslColorLocation, 4, GL_FLOAT, GL_FALSE, stride, offset(gl::kInterleavedColorOffset));
+  g.EnableVertexAttribArray(kGlslPositionLocation);
+  g.EnableVertexAttribArray(kGlslNormalLocation);
+  g.EnableVertexAttribArray(kGlslColorLocation);
+  return geo;
+}
+
+}  // namespace
+
+std::optional<std::string> GlslBackend::unavailableReason() {
+  if (unavailable_) return *unavailable_;
+  const std::string driver = driver_;
+  try {
+    gl::runIsolated(isolateOptions(id(), driver_, 60), 0, [&](gl::ChildOutput& out) {
+      out.renderer = makeContext(driver, 4, 4)->renderer();
+    });
+    unavailable_ = std::optional<std::string>();
+  } catch (const std::exception& e) {
+    unavailable_ = std::optional<std::string>(e.what());
+  }
+  return *unavailable_;
+}
+
+RenderOutput GlslBackend::render(const Scene& scene, const SampleSet& samples, const std::vector<Pass>& passes) {
+  const size_t n = samples.size();
+  const std::string backend = id();
+  auto body = [&](gl::ChildOutput& out) {
+    const auto t_setup = clock_type::now();
+    auto ctx = makeContext(driver_, scene.width, scene.height);
+    const Api& g = ctx->api();
+    out.renderer = ctx->renderer();
+    out.version = ctx->version() + ", GLSL " + gl::getString(g, GL_SHADING_LANGUAGE_VERSION);
+    checkGl(g, backend, "context creation");
+    g.Disable(GL_DEPTH_TEST);
+    g.Disable(GL_CULL_FACE);
+    g.Disable(GL_BLEND);
+    if (g.ProvokingVertex) g.ProvokingVertex(GL_LAST_VERTEX_CONVENTION);  // the sample is last
+    g.PixelStorei(GL_PACK_ALIGNMENT, 1);
+    g.ClearColor(0, 0, 0, 0);
+    const Geometry geo = uploadGeometry(g, samples, false);
+    std::optional<Geometry> black;  // uploaded only when a pass needs it
+    std::vector<float> rgba(size_t(scene.width) * size_t(scene.height) * 4);
+    std::map<std::string, Program> programs;  // by GlslProgramSource::key
+    checkGl(g, backend, "state and geometry setup");
+    out.setup_ms += msSince(t_setup);
+
+    for (size_t k = 0; k < passes.size(); ++k) {
+      const Pass& pass = passes[k];
+      const std::string label = "pass " + std::to_string(k) + " (" + pass.term.label() + ")";
+      const auto t0 = clock_type::now();
+      GlslProgramSource src = generateGlsl(glslProgramState(pass.state, scene.state), options_);
+      auto it = programs.find(src.key);
+      if (it == programs.end()) {
+        const std::string key = src.key;
+        it = programs.emplace(key, linkProgram(g, std::move(src), backend)).first;
+      }
+      const Program& prog = it->second;
+      g.UseProgram(prog.id);
+      setUniforms(g, prog, glslUniformValues(prog.source, pass.state, scene.eyeFromObject, scene.clipFromEye,
+                                             pass.clamp));
+      const Geometry* geom = &geo;
+      if (pass.zero_vertex_color) {
+        if (!black) black = uploadGeometry(g, samples, true);
+        geom = &*black;
+      }
+      g.BindVertexArray(geom->vao);
+      checkGl(g, backend, "program and uniform setup of " + label);
+      out.setup_ms += msSince(t0);
+
+      const auto t1 = clock_type::now();
+      g.Clear(GL_COLOR_BUFFER_BIT);
+      g.DrawArrays(GL_TRIANGLES, 0, geom->count);
+      g.Finish();
+      checkGl(g, backend, "glDrawArrays of " + label);
+      out.render_ms += msSince(t1);
+
+      const auto t2 = clock_type::now();
+      g.ReadPixels(0, 0, scene.width, scene.height, GL_RGBA, GL_FLOAT, rgba.data());
+      checkGl(g, backend, "glReadPixels of " + label);
+      gl::extractSamples(rgba.data(), rgba.size(), scene.width, scene.height, samples, out.data + k * n * 4);
+      out.readback_ms += msSince(t2);
+    }
+  };
+  gl::IsolatedResult r = gl::runIsolated(isolateOptions(backend, driver_, timeout_s_), passes.size() * n * 4, body);
+  RenderOutput out;
+  out.passes.resize(passes.size());
+  for (size_t k = 0; k < passes.size(); ++k)
+    out.passes[k].assign(r.data.begin() + std::ptrdiff_t(k * n * 4), r.data.begin() + std::ptrdiff_t((k + 1) * n * 4));
+  out.renderer = r.renderer;
+  out.version = r.version;
+  out.setup_ms = r.setup_ms;
+  out.render_ms = r.render_ms;
+  out.readback_ms = r.readback_ms;
+  return out;
+}
+
+std::vector<std::unique_ptr<Backend>> makeGlslBackends() {
+  std::vector<std::unique_ptr<Backend>> v;
+  for (const char* driver : {"llvmpipe", "softpipe"}) {
+    v.push_back(std::make_unique<GlslBackend>(GlslOptions::Stage::PerVertex, driver));
+    v.push_back(std::make_unique<GlslBackend>(GlslOptions::Stage::PerFragment, driver));
+  }
+  return v;
+}
+
+#endif  // GLP_HAVE_EGL
+
+}  // namespace glp

@@ -1,0 +1,56 @@
+// The project's GLSL reimplementation of fixed-function lighting (glsl/), rendered
+// through EGL surfaceless, core profile 3.3, into an RGBA32F framebuffer object, on
+// Mesa llvmpipe or softpipe. Each render runs in an isolated child process
+// (common_isolate.hpp) that picks the driver through GALLIUM_DRIVER.
+//
+// One program is generated per distinct lighting structure (for makePasses() that is
+// one program per scene); the passes change only uniform values.
+#pragma once
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+#include "backend.hpp"
+#include "glsl_generator.hpp"
+
+namespace glp {
+
+class GlslBackend : public Backend {
+ public:
+  /// `driver` is the Gallium driver name: "llvmpipe" or "softpipe". `bug` plants one
+  /// of the bug classes of GlslBug (for tests of the checker).
+  GlslBackend(GlslOptions::Stage stage, std::string driver, GlslBug bug = GlslBug::None);
+
+  /// "glsl-vertex-llvmpipe", "glsl-fragment-softpipe", ...; with a planted bug the id
+  /// is suffixed "+bug-<name>", e.g. "glsl-vertex-llvmpipe+bug-attenuation-off-ambient".
+  std::string id() const override;
+  std::string description() const override;
+  /// Probes once, in an isolated child, whether a core 3.3 EGL context can be made
+  /// with the requested driver; the answer is cached.
+  std::optional<std::string> unavailableReason() override;
+  /// Renders every pass in one isolated child (context of scene.width x height).
+  /// Throws BackendUnavailable (no context, wrong driver) or BackendError (shader
+  /// compile or link failure with the info log, a GL error, a crash, the timeout).
+  RenderOutput render(const Scene& scene, const SampleSet& samples,
+                      const std::vector<Pass>& passes) override;
+
+  /// Wall-clock limit for one render's child process (default 300 s).
+  void setTimeout(double seconds) { timeout_s_ = seconds; }
+
+ private:
+  GlslOptions options_;
+  std::string driver_;
+  double timeout_s_ = 300;
+  std::optional<std::optional<std::string>> unavailable_;  // cached probe
+};
+
+/// The GLSL backends of this build (empty without EGL): vertex and fragment stage on
+/// llvmpipe, then on softpipe.
+std::vector<std::unique_ptr<Backend>> makeGlslBackends();
+
+/// The state a pass's program is generated from: `pass_state` with every colour input
+/// that is non-zero in `scene_state` taken from the scene, so that the term passes of
+/// makePasses(scene_state), which only zero colours, all get the scene's program.
+LightingState glslProgramState(const LightingState& pass_state, const LightingState& scene_state);
+
+}  // namespace glp

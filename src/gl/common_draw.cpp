@@ -1,0 +1,78 @@
+#include "common_draw.hpp"
+
+#include <stdexcept>
+#include <string>
+
+namespace glp::gl {
+namespace {
+
+/// Calls emit(sample, corner) for the 3 vertices of every sample, in draw order.
+/// corner 0 = A, 1 = B, 2 = C (the sample, last).
+template <class Emit> void forEachVertex(const SampleSet& s, Emit&& emit) {
+  for (size_t i = 0; i < s.size(); ++i) {
+    const bool front = s.front_facing[i] != 0;
+    emit(i, front ? 1 : 0);  // front: B, A, C is counter-clockwise in window space
+    emit(i, front ? 0 : 1);
+    emit(i, 2);
+  }
+}
+
+void corner(const SampleSet& s, size_t i, int c, float* p) {
+  const auto& src = c == 0 ? s.tri_a_obj : c == 1 ? s.tri_b_obj : s.pos_obj;
+  for (int k = 0; k < 3; ++k) p[k] = src[k][i];
+}
+
+}  // namespace
+
+SampleTriangles buildSampleTriangles(const SampleSet& s, bool zero_vertex_color) {
+  SampleTriangles t;
+  const size_t n = s.size() * 3;
+  t.position.resize(n * 3);
+  t.normal.resize(n * 3);
+  t.color.resize(n * 4);
+  size_t v = 0;
+  forEachVertex(s, [&](size_t i, int c) {
+    corner(s, i, c, &t.position[v * 3]);
+    for (int k = 0; k < 3; ++k) t.normal[v * 3 + k] = s.nrm_obj[k][i];
+    for (int k = 0; k < 4; ++k) t.color[v * 4 + k] = zero_vertex_color ? 0.0f : s.color[k][i];
+    ++v;
+  });
+  return t;
+}
+
+std::vector<float> buildInterleavedSampleTriangles(const SampleSet& s, bool zero_vertex_color) {
+  std::vector<float> out(s.size() * 3 * kInterleavedStride);
+  float* p = out.data();
+  forEachVertex(s, [&](size_t i, int c) {
+    corner(s, i, c, p);
+    for (int k = 0; k < 3; ++k) p[kInterleavedNormalOffset + k] = s.nrm_obj[k][i];
+    for (int k = 0; k < 4; ++k) p[kInterleavedColorOffset + k] = zero_vertex_color ? 0.0f : s.color[k][i];
+    p += kInterleavedStride;
+  });
+  return out;
+}
+
+void extractSamples(const float* rgba, size_t rgba_count, int width, int height,
+                    const SampleSet& s, float* out) {
+  if (width <= 0 || height <= 0 || rgba_count < size_t(width) * size_t(height) * 4)
+    throw std::invalid_argument("readback of " + std::to_string(rgba_count) + " floats is smaller than " +
+                                std::to_string(width) + "x" + std::to_string(height) + " RGBA");
+  for (size_t i = 0; i < s.size(); ++i) {
+    const int x = s.px[i], y = s.py[i];
+    if (x < 0 || y < 0 || x >= width || y >= height)
+      throw std::invalid_argument("sample " + std::to_string(i) + " at pixel (" + std::to_string(x) + ", " +
+                                  std::to_string(y) + ") lies outside the " + std::to_string(width) + "x" +
+                                  std::to_string(height) + " image");
+    const float* px = rgba + (size_t(y) * size_t(width) + size_t(x)) * 4;
+    for (int k = 0; k < 4; ++k) out[i * 4 + k] = px[k];
+  }
+}
+
+std::vector<float> extractSamples(const std::vector<float>& rgba, int width, int height,
+                                  const SampleSet& s) {
+  std::vector<float> out(s.size() * 4);
+  extractSamples(rgba.data(), rgba.size(), width, height, s, out.data());
+  return out;
+}
+
+}  // namespace glp::gl

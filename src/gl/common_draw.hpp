@@ -1,0 +1,47 @@
+// Geometry and readback shared by the GL evaluators (fixed function and GLSL).
+//
+// Each sample becomes one tiny triangle (see samples.hpp): corner A (tri_a_obj,
+// window offset (0.75,0.10)), corner B (tri_b_obj, offset (0.10,0.75)) and the
+// sample itself C LAST, so that it is the provoking vertex of a flat-shaded
+// triangle (GL_LAST_VERTEX_CONVENTION, the default). In window space A→B→C turns
+// clockwise, so a front-facing sample is emitted B, A, C (counter-clockwise) and a
+// back-facing one A, B, C (clockwise). All three vertices carry the sample's own
+// normal and colour, so whichever vertex a driver lights, it lights the sample.
+#pragma once
+#include <cstddef>
+#include <vector>
+#include "samples.hpp"
+
+namespace glp::gl {
+
+/// Separate arrays, 3 vertices per sample, in SampleSet order.
+struct SampleTriangles {
+  std::vector<float> position;  // 3 floats per vertex (object space)
+  std::vector<float> normal;    // 3 floats per vertex (object space)
+  std::vector<float> color;     // 4 floats per vertex (RGBA)
+  size_t vertexCount() const { return position.size() / 3; }
+};
+
+/// Builds the tiny triangles; `zero_vertex_color` gives every vertex colour
+/// (0,0,0,0) (Pass::zero_vertex_color).
+SampleTriangles buildSampleTriangles(const SampleSet& samples, bool zero_vertex_color);
+
+/// Floats per vertex in the interleaved layout: position(3) normal(3) colour(4).
+inline constexpr size_t kInterleavedStride = 10;
+inline constexpr size_t kInterleavedNormalOffset = 3;
+inline constexpr size_t kInterleavedColorOffset = 6;
+
+/// Same vertices interleaved, kInterleavedStride floats per vertex.
+std::vector<float> buildInterleavedSampleTriangles(const SampleSet& samples, bool zero_vertex_color);
+
+/// Picks the RGBA at each sample's pixel (px, py) out of a width x height GL_RGBA
+/// GL_FLOAT readback (row 0 = bottom). Returns 4 floats per sample, in SampleSet
+/// order. Throws std::invalid_argument when a sample lies outside the image or
+/// `rgba` is smaller than width*height*4.
+std::vector<float> extractSamples(const std::vector<float>& rgba, int width, int height,
+                                  const SampleSet& samples);
+/// Same, writing into `out` (4 * samples.size() floats).
+void extractSamples(const float* rgba, size_t rgba_count, int width, int height,
+                    const SampleSet& samples, float* out);
+
+}  // namespace glp::gl

@@ -1,0 +1,46 @@
+// Images of a case (OpenImageIO): per evaluator and term, the per-sample values
+// scattered back into a W×H image, and per-term error heat maps.
+//
+// Layout: DIR/<sanitized scene name>/<backend>/<term label>.png   8-bit, clamped, for viewing
+//                                              <term label>.exr   float RGBA, unclamped, exact
+//                                              <term label>.error.png  heat map (errorScaleDescription())
+//                                              <term label>.error.exr  float |value − reference| per RGB
+// The reference is written as backend "reference" (values only). Images are upright:
+// GL's row 0 (bottom) is the last image row. Pixels without a sample are transparent
+// black. In the EXR the channels are R, G, B, A (the term's value, A = its lit alpha)
+// and "mask" (1 where a sample is). Every file is written to a temporary name in the
+// same directory and renamed into place, so a reader never sees a half-written file.
+#pragma once
+#include <string>
+#include <vector>
+#include "backend.hpp"
+#include "evaluate_samples.hpp"
+#include "tolerance.hpp"
+
+namespace glp {
+
+/// A file-system-safe name: [A-Za-z0-9._-] kept, everything else '_' ("/" too).
+std::string sanitizeName(const std::string& name);
+
+/// DIR/<sanitized scene name>.
+std::string caseImageDir(const std::string& dir, const Scene& scene);
+
+/// The colour of the heat map for e = error / tolerance (RGB in [0,1]): black at 0,
+/// linear to yellow at 1, log10 to red at 10 and beyond.
+std::array<float, 3> heatColor(double e);
+
+/// Writes the reference's value images. Returns the paths written. Throws InputError
+/// (naming the path) when a directory or file cannot be written.
+std::vector<std::string> writeReferenceImages(const std::string& dir, const Scene& scene,
+                                              const SampleSet& samples,
+                                              const ref::SampleEvaluation<double>& ev);
+
+/// Writes one evaluator's value images and error heat maps against `ev`, with the
+/// tolerances `tol`. `out.passes` must match ev.terms (mismatched passes are skipped).
+std::vector<std::string> writeEvaluatorImages(const std::string& dir, const Scene& scene,
+                                              const SampleSet& samples,
+                                              const ref::SampleEvaluation<double>& ev,
+                                              const CaseTolerance& tol, const RenderOutput& out,
+                                              const std::string& backend_id);
+
+}  // namespace glp

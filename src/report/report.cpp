@@ -1,0 +1,250 @@
+#include "report.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace glp {
+
+namespace {
+
+using nlohmann::json;
+
+std::string num(double v, const char* f = "%.3g") {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char b[48];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+/// Sets obj[key] = v, or null with key listed in obj["nonfinite"].
+void putNumber(json& obj, const std::string& key, double v) {
+  if (std::isfinite(v)) {
+    obj[key] = v;
+  } else {
+    obj[key] = nullptr;
+    if (!obj.contains("nonfinite")) obj["nonfinite"] = json::array();
+    obj["nonfinite"].push_back(key);
+  }
+}
+
+const char* kChannelNames = "RGBA";
+
+json worstJson(const WorstSample& w) {
+  if (!w.valid) return nullptr;
+  json j;
+  j["sample"] = w.sample;
+  j["x"] = w.x;
+  j["y"] = w.y;
+  j["channel"] = std::string(1, kChannelNames[w.channel]);
+  putNumber(j, "value", w.value);
+  putNumber(j, "reference", w.reference);
+  putNumber(j, "abs_error", w.abs_error);
+  j["light"] = w.light >= 0 ? json(w.light) : json(nullptr);
+  if (w.has_diagnostics) {
+    putNumber(j, "n_dot_vp", w.n_dot_vp);
+    putNumber(j, "n_dot_h", w.n_dot_h);
+    putNumber(j, "spot_cos", w.spot_cos);
+  } else {
+    j["n_dot_vp"] = nullptr;
+    j["n_dot_h"] = nullptr;
+    j["spot_cos"] = nullptr;
+  }
+  return j;
+}
+
+json channelJson(const ChannelStats& c, char name, double peak) {
+  json j;
+  j["channel"] = std::string(1, name);
+  putNumber(j, "max_abs", c.max_abs);
+  putNumber(j, "rms", c.rms);
+  putNumber(j, "max_ulp", c.max_ulp);
+  putNumber(j, "max_steps8", c.max_steps8);
+  putNumber(j, "tolerance", c.tolerance);
+  putNumber(j, "peak", peak);
+  j["counted"] = c.counted;
+  j["over"] = c.over;
+  j["nan_count"] = c.nan_count;
+  j["inf_count"] = c.inf_count;
+  j["ambiguous"] = c.ambiguous;
+  j["undefined"] = c.undefined;
+  j["worst"] = worstJson(c.worst);
+  return j;
+}
+
+const BackendStatus* findBackend(const CaseResult& c, const std::string& id) {
+  for (const BackendStatus& b : c.backends)
+    if (b.id == id) return &b;
+  return nullptr;
+}
+
+std::string caseStatus(const CaseResult& c) {
+  bool pass = false;
+  for (const TermComparison& r : c.results) {
+    if (r.status == Status::Fail) return "fail";
+    pass = pass || r.status == Status::Pass;
+  }
+  return pass ? "pass" : "skip";
+}
+
+std::string pad(const std::string& s, size_t w) {
+  return s.size() >= w ? s + " " : s + std::string(w - s.size(), ' ');
+}
+
+std::string worstText(const WorstSample& w) {
+  if (!w.valid) return "-";
+  std::string s = "(" + std::to_string(w.x) + "," + std::to_string(w.y) + ")." + kChannelNames[w.channel] +
+                  " " + num(w.value, "%.7g") + " vs " + num(w.reference, "%.7g");
+  if (w.has_diagnostics)
+    s += " L" + std::to_string(w.light) + " n.VP=" + num(w.n_dot_vp, "%.4g") + " n.h=" + num(w.n_dot_h, "%.4g");
+  return s;
+}
+
+}  // namespace
+
+std::string modelName(SpecularModel m) { return m == SpecularModel::Phong ? "phong" : "blinn"; }
+
+std::string errorScaleDescription() {
+  return "error heat map: e = max over RGB |evaluator - reference| / tolerance of that channel;"
+         " black (e = 0) -> yellow (e = 1, at tolerance) linear; yellow -> red (e = 10) log10;"
+         " red for e >= 10; magenta: NaN/Inf; blue: ambiguous sample (excluded);"
+         " transparent: no sample";
+}
+
+std::string overallStatusName(const std::vector<CaseResult>& cases) {
+  bool pass = false;
+  for (const CaseResult& c : cases) {
+    const std::string s = caseStatus(c);
+    if (s == "fail") return "fail";
+    pass = pass || s == "pass";
+  }
+  return pass ? "pass" : "skip";
+}
+
+std::string formatTextReport(const std::vector<CaseResult>& cases) {
+  std::ostringstream o;
+  o << "glparity: GL 2.1 §2.14.1 lighting, term by term, against a double reference\n";
+  o << "tolerance: " << toleranceModelSummary() << "\n";
+  for (const CaseResult& c : cases) {
+    o << "\nscene " << c.scene_name << " (" << c.scene_path << "), model " << c.model << ", " << c.samples
+      << " samples";
+    if (c.width) o << ", " << c.width << "x" << c.height;
+    o << ", reference " << num(c.reference_ms, "%.1f") << " ms: " << caseStatus(c) << "\n";
+    static const size_t w[] = {22, 6, 22, 5, 10, 10, 10, 8, 12, 8, 10};
+    const char* head[] = {"term", "light", "evaluator", "stat", "max_abs", "rms", "max_ulp", "8bit",
+                          "over/ambig", "nan/inf", "tolerance"};
+    for (size_t k = 0; k < 11; ++k) o << pad(head[k], w[k]);
+    o << "worst pixel\n";
+    for (const TermComparison& r : c.results) {
+      const bool compared = r.status == Status::Pass || r.status == Status::Fail;
+      const std::string cells[] = {
+          r.term.label(),
+          r.term.light >= 0 ? std::to_string(r.term.light) : "-",
+          r.backend,
+          statusName(r.status),
+          compared ? num(r.max_abs) : "-",
+          compared ? num(r.rms) : "-",
+          compared ? num(r.max_ulp, "%.4g") : "-",
+          compared ? num(r.max_steps8, "%.2g") : "-",
+          compared ? std::to_string(r.over) + "/" + std::to_string(r.ambiguous) : "-",
+          compared ? std::to_string(r.nan_count) + "/" + std::to_string(r.inf_count) : "-",
+          num(r.tolerance.maxAbs()),
+      };
+      for (size_t k = 0; k < 11; ++k) o << pad(cells[k], w[k]);
+      o << (compared ? worstText(r.worst) : r.reason);
+      if (r.status == Status::Fail && !r.reason.empty()) o << "  [" << r.reason << "]";
+      o << "\n";
+    }
+    o << "evaluators:\n";
+    for (const BackendStatus& b : c.backends) {
+      o << "  " << pad(b.id, 22) << pad(b.status, 5);
+      if (b.available && (b.status == "pass" || b.status == "fail"))
+        o << b.renderer << (b.version.empty() ? "" : " / " + b.version) << "; setup " << num(b.setup_ms, "%.1f")
+          << " ms, render " << num(b.render_ms, "%.1f") << " ms, readback " << num(b.readback_ms, "%.1f") << " ms";
+      if (!b.reason.empty()) o << (b.available ? "; " : "") << b.reason;
+      o << "\n";
+    }
+  }
+  o << "\noverall: " << overallStatusName(cases) << "\n";
+  return o.str();
+}
+
+json toJson(const std::vector<CaseResult>& cases) {
+  json root;
+  root["status"] = overallStatusName(cases);
+  root["scene"] = cases.empty() ? json(nullptr) : json(cases.front().scene_path);
+  root["tolerance_model"] = toleranceModelSummary();
+  root["error_scale"] = errorScaleDescription();
+  root["cases"] = json::array();
+  root["backends"] = json::array();
+  root["results"] = json::array();
+  for (const CaseResult& c : cases) {
+    json jc;
+    jc["scene"] = c.scene_name;
+    jc["scene_path"] = c.scene_path;
+    jc["model"] = c.model;
+    jc["samples"] = c.samples;
+    jc["width"] = c.width;
+    jc["height"] = c.height;
+    putNumber(jc, "reference_ms", c.reference_ms);
+    jc["status"] = caseStatus(c);
+    jc["images_dir"] = c.images_dir.empty() ? json(nullptr) : json(c.images_dir);
+    root["cases"].push_back(jc);
+    for (const BackendStatus& b : c.backends) {
+      json jb;
+      jb["scene"] = c.scene_name;
+      jb["id"] = b.id;
+      jb["description"] = b.description;
+      jb["renderer"] = b.renderer;
+      jb["version"] = b.version;
+      jb["available"] = b.available;
+      jb["reason"] = b.reason.empty() ? json(nullptr) : json(b.reason);
+      jb["status"] = b.status;
+      putNumber(jb, "setup_ms", b.setup_ms);
+      putNumber(jb, "render_ms", b.render_ms);
+      putNumber(jb, "readback_ms", b.readback_ms);
+      root["backends"].push_back(jb);
+    }
+    for (const TermComparison& r : c.results) {
+      json j;
+      j["scene"] = c.scene_name;
+      j["term"] = r.term.kindName();
+      j["label"] = r.term.label();
+      j["light"] = r.term.light >= 0 ? json(r.term.light) : json(nullptr);
+      j["model"] = c.model;
+      j["backend"] = r.backend;
+      j["status"] = statusName(r.status);
+      j["reason"] = r.reason.empty() ? json(nullptr) : json(r.reason);
+      j["samples"] = r.samples;
+      const bool compared = r.status == Status::Pass || r.status == Status::Fail;
+      if (compared) {
+        putNumber(j, "max_abs", r.max_abs);
+        putNumber(j, "rms", r.rms);
+        putNumber(j, "max_ulp", r.max_ulp);
+        putNumber(j, "max_steps8", r.max_steps8);
+      } else {
+        for (const char* k : {"max_abs", "rms", "max_ulp", "max_steps8"}) j[k] = nullptr;
+      }
+      j["over"] = r.over;
+      j["nan_count"] = r.nan_count;
+      j["inf_count"] = r.inf_count;
+      j["ambiguous"] = r.ambiguous;
+      j["undefined"] = r.undefined;
+      putNumber(j, "tolerance", r.tolerance.maxAbs());
+      j["tolerance_derivation"] = r.tolerance.derivation;
+      const BackendStatus* b = findBackend(c, r.backend);
+      // The evaluator's time for the whole case (all passes), not per term.
+      if (b) putNumber(j, "time_ms", b->setup_ms + b->render_ms + b->readback_ms);
+      else j["time_ms"] = nullptr;
+      j["worst"] = compared ? worstJson(r.worst) : json(nullptr);
+      j["channels"] = json::array();
+      for (int ch = 0; ch < r.channel_count; ++ch)
+        j["channels"].push_back(channelJson(r.channels[ch], kChannelNames[ch], r.tolerance.peak[ch]));
+      root["results"].push_back(j);
+    }
+  }
+  return root;
+}
+
+}  // namespace glp

@@ -1,0 +1,313 @@
+#include "tolerance.hpp"
+
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace glp {
+
+namespace {
+
+using namespace tolerance_constants;
+constexpr double u = kUnitRoundoff;
+constexpr double kLn2 = 0.69314718055994530942;
+
+/// Error bounds of one light's factors at one sample (see the header's model).
+struct LightSampleError {
+  double x_spec = 0, dx_spec = 0;  // (n·ĥ)^s and its Δ
+  double x_diff = 0, dx_diff = 0;  // max(n·VP,0) and its Δ
+  double y = 1, dy = 0;            // spot factor and its Δ
+  double att_rel = 0;              // relative error of the attenuation
+  double pow_spec_rel = 0, pow_spot_rel = 0;  // the pow implementations' own error
+  uint8_t amb_light = 0;           // ambiguity of every term of this light
+  uint8_t amb_spec = 0;            // extra ambiguity of the specular term
+};
+
+/// Absolute error of a float dot of two float-built directions whose exact cosine
+/// is c: ρ (length errors) scales the value, τ (direction errors) moves it along
+/// the sine, and the dot itself rounds by kDot·u.
+double cosError(double c, double rho, double tau) {
+  c = std::clamp(c, -1.0, 1.0);
+  return rho * std::abs(c) + tau * std::sqrt(std::max(0.0, 1 - c * c)) + kDot * u;
+}
+
+/// max |f(x ± δ) − f(x)| for f(x) = max(x,0)^a: the exact propagation of an
+/// argument error δ through the clamp and the power (std::pow(0,0) = 1, §2.1.1).
+double powDelta(double x, double a, double d) {
+  auto f = [a](double t) { return std::pow(std::max(t, 0.0), a); };
+  const double base = f(x);
+  return std::max(std::abs(f(x + d) - base), std::abs(base - f(x - d)));
+}
+
+/// Relative error of an implementation's pow(x, a) = exp2(a·log2 x) itself.
+double powRel(double x, double a) {
+  if (a == 0 || !(x > 0)) return 0;  // x^0 = 1 and 0^a = 0 are exact
+  const double l = std::abs(std::log2(x));
+  const double log2_abs = (x >= 0.5 && x <= 2) ? kLog2Abs : kLog2Ulp * u * l;
+  return kPowPolyRel + kLn2 * a * log2_abs + kExp2Ulp * u * (1 + a * l);
+}
+
+double ulpOf(double v) {
+  const float f = std::max(static_cast<float>(std::abs(v)), FLT_MIN);
+  return std::nextafter(f, INFINITY) - f;
+}
+
+/// κ_F = |A|_F |A⁻¹|_F / 3 (1 for a rotation times a uniform scale): how much a
+/// transformed normal's relative error exceeds the transform's rounding.
+double conditionNumber(const dmat3& a) {
+  auto frob = [](const dmat3& m) {
+    double s = 0;
+    for (int i = 0; i < 3; ++i) s += glm::dot(m[i], m[i]);
+    return std::sqrt(s);
+  };
+  return std::max(1.0, frob(a) * frob(glm::inverse(a)) / 3);
+}
+
+double baseUnits(TermKind k) {
+  switch (k) {
+    case TermKind::Emission: return kBaseEmission;
+    case TermKind::SceneAmbient: return kBaseSceneAmbient;
+    case TermKind::Ambient: return kBaseAmbient;
+    case TermKind::Diffuse: return kBaseDiffuse;
+    case TermKind::Specular: return kBaseSpecular;
+    case TermKind::Sum: return 0;
+  }
+  return 0;
+}
+
+/// Per light (plan order), per sample error bounds from a fresh double evaluation.
+std::vector<std::vector<LightSampleError>> lightErrors(const Scene& scene, const SampleSet& s,
+                                                       const ref::Plan<double>& plan) {
+  const size_t n = s.size();
+  std::vector<std::vector<LightSampleError>> out(plan.lights.size(), std::vector<LightSampleError>(n));
+  const double kappa = conditionNumber(dmat3(scene.eyeFromObject));
+  // Normal: the inverse-transpose transform (κ-amplified), then rescale / normalize.
+  const double tau_n = (kTransform * kappa + (plan.normalize ? kNormTangential : 0)) * u;
+  const double rho_n = (plan.normalize ? kNormRadial : kTransform * kappa + (plan.rescale ? 2 : 0)) * u;
+  // ŝ = normalize(M3·s_d), and VP_e = normalize(−V) for a local viewer.
+  const double tau_s = (kTransform + kNormTangential) * u, rho_s = kNormRadial * u;
+  const double tau_e = plan.local_viewer ? (kTransform + kNormTangential) * u : 0;
+  const double rho_e = plan.local_viewer ? kNormRadial * u : 0;
+  for (size_t i = 0; i < n; ++i) {
+    const dvec3 p(s.pos_obj[0][i], s.pos_obj[1][i], s.pos_obj[2][i]);
+    const dvec3 nn(s.nrm_obj[0][i], s.nrm_obj[1][i], s.nrm_obj[2][i]);
+    const dvec4 c(s.color[0][i], s.color[1][i], s.color[2][i], s.color[3][i]);
+    const ref::Lit<double> lit = ref::evaluate(plan, p, nn, c, s.front_facing[i] != 0);
+    const double nlen = glm::length(lit.normal_eye);
+    const double vlen = glm::length(lit.position_eye);
+    const double shin = lit.back ? plan.back.shininess : plan.front.shininess;
+    for (size_t l = 0; l < plan.lights.size(); ++l) {
+      const ref::LightPlan<double>& L = plan.lights[l];
+      const ref::LightEval<double>& e = lit.light[L.index];
+      LightSampleError& r = out[l][i];
+      // VP: a positional light's P − V cancels when d ≪ |P| + |V|.
+      double amp = 1;
+      if (L.positional) amp = (glm::length(dvec3(L.position_eye) / L.position_eye.w) + vlen) / e.distance;
+      if (!(nlen > 1e-30) || !(amp < kMaxCancellation)) r.amb_light |= kIllConditioned;
+      if (!std::isfinite(amp)) amp = kMaxCancellation;
+      const double tau_vp = (kTransform * amp + (L.positional ? 1 : 0) + kNormTangential) * u;
+      const double rho_vp = kNormRadial * u;
+      const double cn = nlen > 0 ? nlen : 1;
+      // Diffuse factor and the specular switch f_i.
+      const double d_vp = cn * cosError(e.n_dot_vp / cn, rho_n + rho_vp, tau_n + tau_vp);
+      r.x_diff = std::max(e.n_dot_vp, 0.0);
+      r.dx_diff = powDelta(e.n_dot_vp, 1, d_vp);
+      if (std::abs(e.n_dot_vp) <= d_vp) r.amb_spec |= kNearSpecularStep;
+      // Specular factor.
+      double d_h;
+      if (plan.phong) {
+        // R = 2(n·VP)n − VP: its error is about 2δ(n·VP) plus n's, VP's and VP_e's.
+        d_h = cn * cn * (2 * d_vp / cn + 2 * (rho_n + tau_n) + rho_vp + tau_vp + rho_e + tau_e + (3 + kDot) * u);
+      } else {
+        const dvec3 to_eye = plan.local_viewer ? glm::normalize(-lit.position_eye) : dvec3(0, 0, 1);
+        const double hlen = glm::length(e.vp + to_eye);
+        if (!(hlen >= kMinHalfLength)) r.amb_spec |= kIllConditioned;
+        const double tau_h = (rho_vp + tau_vp + rho_e + tau_e) / std::max(hlen, kMinHalfLength) +
+                             (1 + kNormTangential) * u;
+        d_h = cn * cosError(e.n_dot_h / cn, rho_n + kNormRadial * u, tau_n + tau_h);
+      }
+      r.x_spec = e.n_dot_vp > 0 ? std::pow(std::max(e.n_dot_h, 0.0), shin) : 0;
+      r.dx_spec = e.n_dot_vp > 0 ? powDelta(e.n_dot_h, shin, d_h) : 0;
+      r.pow_spec_rel = powRel(std::max(e.n_dot_h, 0.0), shin);
+      // Spot factor and the cone edge.
+      if (!L.cutoff180) {
+        const double y = glm::dot(-e.vp, L.spot_dir_eye);
+        const double d_s = cosError(y, rho_vp + rho_s, tau_vp + tau_s);
+        if (std::abs(y - L.cos_cutoff) <= d_s + kCosCutoff * u) r.amb_light |= kNearSpotCutoff;
+        const bool inside = y >= L.cos_cutoff;
+        r.y = inside ? std::pow(std::max(y, 0.0), L.spot_exponent) : 0;
+        r.dy = inside ? powDelta(y, L.spot_exponent, d_s) : 0;
+        r.pow_spot_rel = inside ? powRel(std::max(y, 0.0), L.spot_exponent) : 0;
+      }
+      if (L.positional && !(L.k0 == 1 && L.k1 == 0 && L.k2 == 0)) {
+        const double eps_d = (kDistance + kTransform * amp) * u;
+        r.att_rel = 2 * eps_d + kAttPoly * u;
+      }
+    }
+  }
+  return out;
+}
+
+int lightSlot(const ref::Plan<double>& plan, int light_index) {
+  for (size_t l = 0; l < plan.lights.size(); ++l)
+    if (plan.lights[l].index == light_index) return static_cast<int>(l);
+  return -1;
+}
+
+std::string fmt(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", v);
+  return b;
+}
+
+void finishInfo(ToleranceInfo& t, const std::array<double, 4>& bound) {
+  for (int c = 0; c < t.channel_count; ++c) {
+    t.floor[c] = std::max(kFloorUlps * ulpOf(t.peak[c]), static_cast<double>(FLT_MIN));
+    t.abs[c] = bound[c] + t.floor[c];
+  }
+}
+
+}  // namespace
+
+double ToleranceInfo::maxAbs() const { return std::max({abs[0], abs[1], abs[2]}); }
+
+CaseTolerance deriveTolerances(const Scene& scene, const SampleSet& s,
+                               const ref::SampleEvaluation<double>& ev) {
+  const size_t n = s.size();
+  for (const auto& v : ev.values)
+    if (v.size() != 4 * n) throw std::invalid_argument("deriveTolerances: evaluation does not match the samples");
+  if (ev.terms.empty() || !(ev.terms.back().kind == TermKind::Sum))
+    throw std::invalid_argument("deriveTolerances: evaluation has no Sum term");
+  const ref::Plan<double> plan = ref::makePlan<double>(scene.state, scene.eyeFromObject);
+  const auto le = lightErrors(scene, s, plan);
+  const double shin = std::max(plan.front.shininess, plan.two_side ? plan.back.shininess : 0.0);
+
+  CaseTolerance ct;
+  ct.terms.resize(ev.terms.size());
+  ct.ambiguous.assign(ev.terms.size(), std::vector<uint8_t>(n, 0));
+  const size_t sum_t = ev.terms.size() - 1;
+  std::array<double, 4> sum_bound{}, sum_peaks{};
+  for (size_t t = 0; t < sum_t; ++t) {
+    const TermId id = ev.terms[t];
+    ToleranceInfo& info = ct.terms[t];
+    const int slot = id.light >= 0 ? lightSlot(plan, id.light) : -1;
+    const std::vector<LightSampleError>* L = slot >= 0 ? &le[slot] : nullptr;
+    std::vector<uint8_t>& amb = ct.ambiguous[t];
+    if (L) {
+      for (size_t i = 0; i < n; ++i)
+        amb[i] = (*L)[i].amb_light | (id.kind == TermKind::Specular ? (*L)[i].amb_spec : uint8_t(0));
+      const ref::LightPlan<double>& lp = plan.lights[slot];
+      if (!lp.cutoff180) info.spot_exponent = lp.spot_exponent;
+    }
+    if (id.kind == TermKind::Specular) info.shininess = shin;
+    info.has_pow = info.shininess != 0 || info.spot_exponent != 0;
+    // factor F = X·Y and its Δ at sample i (emission, scene ambient: F = 1, Δ = 0).
+    auto factor = [&](size_t i, double* dF) {
+      *dF = 0;
+      if (!L) return 1.0;
+      const LightSampleError& r = (*L)[i];
+      double x = 1, dx = 0;
+      if (id.kind == TermKind::Diffuse) { x = r.x_diff; dx = r.dx_diff; }
+      if (id.kind == TermKind::Specular) { x = r.x_spec; dx = r.dx_spec; }
+      *dF = dx * r.y + x * r.dy + dx * r.dy;
+      return x * r.y;
+    };
+    auto relative = [&](size_t i) {
+      double rel = baseUnits(id.kind) * u;
+      if (L) {
+        const LightSampleError& r = (*L)[i];
+        rel += r.att_rel + r.pow_spot_rel + (id.kind == TermKind::Specular ? r.pow_spec_rel : 0);
+      }
+      return rel;
+    };
+    const std::vector<double>& v = ev.values[t];
+    // Pass 1: peaks, and the largest colour scale C = |v|/F (used where F = 0 but the
+    // perturbed factor is not, e.g. diffuse just behind the terminator).
+    std::array<double, 4> cmax{};
+    for (size_t i = 0; i < n; ++i) {
+      if (amb[i]) continue;
+      double dF;
+      const double F = factor(i, &dF);
+      for (int c = 0; c < 3; ++c) {
+        const double a = std::abs(v[4 * i + c]);
+        if (!std::isfinite(a)) continue;
+        info.peak[c] = std::max(info.peak[c], a);
+        if (F > 1e-290) cmax[c] = std::max(cmax[c], a / F);
+      }
+    }
+    // Pass 2: each sample's bound; the tolerance is the largest.
+    std::array<double, 4> bound{};
+    double worst = -1;
+    for (size_t i = 0; i < n; ++i) {
+      if (amb[i]) continue;
+      double dF;
+      const double F = factor(i, &dF);
+      const double rel = relative(i);
+      for (int c = 0; c < 3; ++c) {
+        const double a = std::abs(v[4 * i + c]);
+        if (!std::isfinite(a)) continue;
+        const double C = F > 1e-290 ? a / F : cmax[c];
+        const double b = a * rel + C * dF;
+        if (b > bound[c]) bound[c] = b;
+        if (b > worst) { worst = b; info.bound_sample = i; }
+      }
+    }
+    finishInfo(info, bound);
+    for (int c = 0; c < 3; ++c) {
+      sum_bound[c] += info.abs[c];
+      sum_peaks[c] += info.peak[c];
+    }
+    const int mc = static_cast<int>(std::max_element(info.abs.begin(), info.abs.begin() + 3) - info.abs.begin());
+    info.derivation = id.label() + ": max_i[|ref|·(" + fmt(baseUnits(id.kind)) + "u" +
+                      (info.has_pow ? " + pow" : "") + (L ? " + att" : "") + ")" +
+                      (L && id.kind != TermKind::Ambient ? " + C·Δ(" +
+                           std::string(id.kind == TermKind::Specular ? "(n·h)^" + fmt(info.shininess) : "n·VP") +
+                           (info.spot_exponent != 0 ? "·spot^" + fmt(info.spot_exponent) : "") + ")" : "") +
+                      "] + " + fmt(kFloorUlps) + " ulp(peak) = " + fmt(info.abs[mc]) + " (" +
+                      fmt(info.peak[mc] > 0 ? info.abs[mc] / info.peak[mc] : 0) + " of peak " +
+                      fmt(info.peak[mc]) + ")";
+  }
+  // Sum: the terms' bounds add; one rounding per addition; clamping does not amplify.
+  ToleranceInfo& sum = ct.terms[sum_t];
+  sum.channel_count = 4;
+  sum.shininess = shin;
+  for (size_t t = 0; t < sum_t; ++t) {
+    sum.has_pow = sum.has_pow || ct.terms[t].has_pow;
+    sum.spot_exponent = std::max(sum.spot_exponent, ct.terms[t].spot_exponent);
+  }
+  std::vector<uint8_t>& samb = ct.ambiguous[sum_t];
+  for (size_t t = 0; t < sum_t; ++t)
+    for (size_t i = 0; i < n; ++i) samb[i] |= ct.ambiguous[t][i];
+  // The Sum also switches specular on at n·VP = 0 for every light with specular.
+  for (size_t l = 0; l < plan.lights.size(); ++l)
+    if (plan.lights[l].has_specular)
+      for (size_t i = 0; i < n; ++i) samb[i] |= le[l][i].amb_spec;
+  const std::vector<double>& sv = ev.values[sum_t];
+  for (size_t i = 0; i < n; ++i) {
+    if (samb[i]) continue;
+    for (int c = 0; c < 4; ++c)
+      if (std::isfinite(sv[4 * i + c])) sum.peak[c] = std::max(sum.peak[c], std::abs(sv[4 * i + c]));
+  }
+  const double n_add = static_cast<double>(sum_t);
+  for (int c = 0; c < 3; ++c) sum_bound[c] += kSumAdd * n_add * u * sum_peaks[c];
+  sum_bound[3] = 0;  // alpha: copied from d_cm (clamped), no arithmetic
+  finishInfo(sum, sum_bound);
+  const int mc = static_cast<int>(std::max_element(sum.abs.begin(), sum.abs.begin() + 3) - sum.abs.begin());
+  sum.derivation = "sum: Σ term tolerances + " + fmt(kSumAdd * n_add) + "u·Σ peaks" +
+                   (scene.state.clamp_color ? " (clamp: 1-Lipschitz)" : "") + " + " + fmt(kFloorUlps) +
+                   " ulp(peak) = " + fmt(sum.abs[mc]) + "; alpha: floor " + fmt(sum.abs[3]);
+  return ct;
+}
+
+std::string toleranceModelSummary() {
+  return "tolerance per term and channel = max over samples of |ref|*(products K*u + pow + attenuation)"
+         " + C*Delta(factor), where Delta propagates the dot products' float error"
+         " delta = rho*|cos| + tau*sin + 3u through x^s exactly (condition number s);"
+         " pow adds 2^-18 (llvmpipe) + ln2*s*2^-21 (log2); plus 4 ULP of the peak."
+         " Sum = sum of the term tolerances (clamping does not amplify). u = 2^-24."
+         " Samples within delta of n.VP = 0 or of the spot cutoff are ambiguous (excluded).";
+}
+
+}  // namespace glp
