@@ -15,7 +15,10 @@ option(GLP_BUILD_TESTS "Build the tests" ON)
 
 find_package(glm REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(OpenImageIO REQUIRED)
+# Debian's OpenImageIOConfig.cmake insists on the command-line tools and the Python
+# bindings being installed; the pkg-config file has no such demands.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(Threads REQUIRED)
 
 if(GLP_WITH_OSMESA)
@@ -59,7 +62,7 @@ file(GLOB GLP_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp src/report/*.cpp)
 add_library(glparity_core STATIC ${GLP_CORE_SOURCES})
 target_include_directories(glparity_core PUBLIC src/core src/report)
 target_link_libraries(glparity_core PUBLIC glparity_reference nlohmann_json::nlohmann_json
-                      OpenImageIO::OpenImageIO)
+                      PkgConfig::OIIO)
 target_compile_definitions(glparity_core PUBLIC
   GLP_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   $<$<BOOL:${GLP_WITH_OSMESA}>:GLP_HAVE_OSMESA=1>
@@ -86,10 +89,18 @@ if(GLP_WITH_EGL)
   target_link_libraries(glparity_gl PUBLIC EGL::EGL)
 endif()
 
+# --- tools: the analyses behind the subcommands (stability, timing, teaching, sweeps)
+file(GLOB GLP_TOOLS_SOURCES CONFIGURE_DEPENDS src/tools/*.cpp)
+add_library(glparity_tools STATIC ${GLP_TOOLS_SOURCES})
+target_include_directories(glparity_tools PUBLIC src/tools)
+target_link_libraries(glparity_tools PUBLIC glparity_gl)
+
 # --- the tool -------------------------------------------------------------------
+find_package(CLI11 CONFIG REQUIRED)
 file(GLOB GLP_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(glparity ${GLP_CLI_SOURCES})
-target_link_libraries(glparity PRIVATE glparity_gl)
+target_include_directories(glparity PRIVATE src/cli)
+target_link_libraries(glparity PRIVATE glparity_tools CLI11::CLI11)
 
 if(GLP_BUILD_TESTS)
   enable_testing()

@@ -16,6 +16,8 @@ void SampleSet::resize(size_t n) {
   front_facing.resize(n);
   for (auto& v : tri_a_obj) v.resize(n);
   for (auto& v : tri_b_obj) v.resize(n);
+  triangle.resize(n);
+  for (auto& v : bary) v.resize(n);
 }
 
 namespace {
@@ -32,6 +34,12 @@ struct Hit {
 
 SampleSet rasterizeSamples(const Mesh& mesh, const glm::dmat4& eyeFromObject,
                            const glm::dmat4& clipFromEye, int width, int height) {
+  return rasterizeSamplesAt(mesh, eyeFromObject, clipFromEye, width, height, kSampleOffset, kSampleOffset);
+}
+
+SampleSet rasterizeSamplesAt(const Mesh& mesh, const glm::dmat4& eyeFromObject,
+                             const glm::dmat4& clipFromEye, int width, int height,
+                             double offset_x, double offset_y) {
   const glm::dmat4 clipFromObject = clipFromEye * eyeFromObject;
   const glm::dmat4 objectFromClip = glm::inverse(clipFromObject);
   std::vector<Hit> hits(static_cast<size_t>(width) * static_cast<size_t>(height));
@@ -58,13 +66,13 @@ SampleSet rasterizeSamples(const Mesh& mesh, const glm::dmat4& eyeFromObject,
     const double xmax = std::max({win[0].x, win[1].x, win[2].x});
     const double ymin = std::min({win[0].y, win[1].y, win[2].y});
     const double ymax = std::max({win[0].y, win[1].y, win[2].y});
-    const int x0 = std::max(0, static_cast<int>(std::floor(xmin - kSampleOffset)));
-    const int x1 = std::min(width - 1, static_cast<int>(std::ceil(xmax - kSampleOffset)));
-    const int y0 = std::max(0, static_cast<int>(std::floor(ymin - kSampleOffset)));
-    const int y1 = std::min(height - 1, static_cast<int>(std::ceil(ymax - kSampleOffset)));
+    const int x0 = std::max(0, static_cast<int>(std::floor(xmin - offset_x)));
+    const int x1 = std::min(width - 1, static_cast<int>(std::ceil(xmax - offset_x)));
+    const int y0 = std::max(0, static_cast<int>(std::floor(ymin - offset_y)));
+    const int y1 = std::min(height - 1, static_cast<int>(std::ceil(ymax - offset_y)));
     for (int y = y0; y <= y1; ++y) {
       for (int x = x0; x <= x1; ++x) {
-        const double sx = x + kSampleOffset, sy = y + kSampleOffset;
+        const double sx = x + offset_x, sy = y + offset_y;
         // Screen-space barycentrics from edge functions.
         const double e0 = (win[2].x - win[1].x) * (sy - win[1].y) - (win[2].y - win[1].y) * (sx - win[1].x);
         const double e1 = (win[0].x - win[2].x) * (sy - win[2].y) - (win[0].y - win[2].y) * (sx - win[2].x);
@@ -86,6 +94,8 @@ SampleSet rasterizeSamples(const Mesh& mesh, const glm::dmat4& eyeFromObject,
   SampleSet s;
   s.width = width;
   s.height = height;
+  s.offset_x = offset_x;
+  s.offset_y = offset_y;
   size_t n = 0;
   for (const Hit& h : hits) n += h.hit ? 1 : 0;
   s.resize(n);
@@ -123,6 +133,8 @@ SampleSet rasterizeSamples(const Mesh& mesh, const glm::dmat4& eyeFromObject,
       }
       for (int k = 0; k < 4; ++k) s.color[k][i] = static_cast<float>(c[k]);
       s.front_facing[i] = h.front ? 1 : 0;
+      s.triangle[i] = h.triangle;
+      for (int k = 0; k < 3; ++k) s.bary[k][i] = b[k];
       // Corners of the tiny triangle at the sample's depth.
       auto unproject = [&](double wx, double wy) {
         const glm::dvec4 ndc(2.0 * wx / width - 1.0, 2.0 * wy / height - 1.0, h.depth, 1.0);

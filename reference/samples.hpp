@@ -20,6 +20,12 @@
 
 namespace glp {
 
+/// Sample window offset inside the pixel, and the tiny triangle's other corners.
+inline constexpr float kSampleOffset = 0.75f;
+inline constexpr float kCornerNear = 0.10f;
+/// Mesh mode samples the pixel centre, where GL rasterizes and interpolates.
+inline constexpr double kPixelCentre = 0.5;
+
 /// Structure of arrays (vectorizable). All vectors have size().
 struct SampleSet {
   int width = 0, height = 0;
@@ -30,17 +36,29 @@ struct SampleSet {
   std::vector<uint8_t> front_facing;           // facing of the source triangle in window space
   std::array<std::vector<float>, 3> tri_a_obj; // object-space corner at window offset (0.75,0.10)
   std::array<std::vector<float>, 3> tri_b_obj; // object-space corner at window offset (0.10,0.75)
+  // Where the sample came from (mesh mode: the Gouraud reference and the edge tests):
+  std::vector<uint32_t> triangle;              // index into Mesh::triangles
+  std::array<std::vector<double>, 3> bary;     // perspective-correct barycentrics of its corners
+  /// Window offset of the sample point inside its pixel: (kSampleOffset, kSampleOffset)
+  /// for the aligned samples, (kPixelCentre, kPixelCentre) for mesh mode. The tiny
+  /// triangle's corners (tri_a_obj, tri_b_obj) are always at the fixed offsets above,
+  /// so only samples at the default offset may be drawn as tiny triangles.
+  double offset_x = kSampleOffset, offset_y = kSampleOffset;
   size_t size() const { return px.size(); }
   void resize(size_t n);
 };
-
-/// Sample window offset inside the pixel, and the tiny triangle's other corners.
-inline constexpr float kSampleOffset = 0.75f;
-inline constexpr float kCornerNear = 0.10f;
 
 /// Rasterizes `mesh` (depth-tested, no culling) into one sample per covered pixel,
 /// GL viewport convention (0,0) = lower-left, window x = (ndc_x + 1) * width / 2.
 SampleSet rasterizeSamples(const Mesh& mesh, const glm::dmat4& eyeFromObject,
                            const glm::dmat4& clipFromEye, int width, int height);
+
+/// Same, with the sample point of pixel (x, y) at window (x + offset_x, y + offset_y)
+/// (mesh mode: the pixel centre, and points a fraction of a pixel away from it).
+/// Coverage is inclusive (a point exactly on an edge counts for every triangle
+/// sharing it; the nearest depth wins), unlike GL's fill rules.
+SampleSet rasterizeSamplesAt(const Mesh& mesh, const glm::dmat4& eyeFromObject,
+                             const glm::dmat4& clipFromEye, int width, int height,
+                             double offset_x, double offset_y);
 
 }  // namespace glp

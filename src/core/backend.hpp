@@ -4,6 +4,7 @@
 // RGBA value per sample per pass. Adding a backend never touches the comparison
 // or the report.
 #pragma once
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -25,6 +26,25 @@ struct RenderOutput {
   double readback_ms = 0;    // glReadPixels, all passes
 };
 
+/// Mesh mode (see Backend::renderMesh): whole images of the scene's real triangles.
+struct MeshRenderOutput {
+  /// passes[p] holds 4 floats (RGBA) per pixel, width*height pixels, GL row order
+  /// (row 0 = bottom), in the order of the passes given.
+  std::vector<std::vector<float>> passes;
+  /// width*height: 1 where the GL drew a fragment (depth readback: the depth buffer
+  /// was cleared to 1 and GL_LESS passes only fragments in front of it), else 0.
+  std::vector<uint8_t> coverage;
+  int width = 0, height = 0;
+  /// How the evaluator lights: false = per vertex, colours interpolated (Gouraud:
+  /// fixed function, glsl-vertex); true = per fragment with interpolated position,
+  /// normal and colour (glsl-fragment). Mesh mode judges it against the reference of
+  /// the same kind.
+  bool per_fragment = false;
+  std::string renderer;
+  std::string version;
+  double setup_ms = 0, render_ms = 0, readback_ms = 0;
+};
+
 class Backend {
  public:
   virtual ~Backend() = default;
@@ -41,6 +61,16 @@ class Backend {
   /// Renders every pass. Throws BackendUnavailable or BackendError.
   virtual RenderOutput render(const Scene& scene, const SampleSet& samples,
                               const std::vector<Pass>& passes) = 0;
+  /// Mesh mode: draws the scene's real triangles (same projection and modelview,
+  /// depth test GL_LESS, no culling, smooth shading) once per pass into a float
+  /// target of scene.width x scene.height and reads back every pixel and the
+  /// coverage. Throws BackendUnavailable (this default: the evaluator has no mesh
+  /// mode; no context) or BackendError.
+  virtual MeshRenderOutput renderMesh(const Scene& scene, const std::vector<Pass>& passes) {
+    (void)scene;
+    (void)passes;
+    throw BackendUnavailable(id(), "mesh mode not supported");
+  }
 };
 
 /// All backends compiled into this build, in report order.

@@ -62,6 +62,10 @@ namespace glp::gl {
   X(void, NormalPointer, (GLenum, GLsizei, const void*), true)                        \
   X(void, ColorPointer, (GLint, GLenum, GLsizei, const void*), true)                  \
   X(void, DrawArrays, (GLenum, GLint, GLsizei), true)                                 \
+  X(void, DrawElements, (GLenum, GLsizei, GLenum, const void*), true)                \
+  X(void, DepthFunc, (GLenum), true)                                                  \
+  X(void, DepthMask, (GLboolean), true)                                               \
+  X(void, ClearDepth, (GLdouble), true)                                               \
   /* shaders and programs */                                                          \
   X(GLuint, CreateShader, (GLenum), true)                                             \
   X(void, ShaderSource, (GLuint, GLsizei, const GLchar* const*, const GLint*), true)  \

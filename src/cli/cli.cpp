@@ -1,0 +1,92 @@
+#include "cli.hpp"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "errors.hpp"
+
+namespace glp::cli {
+
+namespace fs = std::filesystem;
+
+std::vector<Command>& commandRegistry() {
+  static std::vector<Command> registry;
+  return registry;
+}
+
+std::string defaultScenePath() {
+  const fs::path candidates[] = {fs::path(GLP_SOURCE_DIR) / "scenes" / "default.json",
+                                 fs::path("scenes") / "default.json"};
+  for (const auto& c : candidates) {
+    std::error_code ec;
+    if (fs::is_regular_file(c, ec)) return c.string();
+  }
+  throw InputError((fs::path(GLP_SOURCE_DIR) / "scenes" / "default.json").string(), "",
+                   "the default scene is missing (give a scene file on the command line)");
+}
+
+std::vector<Scene> loadScenes(const std::vector<std::string>& paths) {
+  std::vector<Scene> all;
+  for (const auto& p : paths)
+    for (auto& s : loadSceneFile(p)) all.push_back(std::move(s));
+  return all;
+}
+
+void writeFileAtomic(const std::string& path, const std::string& content) {
+  const fs::path target(path);
+  std::error_code ec;
+  if (target.has_parent_path()) {
+    fs::create_directories(target.parent_path(), ec);
+    if (ec) throw InputError(path, "", "cannot create the directory " + target.parent_path().string() + ": " + ec.message());
+  }
+  if (fs::is_directory(target, ec)) throw InputError(path, "", "is a directory, not a file");
+  static std::atomic<unsigned> counter{0};
+  const fs::path tmp = target.string() + ".tmp." + std::to_string(::getpid()) + "." +
+                       std::to_string(counter++);
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f) throw InputError(path, "", "cannot write (temporary file " + tmp.string() + " could not be created)");
+    f.write(content.data(), std::streamsize(content.size()));
+    f.flush();
+    if (!f) {
+      f.close();
+      fs::remove(tmp, ec);
+      throw InputError(path, "", "writing failed (disk full?)");
+    }
+  }
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    std::error_code ec2;
+    fs::remove(tmp, ec2);
+    throw InputError(path, "", "cannot rename the temporary file into place: " + ec.message());
+  }
+}
+
+bool stdoutIsTerminal() { return ::isatty(STDOUT_FILENO) == 1; }
+
+std::vector<std::string> splitList(const std::string& s) {
+  std::vector<std::string> v;
+  size_t start = 0;
+  while (start <= s.size()) {
+    size_t c = s.find(',', start);
+    if (c == std::string::npos) c = s.size();
+    std::string item = s.substr(start, c - start);
+    if (!item.empty()) v.push_back(item);
+    start = c + 1;
+  }
+  return v;
+}
+
+std::vector<std::pair<std::string, std::string>> unavailable(const BackendSelection& sel) {
+  std::vector<std::pair<std::string, std::string>> v;
+  for (auto& b : sel.backends)
+    if (auto why = b->unavailableReason()) v.emplace_back(b->id(), *why);
+  return v;
+}
+
+}  // namespace glp::cli

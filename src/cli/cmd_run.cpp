@@ -1,0 +1,121 @@
+// glparity run [SCENE...]: the core check (issue 2).
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <set>
+
+#include "check.hpp"
+#include "cli.hpp"
+#include "errors.hpp"
+#include "report.hpp"
+
+namespace glp::cli {
+namespace {
+
+struct RunArgs {
+  std::vector<std::string> scenes;
+  std::string out_dir = "glparity-out";
+  bool no_images = false;
+  std::string json_file;
+  std::string backends;
+  bool quiet = false;
+};
+
+int runCommand(const RunArgs& a) {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  // Everything that can be refused is refused before any output is written.
+  std::vector<std::string> paths = a.scenes;
+  if (paths.empty()) paths.push_back(defaultScenePath());
+  std::vector<Scene> scenes = loadScenes(paths);
+  BackendSelection sel = selectBackends(a.backends);
+  std::vector<std::pair<std::string, std::string>> missing;
+  if (sel.explicit_request) missing = unavailable(sel);
+
+  std::vector<Backend*> backends;
+  for (auto& b : sel.backends) backends.push_back(b.get());
+  CheckOptions opt;
+  if (!a.no_images) opt.out_dir = a.out_dir;
+
+  std::vector<CaseResult> cases;
+  const bool progress = stdoutIsTerminal() && !a.quiet;
+  for (size_t i = 0; i < scenes.size(); ++i) {
+    if (progress)
+      std::fprintf(stderr, "\r[%zu/%zu] %s ...\x1b[K", i + 1, scenes.size(), scenes[i].name.c_str());
+    cases.push_back(checkScene(scenes[i], backends, opt));
+  }
+  if (progress) std::fprintf(stderr, "\r\x1b[K");
+  const double wall_ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
+
+  double gl_ms = 0, gl_draw_ms = 0;
+  for (const CaseResult& c : cases)
+    for (const BackendStatus& b : c.backends)
+      if (b.id.rfind("reference", 0) != 0) {
+        gl_ms += b.setup_ms + b.render_ms + b.readback_ms;
+        gl_draw_ms += b.render_ms + b.readback_ms;
+      }
+
+  if (!a.json_file.empty()) {
+    nlohmann::json j = toJson(cases);
+    j["wall_ms"] = wall_ms;
+    j["gl_evaluator_ms"] = gl_ms;
+    writeFileAtomic(a.json_file, j.dump(2) + "\n");
+  }
+  if (!a.quiet) {
+    std::cout << formatTextReport(cases);
+    if (!opt.out_dir.empty()) std::cout << "images: " << opt.out_dir << "/<scene>/<evaluator>/<term>.{png,exr}, error maps <term>.error.{png,exr}\n";
+    if (!a.json_file.empty()) std::cout << "json: " << a.json_file << "\n";
+    char line[256];
+    std::snprintf(line, sizeof line,
+                  "time: %.0f ms wall; %.0f%% inside the GL evaluators (%.0f%% drawing and reading back, the rest context and shader setup)\n",
+                  wall_ms, wall_ms > 0 ? 100.0 * gl_ms / wall_ms : 0.0,
+                  wall_ms > 0 ? 100.0 * gl_draw_ms / wall_ms : 0.0);
+    std::cout << line;
+  }
+  if (!missing.empty()) {
+    for (auto& [id, why] : missing)
+      std::cerr << "glparity: requested evaluator " << id << " is unavailable: " << why << "\n";
+    return kExitUnavailable;
+  }
+  const std::string overall = overallStatusName(cases);
+  return overall == "fail" ? kExitFail : kExitPass;
+}
+
+GLP_REGISTER_COMMAND("run", 10, [](CLI::App& app) -> std::function<int()> {
+  auto a = std::make_shared<RunArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "run", "Check scenes (default: the article's bunny, scenes/default.json) against every evaluator, term by term");
+  sub->add_option("scenes", a->scenes, "Scene files (JSON; see README \"Scene files\")");
+  sub->add_option("--out", a->out_dir, "Directory for images (per evaluator and term: PNG, EXR, error heat maps)")
+      ->capture_default_str();
+  sub->add_flag("--no-images", a->no_images, "Write no images");
+  sub->add_option("--json", a->json_file, "Write the machine-readable report here");
+  sub->add_option("--backends", a->backends,
+                  "Comma-separated evaluator ids or globs (see `glparity backends`); naming one makes its absence exit code 3");
+  sub->add_flag("-q,--quiet", a->quiet, "Print nothing but errors");
+  return [a] { return runCommand(*a); };
+});
+
+// glparity backends: what this build and machine can run.
+GLP_REGISTER_COMMAND("backends", 90, [](CLI::App& app) -> std::function<int()> {
+  auto spec = std::make_shared<std::string>();
+  CLI::App* sub = app.add_subcommand("backends", "List the evaluators of this build and whether each can run here");
+  sub->add_option("--backends", *spec, "Only these (ids or globs)");
+  return [spec] {
+    BackendSelection sel = selectBackends(*spec);
+    int missing = 0;
+    for (auto& b : sel.backends) {
+      auto why = b->unavailableReason();
+      std::printf("%-28s %-12s %s%s%s\n", b->id().c_str(), why ? "unavailable" : "available",
+                  b->description().c_str(), why ? ": " : "", why ? why->c_str() : "");
+      if (why) ++missing;
+    }
+    std::printf("planted GLSL bugs (append +bug-<name> to a glsl-* id):");
+    for (auto& n : plantedBugNames()) std::printf(" %s", n.c_str());
+    std::printf("\n");
+    return (sel.explicit_request && missing) ? kExitUnavailable : kExitPass;
+  };
+});
+
+}  // namespace
+}  // namespace glp::cli

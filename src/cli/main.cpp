@@ -1,0 +1,69 @@
+// glparity: checks OpenGL fixed-function lighting against a double reference,
+// term by term. This file parses the command line, runs the chosen subcommand
+// (src/cli/cmd_*.cpp) and maps errors to the documented exit codes:
+//   0 pass · 1 parity failure · 2 bad input or usage · 3 requested evaluator unavailable.
+#include <algorithm>
+#include <cstdio>
+#include <exception>
+#include <iostream>
+
+#include "cli.hpp"
+#include "errors.hpp"
+
+int main(int argc, char** argv) {
+  using namespace glp;
+  using namespace glp::cli;
+  CLI::App app{"glparity: OpenGL fixed-function lighting, checked pixel by pixel and term by term\n"
+               "against a double-precision reference of GL 2.1 section 2.14.1.\n"
+               "Exit codes: 0 pass, 1 parity failure, 2 bad input or usage, 3 a requested evaluator unavailable."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "glparity 0.1.0");
+  auto& registry = commandRegistry();
+  std::stable_sort(registry.begin(), registry.end(),
+                   [](const Command& a, const Command& b) { return a.order < b.order; });
+  std::vector<std::pair<CLI::App*, std::function<int()>>> actions;
+  for (auto& c : registry) {
+    const size_t n0 = app.get_subcommands([](CLI::App*) { return true; }).size();
+    std::function<int()> action = c.add(app);
+    auto subs = app.get_subcommands([](CLI::App*) { return true; });
+    CLI::App* sub = subs.size() > n0 ? subs.back() : nullptr;
+    actions.emplace_back(sub, std::move(action));
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kExitBadInput;
+  }
+  try {
+    for (auto& [sub, action] : actions)
+      if (sub && sub->parsed()) return action();
+    std::cerr << "glparity: no command given (see --help)\n";
+    return kExitBadInput;
+  } catch (const InputError& e) {
+    std::cout.flush();
+    std::cerr << "glparity: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const BackendUnavailable& e) {
+    std::cout.flush();
+    std::cerr << "glparity: evaluator unavailable: " << e.what() << "\n";
+    return kExitUnavailable;
+  } catch (const BackendError& e) {
+    std::cout.flush();
+    std::cerr << "glparity: evaluator failed: " << e.what() << "\n";
+    return kExitFail;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "glparity: error: out of memory\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    // Not a documented outcome: a bug of glparity. Reported, never a crash.
+    std::cerr << "glparity: internal error: " << e.what() << "\n";
+    return 4;
+  }
+}

@@ -1,0 +1,243 @@
+#include "images.hpp"
+
+#include <unistd.h>
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <stdexcept>
+#include <system_error>
+
+#include "report.hpp"
+
+namespace glp {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+/// Colours of the heat map outside the error scale (errorScaleDescription()).
+constexpr std::array<float, 3> kNonFiniteColor{1.f, 0.f, 1.f};  // magenta: NaN/Inf
+constexpr std::array<float, 3> kExcludedColor{0.f, 0.f, 1.f};   // blue: ambiguous / undefined
+
+/// Row of GL pixel row `py` in an upright image (GL row 0 is the bottom).
+inline int imageRow(int py, int height) { return height - 1 - py; }
+
+bool inImage(const SampleSet& s, size_t i) {
+  return s.px[i] >= 0 && s.px[i] < s.width && s.py[i] >= 0 && s.py[i] < s.height;
+}
+
+/// Pixel index (upright) of sample i.
+inline size_t pixelOf(const SampleSet& s, size_t i) {
+  return static_cast<size_t>(imageRow(s.py[i], s.height)) * static_cast<size_t>(s.width) +
+         static_cast<size_t>(s.px[i]);
+}
+
+/// [0,1]-clamped 8-bit value (NaN → 0).
+uint8_t to8(double v) {
+  if (!(v > 0)) return 0;  // also NaN
+  if (v >= 1) return 255;
+  return static_cast<uint8_t>(std::floor(v * 255 + 0.5));
+}
+
+fs::path makeDirs(const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError(dir.string(), "", "cannot create directory: " + ec.message());
+  if (!fs::is_directory(dir, ec)) throw InputError(dir.string(), "", "not a directory");
+  return dir;
+}
+
+/// Writes `pixels` (of `type`, spec's layout) to `path` through a temporary file in
+/// the same directory (same extension, so OIIO picks the same format) renamed into place.
+void writeAtomically(const fs::path& path, const OIIO::ImageSpec& spec, OIIO::TypeDesc type,
+                     const void* pixels) {
+  static std::atomic<unsigned> counter{0};
+  const fs::path tmp = path.parent_path() /
+                       ("." + path.stem().string() + ".tmp" + std::to_string(::getpid()) + "_" +
+                        std::to_string(counter++) + path.extension().string());
+  auto fail = [&](const std::string& why) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw InputError(path.string(), "", why.empty() ? std::string("cannot write image") : why);
+  };
+  {
+    auto out = OIIO::ImageOutput::create(tmp.string());
+    if (!out) fail("cannot write image: " + OIIO::geterror());
+    if (!out->open(tmp.string(), spec)) fail("cannot write image: " + out->geterror());
+    if (!out->write_image(type, pixels)) {
+      const std::string why = out->geterror();
+      out->close();
+      fail("cannot write image: " + why);
+    }
+    if (!out->close()) fail("cannot write image: " + out->geterror());
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) fail("cannot rename " + tmp.string() + " into place: " + ec.message());
+}
+
+void writePng8(const fs::path& path, int w, int h, const std::vector<uint8_t>& rgba,
+               const std::string& description) {
+  OIIO::ImageSpec spec(w, h, 4, OIIO::TypeDesc::UINT8);
+  spec.alpha_channel = 3;
+  // The pixels are not premultiplied: tell the PNG writer not to un-premultiply.
+  spec.attribute("oiio:UnassociatedAlpha", 1);
+  if (!description.empty()) spec.attribute("ImageDescription", description);
+  writeAtomically(path, spec, OIIO::TypeDesc::UINT8, rgba.data());
+}
+
+void writeExr(const fs::path& path, int w, int h, const std::vector<std::string>& channels,
+              int alpha_channel, const std::vector<float>& data, const std::string& description) {
+  OIIO::ImageSpec spec(w, h, static_cast<int>(channels.size()), OIIO::TypeDesc::FLOAT);
+  spec.channelnames = channels;
+  spec.alpha_channel = alpha_channel;
+  spec.attribute("compression", "zip");
+  if (!description.empty()) spec.attribute("ImageDescription", description);
+  writeAtomically(path, spec, OIIO::TypeDesc::FLOAT, data.data());
+}
+
+/// The value images of one term: <label>.png (8-bit, clamped, alpha = coverage, for
+/// viewing) and <label>.exr (R, G, B, A = the lit alpha, mask).
+template <class V>
+void writeValueImages(const fs::path& dir, const std::string& label, const SampleSet& s,
+                      const V* values, std::vector<std::string>& written) {
+  const int w = s.width, h = s.height;
+  const size_t npix = static_cast<size_t>(w) * static_cast<size_t>(h);
+  std::vector<uint8_t> png(4 * npix, 0);
+  std::vector<float> exr(5 * npix, 0.f);
+  for (size_t i = 0; i < s.size(); ++i) {
+    if (!inImage(s, i)) continue;
+    const size_t p = pixelOf(s, i);
+    for (int c = 0; c < 4; ++c) exr[5 * p + c] = static_cast<float>(values[4 * i + c]);
+    exr[5 * p + 4] = 1.f;
+    for (int c = 0; c < 3; ++c) png[4 * p + c] = to8(static_cast<double>(values[4 * i + c]));
+    png[4 * p + 3] = 255;
+  }
+  const fs::path png_path = dir / (label + ".png");
+  const fs::path exr_path = dir / (label + ".exr");
+  writePng8(png_path, w, h, png, "glparity " + label + " (clamped to [0,1], alpha = coverage)");
+  written.push_back(png_path.string());
+  writeExr(exr_path, w, h, {"R", "G", "B", "A", "mask"}, 3, exr,
+           "glparity " + label + " (A = lit alpha, mask = 1 where a sample is)");
+  written.push_back(exr_path.string());
+}
+
+void checkDims(const SampleSet& s) {
+  if (s.width <= 0 || s.height <= 0)
+    throw std::invalid_argument("images: sample set has no image size");
+}
+
+}  // namespace
+
+std::string sanitizeName(const std::string& name) {
+  std::string r;
+  r.reserve(name.size());
+  for (char ch : name) {
+    const bool keep = (ch >= 'A' && ch <= 'Z') || (ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9') ||
+                      ch == '.' || ch == '_' || ch == '-';
+    r += keep ? ch : '_';
+  }
+  // "", "." and ".." would name the parent directory itself, not a child of it.
+  if (r.empty() || r == "." || r == "..") r = std::string(std::max<size_t>(r.size(), 1), '_');
+  return r;
+}
+
+std::string caseImageDir(const std::string& dir, const Scene& scene) {
+  return (fs::path(dir) / sanitizeName(scene.name)).string();
+}
+
+std::array<float, 3> heatColor(double e) {
+  if (std::isnan(e)) return kNonFiniteColor;
+  if (!(e > 0)) return {0.f, 0.f, 0.f};
+  if (e <= 1) return {static_cast<float>(e), static_cast<float>(e), 0.f};
+  if (e >= 10) return {1.f, 0.f, 0.f};
+  return {1.f, static_cast<float>(1 - std::log10(e)), 0.f};
+}
+
+std::vector<std::string> writeReferenceImages(const std::string& dir, const Scene& scene,
+                                              const SampleSet& samples,
+                                              const ref::SampleEvaluation<double>& ev) {
+  checkDims(samples);
+  if (ev.values.size() != ev.terms.size())
+    throw std::invalid_argument("writeReferenceImages: evaluation has no values for every term");
+  const fs::path out = makeDirs(fs::path(caseImageDir(dir, scene)) / "reference");
+  std::vector<std::string> written;
+  for (size_t t = 0; t < ev.terms.size(); ++t) {
+    if (ev.values[t].size() != 4 * samples.size())
+      throw std::invalid_argument("writeReferenceImages: evaluation does not match the samples");
+    writeValueImages(out, sanitizeName(ev.terms[t].label()), samples, ev.values[t].data(), written);
+  }
+  return written;
+}
+
+std::vector<std::string> writeEvaluatorImages(const std::string& dir, const Scene& scene,
+                                              const SampleSet& samples,
+                                              const ref::SampleEvaluation<double>& ev,
+                                              const CaseTolerance& tol, const RenderOutput& out,
+                                              const std::string& backend_id) {
+  checkDims(samples);
+  if (tol.terms.size() != ev.terms.size() || tol.ambiguous.size() != ev.terms.size() ||
+      ev.values.size() != ev.terms.size())
+    throw std::invalid_argument("writeEvaluatorImages: tolerances do not match the evaluation");
+  std::vector<std::string> written;
+  // A different number of passes means the passes are not ev.terms: nothing matches.
+  if (out.passes.size() != ev.terms.size()) return written;
+  const fs::path dir_out = makeDirs(fs::path(caseImageDir(dir, scene)) / sanitizeName(backend_id));
+  const size_t n = samples.size();
+  const int w = samples.width, h = samples.height;
+  const size_t npix = static_cast<size_t>(w) * static_cast<size_t>(h);
+  const std::string scale = errorScaleDescription();
+  for (size_t t = 0; t < ev.terms.size(); ++t) {
+    const std::vector<float>& got = out.passes[t];
+    const std::vector<double>& want = ev.values[t];
+    if (got.size() != 4 * n || want.size() != 4 * n) continue;
+    const std::string label = sanitizeName(ev.terms[t].label());
+    writeValueImages(dir_out, label, samples, got.data(), written);
+
+    const ToleranceInfo& ti = tol.terms[t];
+    const std::vector<uint8_t>& amb = tol.ambiguous[t];
+    std::vector<uint8_t> heat(4 * npix, 0);
+    std::vector<float> err(4 * npix, 0.f);
+    for (size_t i = 0; i < n; ++i) {
+      if (!inImage(samples, i)) continue;
+      const size_t p = pixelOf(samples, i);
+      bool ref_finite = true, val_finite = true;
+      double e = 0;
+      for (int c = 0; c < 3; ++c) {
+        const double r = want[4 * i + c], v = got[4 * i + c];
+        const double d = std::abs(v - r);
+        err[4 * p + c] = static_cast<float>(d);
+        ref_finite = ref_finite && std::isfinite(r);
+        val_finite = val_finite && std::isfinite(v);
+        if (!std::isfinite(d)) continue;
+        const double tc = ti.abs[c];
+        const double ec = d == 0 ? 0 : (tc > 0 ? d / tc : INFINITY);
+        e = std::max(e, ec);
+      }
+      err[4 * p + 3] = 1.f;
+      std::array<float, 3> col;
+      if (!ref_finite) col = kExcludedColor;                   // unspecified: excluded
+      else if (!val_finite) col = kNonFiniteColor;             // NaN/Inf where the reference is finite
+      else if (i < amb.size() && amb[i]) col = kExcludedColor; // near a step: excluded
+      else col = heatColor(e);
+      for (int c = 0; c < 3; ++c) heat[4 * p + c] = to8(col[c]);
+      heat[4 * p + 3] = 255;
+    }
+    const fs::path heat_path = dir_out / (label + ".error.png");
+    const fs::path err_path = dir_out / (label + ".error.exr");
+    writePng8(heat_path, w, h, heat, scale);
+    written.push_back(heat_path.string());
+    writeExr(err_path, w, h, {"R", "G", "B", "mask"}, -1, err,
+             "glparity " + label + " |" + backend_id + " - reference| per RGB, mask = 1 where a sample is");
+    written.push_back(err_path.string());
+  }
+  return written;
+}
+
+}  // namespace glp

@@ -1,0 +1,28 @@
+// Choosing evaluators by name: ids, globs and planted GLSL bugs.
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+#include "backend.hpp"
+
+namespace glp {
+
+/// The evaluators selected by `spec`:
+///   "" or "all"   every evaluator compiled in (an unavailable one is reported as skip);
+///   otherwise     a comma-separated list of ids or globs ("ff-*", "glsl-vertex-llvmpipe"),
+///                 where a GLSL id may carry a planted bug, for demonstrations and tests:
+///                 "glsl-vertex-llvmpipe+bug-attenuation-off-ambient".
+/// `explicit_request` is true when the user named evaluators: then one that cannot run
+/// is an error of the run (exit code 3), not a skip.
+/// Throws InputError("--backends", <item>, reason) for an item that matches nothing,
+/// listing the known ids and bug names.
+struct BackendSelection {
+  std::vector<std::unique_ptr<Backend>> backends;
+  bool explicit_request = false;
+};
+BackendSelection selectBackends(const std::string& spec);
+
+/// Every known planted-bug name ("specular-without-facing-test", ...).
+std::vector<std::string> plantedBugNames();
+
+}  // namespace glp
