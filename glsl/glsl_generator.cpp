@@ -29,10 +29,9 @@ const char* typeName(Type t) {
 
 const char* boolText(bool b) { return b ? "true" : "false"; }
 
-/// The twin functions of lighting.glsl, split at their "//@ name" lines, in file order.
-std::vector<std::pair<std::string, std::string>> twinBlocks() {
+/// The "//@ name" blocks of one .glsl source, in file order.
+std::vector<std::pair<std::string, std::string>> splitBlocks(std::string_view src) {
   std::vector<std::pair<std::string, std::string>> blocks;
-  const std::string_view src = glsl_files::lighting;
   size_t pos = src.find("//@ ");
   while (pos != std::string_view::npos) {
     const size_t name_end = src.find('\n', pos);
@@ -45,10 +44,30 @@ std::vector<std::pair<std::string, std::string>> twinBlocks() {
   return blocks;
 }
 
+/// The twin functions of lighting.glsl, split at their "//@ name" lines, in file order.
+/// The robust variant replaces the blocks lighting_robust.glsl redefines (same name)
+/// in place, and puts its own helpers (names lighting.glsl lacks) first.
+std::vector<std::pair<std::string, std::string>> twinBlocks(bool robust) {
+  std::vector<std::pair<std::string, std::string>> blocks = splitBlocks(glsl_files::lighting);
+  if (!robust) return blocks;
+  std::vector<std::pair<std::string, std::string>> helpers;
+  for (auto& [name, text] : splitBlocks(glsl_files::lighting_robust)) {
+    bool replaced = false;
+    for (auto& b : blocks)
+      if (b.first == name) {
+        b.second = text;
+        replaced = true;
+      }
+    if (!replaced) helpers.emplace_back(name, text);
+  }
+  helpers.insert(helpers.end(), blocks.begin(), blocks.end());
+  return helpers;
+}
+
 /// The twin functions `code` calls, with the ones they call, in lighting.glsl's order
 /// (which defines callees before callers).
-std::string twinsUsedBy(const std::string& code) {
-  const auto blocks = twinBlocks();
+std::string twinsUsedBy(const std::string& code, bool robust) {
+  const auto blocks = twinBlocks(robust);
   std::set<std::string> used;
   std::string scanned = code;
   for (bool grew = true; grew;) {
@@ -90,7 +109,7 @@ class Generator {
   }
   std::string shadeFunction(bool back);
   void emitLight(std::string& f, const ref::LightPlan<double>& L, const std::string& face);
-  std::string finishFunction() const;
+  std::string finishFunction(bool split_secondary) const;
 
   const LightingState& s_;
   GlslOptions o_;
@@ -207,7 +226,21 @@ std::string Generator::shadeFunction(bool back) {
 
 // Per-term passes are unclamped; the Sum pass clamps as GL does: clamp(clamp(pri) +
 // clamp(sec)) with the clamped lit alpha (reference/lighting_impl.hpp).
-std::string Generator::finishFunction() const {
+std::string Generator::finishFunction(bool split_secondary) const {
+  if (split_secondary) {
+    // Smooth per-vertex with separate specular: the vertex stage clamps primary and
+    // secondary apart (GL_CLAMP_VERTEX_COLOR) and hands the secondary over in
+    // g_secondary; the fragment stage adds them after interpolation and clamps.
+    return "vec3 g_secondary;\n"
+           "vec4 finishColor(vec3 pri, vec3 sec, float alpha) {\n"
+           "  if (u_clamp) {\n"
+           "    g_secondary = clamp(sec, 0.0, 1.0);\n"
+           "    return vec4(clamp(pri, 0.0, 1.0), clamp(alpha, 0.0, 1.0));\n"
+           "  }\n"
+           "  g_secondary = sec;\n"
+           "  return vec4(pri, alpha);\n"
+           "}\n\n";
+  }
   if (plan_.separate_specular) {
     return "vec4 finishColor(vec3 pri, vec3 sec, float alpha) {\n"
            "  if (u_clamp) return vec4(clamp(clamp(pri, 0.0, 1.0) + clamp(sec, 0.0, 1.0), 0.0, 1.0),\n"
@@ -230,8 +263,11 @@ std::string declare(const std::vector<GlslUniform>& us) {
 GlslProgramSource Generator::run() {
   const bool per_vertex = o_.stage == GlslOptions::Stage::PerVertex;
   const bool two = plan_.two_side;
+  const bool smooth = o_.interpolation == GlslOptions::Interpolation::Smooth;
+  const bool split = smooth && per_vertex && plan_.separate_specular;
+  const std::string q = smooth ? "smooth " : "flat ";  // interpolation qualifier
   uni("u_clamp", Type::Bool);
-  std::string shade = finishFunction() + shadeFunction(false);
+  std::string shade = finishFunction(split) + shadeFunction(false);
   if (two) shade += shadeFunction(true);
   const std::string color_arg = s_.color_material.enabled ? ", color" : "";
   // Back faces use the back material and -n (§2.14.1); the planted bug keeps +n.
@@ -255,19 +291,63 @@ GlslProgramSource Generator::run() {
   const std::string vcolor = uses_color_ ? "in_color" : "vec4(0.0)";
   std::string fs_io, fs_main = "void main() {\n";
   std::string vs_body, fs_body;
+  std::string fs_uniforms;  // vertex-stage uniforms the fragment stage also reads
   if (per_vertex) {
-    vs_io += "flat out vec4 v_front;\n";
-    fs_io += "flat in vec4 v_front;\n";
+    vs_io += q + "out vec4 v_front;\n";
+    fs_io += q + "in vec4 v_front;\n";
     vs_main += "  v_front = shade_front(V, n" + (color_arg.empty() ? "" : ", " + vcolor) + ");\n";
+    if (split) {
+      vs_io += q + "out vec3 v_front_sec;\n";
+      fs_io += q + "in vec3 v_front_sec;\n";
+      vs_main += "  v_front_sec = g_secondary;\n";
+    }
     if (two) {
-      vs_io += "flat out vec4 v_back;\n";
-      fs_io += "flat in vec4 v_back;\n";
+      vs_io += q + "out vec4 v_back;\n";
+      fs_io += q + "in vec4 v_back;\n";
       vs_main += "  v_back = shade_back(V, " + back_n + (color_arg.empty() ? "" : ", " + vcolor) + ");\n";
+      if (split) {
+        vs_io += q + "out vec3 v_back_sec;\n";
+        fs_io += q + "in vec3 v_back_sec;\n";
+        vs_main += "  v_back_sec = g_secondary;\n";
+      }
+    }
+    if (split) {
+      // GL's colour sum after interpolation, clamped by the fragment clamp.
+      fs_uniforms = "uniform bool u_clamp;\n";
+      fs_main += std::string("  vec4 pri = ") + (two ? "gl_FrontFacing ? v_front : v_back" : "v_front") + ";\n";
+      fs_main += std::string("  vec3 sec = ") + (two ? "gl_FrontFacing ? v_front_sec : v_back_sec" : "v_front_sec") + ";\n";
+      fs_main += "  out_color = u_clamp ? vec4(clamp(pri.rgb + sec, 0.0, 1.0), pri.a) : vec4(pri.rgb + sec, pri.a);\n";
+    } else if (two) {
       fs_main += "  out_color = gl_FrontFacing ? v_front : v_back;\n";
     } else {
       fs_main += "  out_color = v_front;\n";
     }
     vs_body = shade;
+  } else if (smooth) {
+    // Mesh mode per fragment: interpolate object-space inputs, transform per fragment.
+    vs_io += "smooth out vec3 v_position_obj;\nsmooth out vec3 v_normal_obj;\nsmooth out float v_normal_len;\n";
+    fs_io += "smooth in vec3 v_position_obj;\nsmooth in vec3 v_normal_obj;\nsmooth in float v_normal_len;\n";
+    vs_main += "  v_position_obj = in_position_obj;\n  v_normal_obj = in_normal_obj;\n"
+               "  v_normal_len = length(in_normal_obj);\n";
+    if (!color_arg.empty()) {
+      vs_io += "smooth out vec4 v_color;\n";
+      fs_io += "smooth in vec4 v_color;\n";
+      vs_main += "  v_color = " + vcolor + ";\n";
+    }
+    fs_uniforms = "uniform mat4 u_eyeFromObject;\nuniform mat3 u_eyeFromObjectInv;\n";
+    const std::string c = color_arg.empty() ? "" : ", v_color";
+    fs_main += "  vec4 V4 = u_eyeFromObject * vec4(v_position_obj, 1.0);\n"
+               "  vec3 V = V4.xyz / V4.w;\n"
+               "  float n_len = length(v_normal_obj);\n"
+               "  vec3 n_obj = n_len > 0.0 ? v_normal_obj * (v_normal_len / n_len) : v_normal_obj;\n"
+               "  vec3 n = eyeNormal(u_eyeFromObjectInv, n_obj, " +
+               std::string(boolText(rescale && !normalize)) + ", " + boolText(normalize) + ");\n";
+    if (two) {
+      fs_main += "  out_color = gl_FrontFacing ? shade_front(V, n" + c + ") : shade_back(V, " + back_n + c + ");\n";
+    } else {
+      fs_main += "  out_color = shade_front(V, n" + c + ");\n";
+    }
+    fs_body = shade;
   } else {
     vs_io += "flat out vec3 v_position_eye;\nflat out vec3 v_normal_eye;\n";
     fs_io += "flat in vec3 v_position_eye;\nflat in vec3 v_normal_eye;\n";
@@ -295,10 +375,10 @@ GlslProgramSource Generator::run() {
   std::vector<GlslUniform> vs_uniforms = vertex_uniforms;
   if (per_vertex) vs_uniforms.insert(vs_uniforms.end(), lighting_uniforms_.begin(), lighting_uniforms_.end());
   const std::string vs_code = vs_body + vs_main;
-  out.vertex = header + vs_io + declare(vs_uniforms) + "\n" + twinsUsedBy(vs_code) + vs_code;
+  out.vertex = header + vs_io + declare(vs_uniforms) + "\n" + twinsUsedBy(vs_code, o_.robust) + vs_code;
   const std::string fs_code = fs_body + fs_main;
-  out.fragment = header + fs_io + (per_vertex ? "" : declare(lighting_uniforms_)) + "\n" +
-                 twinsUsedBy(fs_code) + fs_code;
+  out.fragment = header + fs_io + fs_uniforms + (per_vertex ? "" : declare(lighting_uniforms_)) + "\n" +
+                 twinsUsedBy(fs_code, o_.robust) + fs_code;
   out.uniforms = vertex_uniforms;
   out.uniforms.insert(out.uniforms.end(), lighting_uniforms_.begin(), lighting_uniforms_.end());
   out.uses_color = uses_color_;

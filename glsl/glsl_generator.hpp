@@ -37,6 +37,21 @@ struct GlslOptions {
   /// colour go to the fragment shader, which lights.
   enum class Stage { PerVertex, PerFragment } stage = Stage::PerVertex;
   GlslBug bug = GlslBug::None;
+  /// Flat (samples mode: every vertex of a tiny triangle carries the sample, flat
+  /// varyings as described above) or Smooth (mesh mode: the real triangles).
+  /// Smooth PerVertex interpolates the lit colours perspective-correctly (Gouraud),
+  /// the primary and, with separate specular, the secondary colour apart, summed and
+  /// clamped in the fragment stage as GL's colour sum is. Smooth PerFragment
+  /// interpolates the object-space position, normal and colour; the fragment stage
+  /// rebuilds the normal with the interpolated direction and the interpolated vertex
+  /// normal length (as reference/raster.cpp does), transforms both to eye space and
+  /// lights.
+  enum class Interpolation { Flat, Smooth } interpolation = Interpolation::Flat;
+  /// The robust variant (glsl/lighting_robust.glsl overrides some twins of
+  /// lighting.glsl): scaled norms (no overflow of |v|^2 above ~1.8e19, no flush below
+  /// ~1e-19), a zero vector normalizes to zero instead of NaN, pow guarded (x^0 = 1,
+  /// 0^e = 0). Used by `glparity stability` to show what robustness repairs and costs.
+  bool robust = false;
 };
 
 /// A uniform the generated program declares.

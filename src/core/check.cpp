@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "deviations.hpp"
 #include "images.hpp"
 #include "tolerance.hpp"
 
@@ -56,6 +57,7 @@ CaseResult checkScene(const Scene& scene, const std::vector<Backend*>& backends,
         bs.render_ms = out.render_ms;
         bs.readback_ms = out.readback_ms;
         results = compareEvaluator(scene, d.samples, d.reference, tol, out, bs.id);
+        classifyDeviations(scene, d.samples, d.reference, tol, out, bs.id, results);
         if (!options.out_dir.empty())
           writeEvaluatorImages(options.out_dir, scene, d.samples, d.reference, tol, out, bs.id);
         d.outputs.emplace_back(bs.id, std::move(out));

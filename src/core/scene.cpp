@@ -1,6 +1,9 @@
 // Scene files: top level, image size and variants (format: docs/scene-format.md).
 #include "scene.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -16,27 +19,83 @@ namespace fs = std::filesystem;
 using scene_detail::child;
 using scene_detail::field;
 using scene_detail::json;
+using scene_detail::kMaxImageSide;
 using scene_detail::Reader;
-
-constexpr int kMaxImageSide = 4096;
 
 const std::vector<std::string_view> kTopLevelKeys = {
     "description", "mesh", "transform", "camera", "image", "lights", "light_space", "light_modelview",
     "material", "front_material", "back_material", "light_model", "color_material", "normalize",
     "rescale_normal", "specular_model", "clamp_color", "colors_8bit", "variants"};
 
+/// Image width or height: 1 to kMaxImageSide, a memory cap (every evaluator keeps
+/// several RGBA float images, and the reference one sample per pixel).
+int readImageSide(const Reader& rd, const json& img, const char* key, int dflt) {
+  const json* v = field(img, key);
+  if (v == nullptr) return dflt;
+  const std::string p = child("/image", key);
+  if (!v->is_number_integer())
+    rd.fail(p, "expected an integer number of pixels, got " +
+                   (v->is_number() ? std::string("a fractional number") : scene_detail::typeName(*v)));
+  if (v->is_number_unsigned() ? v->get<unsigned long long>() > unsigned(kMaxImageSide)
+                              : v->get<long long>() > kMaxImageSide)
+    rd.fail(p, "image " + std::string(key) + " " + v->dump() + " is over the limit of " +
+                   std::to_string(kMaxImageSide) + " pixels (memory cap: at most " + std::to_string(kMaxImageSide) +
+                   " x " + std::to_string(kMaxImageSide) + ", each evaluator holds float images of this size)");
+  if (v->get<long long>() < 1) rd.fail(p, "image " + std::string(key) + " must be at least 1 (got " + v->dump() + ")");
+  return int(v->get<long long>());
+}
+
+bool allFinite(const glm::dmat4& m) {
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r)
+      if (!std::isfinite(m[c][r])) return false;
+  return true;
+}
+
+/// The matrices GL gets must be finite floats, and invertible where GL inverts them:
+/// normals go through the inverse of the modelview's upper 3x3 (§2.11.3) and the
+/// samples are unprojected through the inverse of projection * modelview.
+void checkMatrices(const Reader& rd, const json& root, const glm::dmat4& mv, const glm::dmat4& proj) {
+  const json* cam = field(root, "camera");
+  const bool given_mv = cam && cam->is_object() && field(*cam, "modelview");
+  const bool given_proj = cam && cam->is_object() && field(*cam, "projection");
+  const std::string mv_at = given_mv ? "/camera/modelview" : field(root, "transform") ? "/transform" : "/camera";
+  const std::string proj_at = given_proj ? "/camera/projection" : "/camera";
+  if (!allFinite(mv))
+    rd.fail(mv_at, "the modelview (camera times transform) is out of float range (GL receives floats)");
+  const glm::mat3 mv3f(mv);
+  const double det3 = glm::determinant(glm::dmat3(mv3f));
+  const glm::mat3 inv3f = glm::inverse(mv3f);
+  bool inv_ok = det3 != 0 && std::isfinite(det3);
+  for (int c = 0; c < 3; ++c)
+    for (int r = 0; r < 3; ++r) inv_ok = inv_ok && std::isfinite(inv3f[c][r]);
+  if (!inv_ok) {
+    char det[32];
+    std::snprintf(det, sizeof det, "%.3g", det3);
+    rd.fail(mv_at, "the modelview's upper 3x3 is singular in float (determinant " + std::string(det) +
+                       "): GL transforms normals by its inverse (GL 2.1 §2.11.3)");
+  }
+  if (!allFinite(proj)) rd.fail(proj_at, "the projection is out of float range (GL receives floats)");
+  const glm::dmat4 clip = proj * mv;
+  const double det4 = glm::determinant(clip);
+  if (!(det4 != 0 && std::isfinite(det4)) || !allFinite(glm::inverse(clip)))
+    rd.fail(given_mv && !given_proj ? mv_at : proj_at,
+            "projection * modelview is singular: window points cannot be mapped back to the mesh");
+}
+
 Scene buildScene(const Reader& rd, const json& root, const std::string& scene_dir,
                  scene_detail::MeshCache& cache) {
   rd.checkKeys(root, "", kTopLevelKeys);
   if (const json* v = field(root, "description")) rd.string(*v, "/description");
-  const bool eight_bit = field(root, "colors_8bit") ? rd.boolean(root["colors_8bit"], "/colors_8bit") : false;
+  const json* eb = field(root, "colors_8bit");
+  const bool eight_bit = eb != nullptr && rd.boolean(*eb, "/colors_8bit");
 
   Scene s;
   if (const json* img = field(root, "image")) {
     rd.expectObject(*img, "/image");
     rd.checkKeys(*img, "/image", {"width", "height"});
-    if (const json* v = field(*img, "width")) s.width = int(rd.integer(*v, "/image/width", 1, kMaxImageSide));
-    if (const json* v = field(*img, "height")) s.height = int(rd.integer(*v, "/image/height", 1, kMaxImageSide));
+    s.width = readImageSide(rd, *img, "width", s.width);
+    s.height = readImageSide(rd, *img, "height", s.height);
   }
   s.mesh = scene_detail::readMesh(rd, root, scene_dir, eight_bit, cache);
   const glm::dmat4 worldFromObject = scene_detail::readTransform(rd, root);
@@ -44,6 +103,7 @@ Scene buildScene(const Reader& rd, const json& root, const std::string& scene_di
   // GL receives the modelview as floats (glLoadMatrixf): round the product once.
   s.eyeFromObject = scene_detail::toFloat(cam.eyeFromWorld * worldFromObject);
   s.clipFromEye = cam.clipFromEye;
+  checkMatrices(rd, root, s.eyeFromObject, s.clipFromEye);
   s.state = scene_detail::readLighting(rd, root, eight_bit, scene_detail::toFloat(cam.eyeFromWorld), worldFromObject);
   return s;
 }
@@ -56,6 +116,9 @@ std::string stemOf(const std::string& path) {
 }  // namespace
 
 std::vector<Scene> parseScene(const std::string& json_text, const std::string& path) {
+  if (json_text.size() > scene_detail::kMaxSceneFileBytes)
+    throw InputError(path, "", "scene file is larger than " + std::to_string(scene_detail::kMaxSceneFileBytes >> 20) +
+                                   " MiB (memory cap)");
   json root = scene_detail::parseJsonText(json_text, path);
   const Reader base_rd(path);
   base_rd.expectObject(root, "");
@@ -70,11 +133,16 @@ std::vector<Scene> parseScene(const std::string& json_text, const std::string& p
     out.back().name = stemOf(path);
   } else {
     if (!variants->is_array() || variants->empty())
-      base_rd.fail("/variants", "expected a non-empty array of variant objects");
+      base_rd.fail("/variants", "expected a non-empty array of variant objects, got " +
+                                    (variants->is_array() ? std::string("an empty array") : scene_detail::typeName(*variants)));
+    if (variants->size() > scene_detail::kMaxVariants)
+      base_rd.fail("/variants", "at most " + std::to_string(scene_detail::kMaxVariants) + " variants (got " +
+                                    std::to_string(variants->size()) + ")");
     json base = root;
     base.erase("variants");
     base_rd.checkKeys(base, "", kTopLevelKeys);  // report base mistakes once, at their own path
     std::set<std::string> names;
+    size_t mesh_bytes = 0;
     for (size_t k = 0; k < variants->size(); ++k) {
       const std::string p = child("/variants", k);
       json patch = (*variants)[k];
@@ -82,9 +150,16 @@ std::vector<Scene> parseScene(const std::string& json_text, const std::string& p
       const json* nv = field(patch, "name");
       if (nv == nullptr) base_rd.fail(p, "missing field 'name'");
       const std::string name = base_rd.string(*nv, child(p, "name"));
-      if (name.empty() || name.find_first_of("/\\ \t\n") != std::string::npos)
-        base_rd.fail(child(p, "name"), "a variant name must be non-empty, without '/', '\\' or spaces");
-      if (!names.insert(name).second) base_rd.fail(child(p, "name"), "variant name '" + name + "' is used twice");
+      // The name becomes part of file paths (images go to DIR/<stem>/<name>/).
+      const bool bad_char = std::any_of(name.begin(), name.end(), [](char c) {
+        const auto u = static_cast<unsigned char>(c);
+        return u <= 0x20 || u == 0x7F || c == '/' || c == '\\';
+      });
+      if (name.empty() || name.size() > 100 || bad_char || name == "." || name == "..")
+        base_rd.fail(child(p, "name"), "a variant name must be 1 to 100 characters, without '/', '\\', spaces or "
+                                       "control characters, and not '.' or '..' (got " + scene_detail::inQuotes(name) + ")");
+      if (!names.insert(name).second)
+        base_rd.fail(child(p, "name"), "variant name " + scene_detail::inQuotes(name) + " is used twice");
       if (field(patch, "variants")) base_rd.fail(child(p, "variants"), "variants cannot be nested");
       patch.erase("name");
       json merged = base;
@@ -92,6 +167,11 @@ std::vector<Scene> parseScene(const std::string& json_text, const std::string& p
       const Reader rd(path, &patch, k, name);
       out.push_back(buildScene(rd, merged, scene_dir, cache));
       out.back().name = stemOf(path) + "/" + name;
+      mesh_bytes += scene_detail::meshBytes(out.back().mesh);
+      if (mesh_bytes > scene_detail::kMaxSceneMeshBytes)
+        base_rd.fail(p, "the meshes of variants 0 to " + std::to_string(k) + " need " + std::to_string(mesh_bytes >> 20) +
+                            " MiB together, over the limit of " + std::to_string(scene_detail::kMaxSceneMeshBytes >> 20) +
+                            " MiB (memory cap: use fewer variants or a smaller mesh)");
     }
   }
   for (Scene& s : out) s.source_path = path;
@@ -99,11 +179,7 @@ std::vector<Scene> parseScene(const std::string& json_text, const std::string& p
 }
 
 std::vector<Scene> loadSceneFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "", "cannot open scene file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parseScene(ss.str(), path);
+  return parseScene(scene_detail::readFileCapped(path, scene_detail::kMaxSceneFileBytes, "scene"), path);
 }
 
 }  // namespace glp

@@ -1,12 +1,44 @@
 #include "scene_json.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
 #include <sstream>
 
 namespace glp::scene_detail {
 
+namespace fs = std::filesystem;
+
 namespace {
+
+/// Length of the valid UTF-8 sequence at p[0..n), or 0 when it is not one
+/// (overlong forms, surrogates and code points above U+10FFFF are invalid).
+size_t utf8Length(const unsigned char* p, size_t n) {
+  const unsigned c = p[0];
+  if (c < 0x80) return 1;
+  size_t len;
+  unsigned cp;
+  if (c >= 0xC2 && c <= 0xDF) len = 2, cp = c & 0x1F;
+  else if (c >= 0xE0 && c <= 0xEF) len = 3, cp = c & 0x0F;
+  else if (c >= 0xF0 && c <= 0xF4) len = 4, cp = c & 0x07;
+  else return 0;
+  if (n < len) return 0;
+  for (size_t k = 1; k < len; ++k) {
+    if ((p[k] & 0xC0) != 0x80) return 0;
+    cp = (cp << 6) | (p[k] & 0x3F);
+  }
+  if ((len == 3 && (cp < 0x800 || (cp >= 0xD800 && cp <= 0xDFFF))) || (len == 4 && (cp < 0x10000 || cp > 0x10FFFF)))
+    return 0;
+  return len;
+}
+
+std::string hexByte(unsigned char c) {
+  static const char* kHex = "0123456789ABCDEF";
+  return std::string("\\x") + kHex[c >> 4] + kHex[c & 15];
+}
 
 /// 1-based line and column of the byte at 0-based `offset`.
 std::string lineColumn(const std::string& text, size_t offset) {
@@ -49,23 +81,178 @@ size_t editDistance(std::string_view a, std::string_view b) {
   return row[b.size()];
 }
 
+/// Thrown by the parser callback; parseJsonText() turns them into InputError.
+struct TooDeep {};
+struct DuplicateKey {
+  std::string key;
+};
+
+enum class Find { Depth, DuplicateKey, Literal };
+
+/// Offset of the first container opened deeper than kMaxJsonDepth, of the first key
+/// repeated in one object, or of the first literal (number, true, ...) equal to
+/// `literal`; npos when there is none. Only used on text that nlohmann has parsed
+/// without error up to the place looked for, so a simple scanner is exact there.
+size_t locate(const std::string& text, Find what, const std::string& literal = "") {
+  struct Frame {
+    bool object = false, expect_key = false;
+    std::set<std::string> keys;
+  };
+  std::vector<Frame> stack;
+  auto isPunct = [](char c) {
+    return c == '{' || c == '}' || c == '[' || c == ']' || c == ':' || c == ',' || c == '"' || c == ' ' ||
+           c == '\t' || c == '\n' || c == '\r';
+  };
+  size_t i = 0;
+  while (i < text.size()) {
+    const char c = text[i];
+    if (c == '"') {
+      size_t j = i + 1;
+      while (j < text.size() && text[j] != '"') j += text[j] == '\\' ? 2 : 1;
+      if (j >= text.size()) return std::string::npos;
+      if (what == Find::DuplicateKey && !stack.empty() && stack.back().object && stack.back().expect_key) {
+        std::string key = text.substr(i, j + 1 - i);
+        try {
+          key = json::parse(key).get<std::string>();
+        } catch (const json::exception&) {
+        }
+        if (!stack.back().keys.insert(key).second) return i;
+        stack.back().expect_key = false;
+      }
+      i = j + 1;
+      continue;
+    }
+    if (c == '{' || c == '[') {
+      if (what == Find::Depth && stack.size() >= size_t(kMaxJsonDepth)) return i;
+      stack.push_back({c == '{', c == '{', {}});
+    } else if (c == '}' || c == ']') {
+      if (!stack.empty()) stack.pop_back();
+    } else if (c == ',') {
+      if (!stack.empty() && stack.back().object) stack.back().expect_key = true;
+    } else if (!isPunct(c)) {
+      size_t j = i;
+      while (j < text.size() && !isPunct(text[j])) ++j;
+      if (what == Find::Literal && text.compare(i, j - i, literal) == 0) return i;
+      i = j;
+      continue;
+    }
+    ++i;
+  }
+  return std::string::npos;
+}
+
 }  // namespace
 
+std::string printable(std::string_view s, size_t max_bytes) {
+  std::string out;
+  const auto* p = reinterpret_cast<const unsigned char*>(s.data());
+  size_t i = 0;
+  while (i < s.size()) {
+    if (out.size() >= max_bytes) return out + "...";
+    const size_t len = utf8Length(p + i, s.size() - i);
+    if (len == 0 || (len == 1 && (p[i] < 0x20 || p[i] == 0x7F))) {
+      out += hexByte(p[i]);
+      ++i;
+    } else {
+      out.append(s.data() + i, len);
+      i += len;
+    }
+  }
+  return out;
+}
+
+std::string formatFloat(double x) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, float(toFloat(x)));
+  return std::string(buf, r.ptr);
+}
+
+std::string inQuotes(std::string_view s) { return "'" + printable(s, 64) + "'"; }
+
+std::string readFileCapped(const std::string& path, size_t max_bytes, const char* what) {
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) throw InputError(path, "", std::string("cannot open ") + what + " file: no such file");
+  if (fs::is_directory(st)) throw InputError(path, "", std::string("is a directory, not a ") + what + " file");
+  if (!fs::is_regular_file(st))
+    throw InputError(path, "", std::string("is not a regular file (a device, pipe or socket), not a ") + what + " file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", std::string("cannot open ") + what + " file (permission denied?)");
+  // Read at most max_bytes + 1: the size on disk may be wrong (/proc) or change.
+  std::string text;
+  char buf[65536];
+  while (in) {
+    in.read(buf, sizeof buf);
+    text.append(buf, size_t(in.gcount()));
+    if (text.size() > max_bytes)
+      throw InputError(path, "", std::string(what) + " file is larger than " + std::to_string(max_bytes >> 20) +
+                                     " MiB (memory cap)");
+  }
+  if (in.bad()) throw InputError(path, "", std::string("cannot read ") + what + " file (I/O error)");
+  return text;
+}
+
 json parseJsonText(const std::string& text, const std::string& file) {
+  // Binary data first: nlohmann would call a NUL or a stray byte an "invalid literal".
+  const auto* p = reinterpret_cast<const unsigned char*>(text.data());
+  for (size_t i = 0; i < text.size();) {
+    const size_t len = p[i] == 0 ? 0 : utf8Length(p + i, text.size() - i);
+    if (len == 0) {
+      const bool bom16 = i == 0 && text.size() >= 2 && ((p[0] == 0xFF && p[1] == 0xFE) || (p[0] == 0xFE && p[1] == 0xFF));
+      throw InputError(file, lineColumn(text, i),
+                       "binary data, not JSON text: " +
+                           (p[i] == 0 ? std::string("a NUL byte") : "byte 0x" + hexByte(p[i]).substr(2) + " is not UTF-8") +
+                           (bom16 ? " (UTF-16? scene files are UTF-8)" : ""));
+    }
+    i += len;
+  }
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos)
+    throw InputError(file, "line 1, column 1", "empty file (expected a JSON object)");
+
+  // Depth and duplicate keys are checked while parsing (the callback sees each
+  // container and key as it opens), so a 16 MiB "[[[[..." stops at level 33.
+  std::vector<std::set<std::string>> keys;
+  const json::parser_callback_t cb = [&keys](int depth, json::parse_event_t ev, json& parsed) {
+    switch (ev) {
+      case json::parse_event_t::object_start:
+      case json::parse_event_t::array_start:
+        if (depth >= kMaxJsonDepth) throw TooDeep{};
+        keys.emplace_back();
+        break;
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        if (!keys.empty()) keys.pop_back();
+        break;
+      case json::parse_event_t::key:
+        if (!keys.empty() && parsed.is_string() && !keys.back().insert(parsed.get<std::string>()).second)
+          throw DuplicateKey{parsed.get<std::string>()};
+        break;
+      default:
+        break;
+    }
+    return true;
+  };
   try {
-    return json::parse(text);
+    return json::parse(text, cb);
+  } catch (const TooDeep&) {
+    throw InputError(file, lineColumn(text, locate(text, Find::Depth)),
+                     "nested deeper than " + std::to_string(kMaxJsonDepth) + " levels (scene files need 6)");
+  } catch (const DuplicateKey& d) {
+    throw InputError(file, lineColumn(text, locate(text, Find::DuplicateKey)),
+                     "duplicate key " + inQuotes(d.key) + " in one object (JSON leaves its meaning open)");
   } catch (const json::parse_error& e) {
     // e.byte is the 1-based index of the last character read.
-    throw InputError(file, lineColumn(text, e.byte == 0 ? 0 : e.byte - 1), stripPrefix(e.what()));
+    throw InputError(file, lineColumn(text, e.byte == 0 ? 0 : e.byte - 1), printable(stripPrefix(e.what()), 300));
   } catch (const json::exception& e) {
     // Number overflow (1e999) carries no position: locate the literal it quotes.
-    std::string msg = stripPrefix(e.what()), where;
+    const std::string msg = stripPrefix(e.what());
+    std::string where;
     const size_t q1 = msg.find('\''), q2 = msg.rfind('\'');
     if (q1 != std::string::npos && q2 > q1) {
-      const size_t at = text.find(msg.substr(q1 + 1, q2 - q1 - 1));
+      const size_t at = locate(text, Find::Literal, msg.substr(q1 + 1, q2 - q1 - 1));
       if (at != std::string::npos) where = lineColumn(text, at);
     }
-    throw InputError(file, where, msg + " (GL takes finite floats)");
+    throw InputError(file, where, printable(msg, 300) + " (GL takes finite floats)");
   }
 }
 
@@ -83,6 +270,7 @@ std::string child(const std::string& ptr, size_t index) { return ptr + "/" + std
 
 std::string nearestName(std::string_view name, const std::vector<std::string_view>& known) {
   std::string best;
+  if (name.size() > 64) return best;
   size_t best_d = std::max<size_t>(2, name.size() / 3) + 1;  // only close names are offered
   for (std::string_view k : known) {
     const size_t d = editDistance(name, k);
@@ -116,7 +304,8 @@ glm::dmat4 toFloat(const glm::dmat4& m) {
 }
 
 void Reader::fail(const std::string& ptr, const std::string& reason) const {
-  if (patch_ == nullptr) throw InputError(file_, ptr, reason);
+  const std::string why = printable(reason, 2000);
+  if (patch_ == nullptr) throw InputError(file_, ptr.empty() ? "/" : printable(ptr), why);
   bool in_patch = false;
   try {
     in_patch = !ptr.empty() && patch_->contains(json::json_pointer(ptr));
@@ -125,7 +314,7 @@ void Reader::fail(const std::string& ptr, const std::string& reason) const {
   }
   const std::string where = in_patch ? "/variants/" + std::to_string(variant_index_) + ptr
                                      : (ptr.empty() ? "/" : ptr);
-  throw InputError(file_, where + " (variant '" + variant_name_ + "')", reason);
+  throw InputError(file_, printable(where) + " (variant " + inQuotes(variant_name_) + ")", why);
 }
 
 void Reader::checkKeys(const json& obj, const std::string& ptr,
@@ -134,7 +323,7 @@ void Reader::checkKeys(const json& obj, const std::string& ptr,
     const std::string& key = it.key();
     if (std::find(known.begin(), known.end(), key) != known.end()) continue;
     const std::string near = nearestName(key, known);
-    std::string reason = "unknown field '" + key + "'";
+    std::string reason = "unknown field " + inQuotes(key);
     if (!near.empty()) {
       reason += " (did you mean '" + near + "'?)";
     } else {
@@ -153,6 +342,7 @@ void Reader::expectObject(const json& v, const std::string& ptr) const {
 void Reader::expectArray(const json& v, const std::string& ptr, size_t min_size,
                          size_t max_size) const {
   auto count = [](size_t lo, size_t hi) {
+    if (hi == SIZE_MAX) return "at least " + std::to_string(lo);
     return lo == hi ? std::to_string(lo) : std::to_string(lo) + " to " + std::to_string(hi);
   };
   if (!v.is_array()) fail(ptr, "expected an array of " + count(min_size, max_size) + " elements, got " + typeName(v));
@@ -172,11 +362,7 @@ double Reader::number(const json& v, const std::string& ptr) const {
 double Reader::numberIn(const json& v, const std::string& ptr, double lo, double hi,
                         const std::string& rule) const {
   const double x = number(v, ptr);
-  if (x < lo || x > hi) {
-    std::ostringstream os;
-    os << rule << " (got " << x << ")";
-    fail(ptr, os.str());
-  }
+  if (x < lo || x > hi) fail(ptr, rule + " (got " + formatFloat(x) + ")");
   return x;
 }
 
@@ -204,7 +390,7 @@ std::string Reader::choice(const json& v, const std::string& ptr,
                            const std::vector<std::string_view>& choices) const {
   const std::string s = string(v, ptr);
   if (std::find(choices.begin(), choices.end(), s) != choices.end()) return s;
-  std::string reason = "'" + s + "' is not one of:";
+  std::string reason = inQuotes(s) + " is not one of:";
   for (std::string_view c : choices) reason += " '" + std::string(c) + "'";
   const std::string near = nearestName(s, choices);
   if (!near.empty()) reason += " (did you mean '" + near + "'?)";

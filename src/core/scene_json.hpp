@@ -3,6 +3,7 @@
 // float (GL receives floats) and throws InputError naming the file and the JSON
 // pointer of the offending value.
 #pragma once
+#include <cmath>
 #include <initializer_list>
 #include <string>
 #include <string_view>
@@ -10,13 +11,48 @@
 #include <glm/glm.hpp>
 #include <nlohmann/json.hpp>
 #include "errors.hpp"
+#include "mesh.hpp"
 
 namespace glp::scene_detail {
 
 using nlohmann::json;
 
+// ---- limits (memory caps; every one is refused with InputError saying so) -----
+inline constexpr size_t kMaxSceneFileBytes = size_t(16) << 20;   // 16 MiB of JSON
+inline constexpr size_t kMaxMeshFileBytes = size_t(128) << 20;   // 128 MiB (.json or .obj)
+inline constexpr int kMaxJsonDepth = 32;                         // scene files need 6
+inline constexpr int kMaxImageSide = 4096;                       // so width*height <= 4096^2
+inline constexpr size_t kMaxMeshVertices = size_t(1) << 22;      // 4M (sphere level 512: 2.1M)
+inline constexpr size_t kMaxMeshTriangles = size_t(1) << 23;     // 8M (sphere level 512: 4.2M)
+inline constexpr size_t kMaxVariants = 1024;
+inline constexpr size_t kMaxSceneMeshBytes = size_t(1) << 30;    // all variants' meshes together
+
+/// `s` fit for a message: control characters and bytes that are not UTF-8 become
+/// \xNN, and text past `max_bytes` is cut off with "...".
+std::string printable(std::string_view s, size_t max_bytes = 200);
+/// The shortest text that reads back as float(x) (x within float range).
+std::string formatFloat(double x);
+/// "'" + printable(s, 64) + "'".
+std::string inQuotes(std::string_view s);
+
+/// The whole file, refusing directories, special files and files over `max_bytes`
+/// (`what` is "scene" or "mesh"). Throws InputError.
+std::string readFileCapped(const std::string& path, size_t max_bytes, const char* what);
+
 /// Parses JSON text; syntax errors become InputError(file, "line L, column C", why).
+/// Also refuses binary data (NUL bytes, bytes that are not UTF-8), nesting deeper than
+/// kMaxJsonDepth and duplicate keys in one object, each at its line and column.
 json parseJsonText(const std::string& text, const std::string& file);
+
+/// A mesh file's text, parsed by the loader its extension names (.json or .obj);
+/// `path` is used for messages. loadMeshFile() = readFileCapped + this.
+Mesh parseMeshText(const std::string& text, const std::string& path);
+
+/// Approximate bytes a mesh occupies (for the memory caps).
+inline size_t meshBytes(const Mesh& m) {
+  return m.positions.size() * (sizeof(glm::vec3) * 2 + sizeof(glm::vec4)) +
+         m.triangles.size() * sizeof(glm::uvec3);
+}
 
 /// `ptr` + "/" + key, with JSON-pointer escaping of '~' and '/'.
 std::string child(const std::string& ptr, std::string_view key);
@@ -71,8 +107,13 @@ class Reader {
   std::string variant_name_;
 };
 
-/// Rounds to float and back: the value GL receives.
-inline double toFloat(double x) { return double(float(x)); }
+/// Rounds to float and back: the value GL receives. Values beyond float's range
+/// become +-infinity (without the undefined double-to-float conversion).
+inline double toFloat(double x) {
+  if (x >= 0x1.ffffffp+127) return HUGE_VAL;  // the midpoint above FLT_MAX rounds to inf
+  if (x <= -0x1.ffffffp+127) return -HUGE_VAL;
+  return double(float(x));                    // NaN stays NaN
+}
 glm::dmat4 toFloat(const glm::dmat4& m);
 
 }  // namespace glp::scene_detail

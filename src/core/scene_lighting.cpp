@@ -7,7 +7,10 @@ namespace glp::scene_detail {
 
 namespace {
 
-constexpr const char* kSpec = " (GL 2.1 §2.14.2)";
+// The rules GL applies (glLight, glMaterial: GL 2.1 §2.14.2 and the error list of
+// §2.5): a value outside them raises GL_INVALID_VALUE and leaves the state unchanged,
+// so a scene holding one describes no GL state.
+constexpr const char* kSpec = " (GL 2.1 §2.14.2: other values raise GL_INVALID_VALUE)";
 
 double readExponent(const Reader& rd, const json& v, const std::string& ptr, const char* gl_name) {
   return rd.numberIn(v, ptr, 0, 128, std::string(gl_name) + " must be in [0,128]" + kSpec);
@@ -31,7 +34,8 @@ Light readLight(const Reader& rd, const json& j, const std::string& ptr, int ind
     else if (k == "spot_cutoff") {
       l.spot_cutoff = rd.number(v, p);
       if (!((l.spot_cutoff >= 0 && l.spot_cutoff <= 90) || l.spot_cutoff == 180))
-        rd.fail(p, "GL_SPOT_CUTOFF must be in [0,90] or 180" + std::string(kSpec) + " (got " + v.dump() + ")");
+        rd.fail(p, "GL_SPOT_CUTOFF must be in [0,90] or be 180" + std::string(kSpec) + " (got " +
+                       formatFloat(l.spot_cutoff) + ")");
     } else {
       double* att = k == "constant_attenuation"    ? &l.constant_attenuation
                     : k == "linear_attenuation"    ? &l.linear_attenuation
@@ -43,6 +47,19 @@ Light readLight(const Reader& rd, const json& j, const std::string& ptr, int ind
       *att = rd.numberIn(v, p, 0, HUGE_VAL, gl + " must be >= 0" + kSpec);
     }
   }
+  // GL accepts these, but its result is undefined (a division by zero, §2.1.1), so
+  // no two evaluators could be compared on them.
+  if (!l.enabled) return l;
+  if (l.position == glm::dvec4(0))
+    rd.fail(child(ptr, "position"), "position (0,0,0,0) is neither a point (w != 0) nor a direction (w = 0 "
+                                    "needs a non-zero x, y, z): the light vector is undefined");
+  if (l.spot_cutoff != 180 && l.spot_direction == glm::dvec3(0))
+    rd.fail(child(ptr, "spot_direction"), "spot_direction (0,0,0) has no direction: with GL_SPOT_CUTOFF " +
+                                              formatFloat(l.spot_cutoff) + " the spot factor is undefined");
+  if (l.position.w != 0 && l.constant_attenuation == 0 && l.linear_attenuation == 0 && l.quadratic_attenuation == 0)
+    rd.fail(child(ptr, "constant_attenuation"),
+            "all three attenuation factors are 0: a positional light's attenuation 1/(k0 + k1 d + k2 d^2) "
+            "divides by zero");
   return l;
 }
 
@@ -61,7 +78,8 @@ void readLights(const Reader& rd, const json& root, bool eight_bit, LightingStat
   if (lights == nullptr) return;
   if (!lights->is_array()) rd.fail("/lights", "expected an array of light objects, got " + typeName(*lights));
   if (lights->size() > size_t(kMaxLights))
-    rd.fail("/lights", "at most 8 lights (GL_MAX_LIGHTS); got " + std::to_string(lights->size()));
+    rd.fail("/lights", "at most 8 lights: GL_MAX_LIGHTS is 8 (GL_LIGHT0 to GL_LIGHT7), got " +
+                           std::to_string(lights->size()));
   std::array<std::optional<size_t>, kMaxLights> given_at{};
   for (size_t i = 0; i < lights->size(); ++i) {
     const json& j = (*lights)[i];
@@ -71,7 +89,13 @@ void readLights(const Reader& rd, const json& root, bool eight_bit, LightingStat
                         "spot_exponent", "spot_cutoff", "constant_attenuation", "linear_attenuation",
                         "quadratic_attenuation"});
     int index = int(i);
-    if (const json* v = field(j, "index")) index = int(rd.integer(*v, child(p, "index"), 0, kMaxLights - 1));
+    if (const json* v = field(j, "index")) {
+      if (!v->is_number_integer()) rd.fail(child(p, "index"), "expected an integer light index, got " + typeName(*v));
+      if (v->is_number_unsigned() ? v->get<unsigned long long>() >= unsigned(kMaxLights) : v->get<long long>() < 0)
+        rd.fail(child(p, "index"), "light index must be in [0,7]: GL_LIGHT0 to GL_LIGHT7 (GL_MAX_LIGHTS is 8) (got " +
+                                       v->dump() + ")");
+      index = int(v->get<long long>());
+    }
     if (given_at[size_t(index)])
       rd.fail(child(p, "index"), "light " + std::to_string(index) + " is already given at /lights/" +
                                      std::to_string(*given_at[size_t(index)]));

@@ -58,7 +58,11 @@ void applyColors(const Reader& rd, const json& j, bool eight_bit, Mesh& m) {
       m.colors.resize(m.positions.size());
       for (size_t i = 0; i < m.positions.size(); ++i) {
         glm::dvec3 c(1.0);
-        if (mode == "normal") c = 0.5 + 0.5 * glm::normalize(glm::dvec3(m.normals[i]));
+        if (mode == "normal") {
+          const glm::dvec3 n(m.normals[i]);
+          const double len = glm::length(n);
+          c = len > 0 && std::isfinite(len) ? 0.5 + 0.5 * (n / len) : glm::dvec3(0.5);
+        }
         if (mode == "position") {
           const glm::dvec3 ext = hi - lo;
           for (int k = 0; k < 3; ++k) c[k] = ext[k] > 0 ? (m.positions[i][k] - lo[k]) / ext[k] : 0.5;
@@ -72,11 +76,15 @@ void applyColors(const Reader& rd, const json& j, bool eight_bit, Mesh& m) {
   if (const json* v = field(j, "color_scale")) scale = readScaleOrColor(rd, *v, "/mesh/color_scale", false, 1.0);
   if (const json* v = field(j, "color_offset"))
     offset = readScaleOrColor(rd, *v, "/mesh/color_offset", eight_bit, 0.0);
+  if (scale == glm::dvec4(1.0) && offset == glm::dvec4(0.0)) return;
   for (glm::vec4& c : m.colors) {
     const glm::dvec4 r = glm::dvec4(c) * scale + offset;
-    c = glm::vec4(r);
-    for (int k = 0; k < 4; ++k)
-      if (!std::isfinite(c[k])) rd.fail("/mesh/color_scale", "vertex colour overflows float");
+    for (int k = 0; k < 4; ++k) {
+      c[k] = float(toFloat(r[k]));
+      if (!std::isfinite(c[k]))
+        rd.fail(field(j, "color_scale") ? "/mesh/color_scale" : "/mesh/color_offset",
+                "a vertex colour times color_scale plus color_offset is out of float range");
+    }
   }
 }
 
@@ -100,7 +108,16 @@ Mesh readMesh(const Reader& rd, const json& root, const std::string& scene_dir, 
   Mesh m;
   if (builtin) {
     int level = type == "sphere" ? 16 : 8;
-    if (const json* v = field(j, "level")) level = int(rd.integer(*v, "/mesh/level", 1, 512));
+    if (const json* v = field(j, "level")) {
+      if (!v->is_number_integer())
+        rd.fail("/mesh/level", "expected an integer level, got " + (v->is_number() ? std::string("a fractional number") : typeName(*v)));
+      const bool too_big = v->is_number_unsigned() && v->get<unsigned long long>() > 512;
+      if (too_big || v->get<long long>() < 1)
+        rd.fail("/mesh/level", "level must be in [1, 512] (got " + v->dump() +
+                                   (too_big ? "; memory cap: a level-512 sphere has 2.1M vertices and 4.2M triangles)"
+                                            : ")"));
+      level = int(v->get<long long>());
+    }
     m = type == "sphere" ? makeSphere(level) : makePlane(level);
   } else if (type == "bunny") {
     const std::string path = findBunny(scene_dir);
@@ -109,11 +126,22 @@ Mesh readMesh(const Reader& rd, const json& root, const std::string& scene_dir, 
   } else {
     const json* pv = field(j, "path");
     if (pv == nullptr) rd.fail("/mesh", "missing field 'path' (type 'file')");
-    fs::path path = rd.string(*pv, "/mesh/path");
+    const std::string given = rd.string(*pv, "/mesh/path");
+    if (given.empty()) rd.fail("/mesh/path", "the mesh path is empty");
+    if (given.find('\0') != std::string::npos) rd.fail("/mesh/path", "the mesh path contains a NUL character");
+    fs::path path = given;
     if (path.is_relative()) path = fs::path(scene_dir) / path;
+    const std::string shown = inQuotes(path.lexically_normal().string());
+    std::string ext = path.extension().string();
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    if (ext != ".json" && ext != ".obj")
+      rd.fail("/mesh/path", "mesh file " + shown + ": unknown mesh file type " +
+                                (ext.empty() ? std::string("(no extension)") : inQuotes(ext)) + " (expected .json or .obj)");
     std::error_code ec;
-    if (!fs::is_regular_file(path, ec))
-      rd.fail("/mesh/path", "mesh file '" + path.lexically_normal().string() + "' not found");
+    const fs::file_status st = fs::status(path, ec);
+    if (ec || !fs::exists(st)) rd.fail("/mesh/path", "mesh file " + shown + " not found");
+    if (fs::is_directory(st)) rd.fail("/mesh/path", "mesh file " + shown + " is a directory");
+    if (!fs::is_regular_file(st)) rd.fail("/mesh/path", "mesh file " + shown + " is not a regular file");
     m = loadCached(path.lexically_normal().string(), cache);
   }
 
@@ -130,9 +158,18 @@ Mesh readMesh(const Reader& rd, const json& root, const std::string& scene_dir, 
   if (const json* v = field(j, "normal_length")) {
     // Deliberately non-unit normals: GL_NORMALIZE and GL_RESCALE_NORMAL then differ.
     const double len = rd.number(*v, "/mesh/normal_length");
-    if (!(len > 0)) rd.fail("/mesh/normal_length", "must be > 0");
-    for (glm::vec3& n : m.normals) n = glm::vec3(glm::dvec3(n) * len);
+    if (!(len > 0)) rd.fail("/mesh/normal_length", "must be > 0 (got " + formatFloat(len) + ")");
+    for (glm::vec3& n : m.normals) {
+      for (int k = 0; k < 3; ++k) n[k] = float(toFloat(double(n[k]) * len));
+      if (!std::isfinite(n.x) || !std::isfinite(n.y) || !std::isfinite(n.z))
+        rd.fail("/mesh/normal_length", "a normal times " + formatFloat(len) + " is out of float range");
+      if (n == glm::vec3(0)) rd.fail("/mesh/normal_length", "a normal times " + formatFloat(len) + " underflows to zero");
+    }
   }
+  if (m.positions.size() > kMaxMeshVertices || m.triangles.size() > kMaxMeshTriangles)
+    rd.fail("/mesh", "the mesh has " + std::to_string(m.positions.size()) + " vertices and " +
+                         std::to_string(m.triangles.size()) + " triangles, over the limit of " +
+                         std::to_string(kMaxMeshVertices) + " and " + std::to_string(kMaxMeshTriangles) + " (memory cap)");
   return m;
 }
 

@@ -11,6 +11,7 @@
 #include "common_context.hpp"
 #include "common_draw.hpp"
 #include "common_isolate.hpp"
+#include "common_mesh.hpp"
 #include "errors.hpp"
 
 namespace glp {
@@ -282,6 +283,73 @@ RenderOutput FixedFunctionBackend::render(const Scene& scene, const SampleSet& s
   out.render_ms = r.render_ms;
   out.readback_ms = r.readback_ms;
   return out;
+}
+
+MeshRenderOutput FixedFunctionBackend::renderMesh(const Scene& scene, const std::vector<Pass>& passes) {
+  const size_t npx = size_t(scene.width) * size_t(scene.height);
+  const Platform p = platform_;
+  const std::string driver = driver_;
+  const std::string backend = id();
+  auto body = [&](gl::ChildOutput& out) {
+    const auto t_setup = clock_type::now();
+    auto ctx = makeContext(p, driver, scene.width, scene.height);
+    const Api& g = ctx->api();
+    out.renderer = ctx->renderer();
+    out.version = ctx->version();
+    checkGl(g, "context creation");
+    gl::MeshFramebuffer fb(g, scene.width, scene.height, backend);
+    const gl::MeshArrays mesh = gl::buildMeshArrays(scene.mesh, false);
+    std::optional<gl::MeshArrays> black;  // built only when a pass needs it
+    g.Enable(GL_DEPTH_TEST);
+    g.DepthFunc(GL_LESS);
+    g.DepthMask(GL_TRUE);
+    g.ClearDepth(1.0);
+    g.Disable(GL_CULL_FACE);
+    g.Disable(GL_BLEND);
+    g.ShadeModel(GL_SMOOTH);
+    g.PixelStorei(GL_PACK_ALIGNMENT, 1);
+    g.ClearColor(0, 0, 0, 0);
+    g.EnableClientState(GL_VERTEX_ARRAY);
+    g.EnableClientState(GL_NORMAL_ARRAY);
+    g.EnableClientState(GL_COLOR_ARRAY);
+    checkGl(g, "mesh mode state setup");
+    out.setup_ms += msSince(t_setup);
+
+    for (size_t k = 0; k < passes.size(); ++k) {
+      const Pass& pass = passes[k];
+      const std::string label = "mesh pass " + std::to_string(k) + " (" + pass.term.label() + ")";
+      const auto t0 = clock_type::now();
+      loadMatrix(g, GL_PROJECTION, scene.clipFromEye);
+      setLightingState(g, pass.state, pass.clamp);
+      loadMatrix(g, GL_MODELVIEW, scene.eyeFromObject);
+      const gl::MeshArrays* m = &mesh;
+      if (pass.zero_vertex_color) {
+        if (!black) black = gl::buildMeshArrays(scene.mesh, true);
+        m = &*black;
+      }
+      g.VertexPointer(3, GL_FLOAT, 0, m->position.data());
+      g.NormalPointer(GL_FLOAT, 0, m->normal.data());
+      g.ColorPointer(4, GL_FLOAT, 0, m->color.data());
+      checkGl(g, "lighting state setup of " + label);
+      out.setup_ms += msSince(t0);
+
+      const auto t1 = clock_type::now();
+      g.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+      g.DrawElements(GL_TRIANGLES, GLsizei(m->indices.size()), GL_UNSIGNED_INT, m->indices.data());
+      g.Finish();
+      checkGl(g, "glDrawElements of " + label);
+      out.render_ms += msSince(t1);
+
+      const auto t2 = clock_type::now();
+      fb.readColor(out.data + k * npx * 4);
+      if (k == 0) fb.readCoverage(out.data + passes.size() * npx * 4);
+      checkGl(g, "glReadPixels of " + label);
+      out.readback_ms += msSince(t2);
+    }
+  };
+  gl::IsolatedResult r = gl::runIsolated(isolateOptions(backend, driver_, timeout_s_, p == Platform::Egl),
+                                         passes.size() * npx * 4 + npx, body);
+  return gl::meshOutputFrom(r, passes.size(), scene.width, scene.height, false);
 }
 
 std::vector<std::unique_ptr<Backend>> makeFixedFunctionBackends() {

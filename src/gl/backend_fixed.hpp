@@ -33,6 +33,11 @@ class FixedFunctionBackend : public Backend {
   RenderOutput render(const Scene& scene, const SampleSet& samples,
                       const std::vector<Pass>& passes) override;
 
+  /// Mesh mode: the scene's triangles with glDrawElements, lit per vertex and
+  /// smooth shaded (Gouraud), depth-tested, into an RGBA32F + DEPTH32F framebuffer
+  /// object, one pass each, in one isolated child. Throws as render() does.
+  MeshRenderOutput renderMesh(const Scene& scene, const std::vector<Pass>& passes) override;
+
   /// Wall-clock limit for one render's child process (default 300 s).
   void setTimeout(double seconds) { timeout_s_ = seconds; }
 

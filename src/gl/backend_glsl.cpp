@@ -14,6 +14,7 @@
 #include "common_context.hpp"
 #include "common_draw.hpp"
 #include "common_isolate.hpp"
+#include "common_mesh.hpp"
 #endif
 
 namespace glp {
@@ -49,8 +50,12 @@ LightingState glslProgramState(const LightingState& pass_state, const LightingSt
 GlslBackend::GlslBackend(GlslOptions::Stage stage, std::string driver, GlslBug bug)
     : options_{stage, bug}, driver_(std::move(driver)) {}
 
+GlslBackend::GlslBackend(const GlslOptions& options, std::string driver)
+    : options_(options), driver_(std::move(driver)) {}
+
 std::string GlslBackend::id() const {
-  std::string id = std::string(options_.stage == GlslOptions::Stage::PerVertex ? "glsl-vertex-" : "glsl-fragment-") + driver_;
+  std::string id = std::string(options_.stage == GlslOptions::Stage::PerVertex ? "glsl-vertex-" : "glsl-fragment-") +
+                   (options_.robust ? "robust-" : "") + driver_;
   if (options_.bug != GlslBug::None) id += "+bug-" + glslBugName(options_.bug);
   return id;
 }
@@ -59,6 +64,7 @@ std::string GlslBackend::description() const {
   std::string d = std::string("the project's GLSL lighting, ") +
                   (options_.stage == GlslOptions::Stage::PerVertex ? "per vertex" : "per fragment") +
                   ", on Mesa " + driver_ + " through EGL surfaceless, core 3.3, RGBA32F FBO";
+  if (options_.robust) d += " (robust variant: scaled norms, guarded normalize and pow)";
   if (options_.bug != GlslBug::None) d += " (planted bug: " + glslBugName(options_.bug) + ")";
   return d;
 }
@@ -70,6 +76,10 @@ std::optional<std::string> GlslBackend::unavailableReason() {
 }
 
 RenderOutput GlslBackend::render(const Scene&, const SampleSet&, const std::vector<Pass>&) {
+  throw BackendUnavailable(id(), "built without EGL");
+}
+
+MeshRenderOutput GlslBackend::renderMesh(const Scene&, const std::vector<Pass>&) {
   throw BackendUnavailable(id(), "built without EGL");
 }
 
@@ -209,6 +219,38 @@ Geometry uploadGeometry(const Api& g, const SampleSet& samples, bool zero_vertex
   return geo;
 }
 
+/// Mesh mode: the mesh's vertices interleaved in a VBO, its indices in an element
+/// buffer, bound to a VAO (attributes 0, 1, 2).
+struct MeshGeometry {
+  GLuint vao = 0, vbo = 0, ebo = 0;
+  GLsizei count = 0;  // indices
+};
+
+MeshGeometry uploadMeshGeometry(const Api& g, const Mesh& mesh, bool zero_vertex_color) {
+  const gl::MeshArrays a = gl::buildMeshArrays(mesh, zero_vertex_color);
+  const std::vector<float> v = gl::interleave(a);
+  MeshGeometry geo;
+  geo.count = GLsizei(a.indices.size());
+  g.GenVertexArrays(1, &geo.vao);
+  g.BindVertexArray(geo.vao);
+  g.GenBuffers(1, &geo.vbo);
+  g.BindBuffer(GL_ARRAY_BUFFER, geo.vbo);
+  g.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(v.size() * sizeof(float)), v.data(), GL_STATIC_DRAW);
+  g.GenBuffers(1, &geo.ebo);
+  g.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, geo.ebo);  // recorded in the VAO
+  g.BufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(a.indices.size() * sizeof(uint32_t)), a.indices.data(),
+               GL_STATIC_DRAW);
+  const GLsizei stride = GLsizei(gl::kInterleavedStride * sizeof(float));
+  auto offset = [](size_t floats) { return reinterpret_cast<const void*>(floats * sizeof(float)); };
+  g.VertexAttribPointer(kGlslPositionLocation, 3, GL_FLOAT, GL_FALSE, stride, offset(0));
+  g.VertexAttribPointer(kGlslNormalLocation, 3, GL_FLOAT, GL_FALSE, stride, offset(gl::kInterleavedNormalOffset));
+  g.VertexAttribPointer(kGlslColorLocation, 4, GL_FLOAT, GL_FALSE, stride, offset(gl::kInterleavedColorOffset));
+  g.EnableVertexAttribArray(kGlslPositionLocation);
+  g.EnableVertexAttribArray(kGlslNormalLocation);
+  g.EnableVertexAttribArray(kGlslColorLocation);
+  return geo;
+}
+
 }  // namespace
 
 std::optional<std::string> GlslBackend::unavailableReason() {
@@ -298,6 +340,76 @@ RenderOutput GlslBackend::render(const Scene& scene, const SampleSet& samples, c
   return out;
 }
 
+MeshRenderOutput GlslBackend::renderMesh(const Scene& scene, const std::vector<Pass>& passes) {
+  const size_t npx = size_t(scene.width) * size_t(scene.height);
+  const std::string backend = id();
+  GlslOptions options = options_;
+  options.interpolation = GlslOptions::Interpolation::Smooth;
+  auto body = [&](gl::ChildOutput& out) {
+    const auto t_setup = clock_type::now();
+    auto ctx = makeContext(driver_, scene.width, scene.height);
+    const Api& g = ctx->api();
+    out.renderer = ctx->renderer();
+    out.version = ctx->version() + ", GLSL " + gl::getString(g, GL_SHADING_LANGUAGE_VERSION);
+    checkGl(g, backend, "context creation");
+    gl::MeshFramebuffer fb(g, scene.width, scene.height, backend);
+    g.Enable(GL_DEPTH_TEST);
+    g.DepthFunc(GL_LESS);
+    g.DepthMask(GL_TRUE);
+    g.ClearDepth(1.0);
+    g.Disable(GL_CULL_FACE);
+    g.Disable(GL_BLEND);
+    g.PixelStorei(GL_PACK_ALIGNMENT, 1);
+    g.ClearColor(0, 0, 0, 0);
+    const MeshGeometry geo = uploadMeshGeometry(g, scene.mesh, false);
+    std::optional<MeshGeometry> black;  // uploaded only when a pass needs it
+    std::map<std::string, Program> programs;  // by GlslProgramSource::key
+    checkGl(g, backend, "mesh mode state and geometry setup");
+    out.setup_ms += msSince(t_setup);
+
+    for (size_t k = 0; k < passes.size(); ++k) {
+      const Pass& pass = passes[k];
+      const std::string label = "mesh pass " + std::to_string(k) + " (" + pass.term.label() + ")";
+      const auto t0 = clock_type::now();
+      GlslProgramSource src = generateGlsl(glslProgramState(pass.state, scene.state), options);
+      auto it = programs.find(src.key);
+      if (it == programs.end()) {
+        const std::string key = src.key;
+        it = programs.emplace(key, linkProgram(g, std::move(src), backend)).first;
+      }
+      const Program& prog = it->second;
+      g.UseProgram(prog.id);
+      setUniforms(g, prog, glslUniformValues(prog.source, pass.state, scene.eyeFromObject, scene.clipFromEye,
+                                             pass.clamp));
+      const MeshGeometry* geom = &geo;
+      if (pass.zero_vertex_color) {
+        if (!black) black = uploadMeshGeometry(g, scene.mesh, true);
+        geom = &*black;
+      }
+      g.BindVertexArray(geom->vao);
+      checkGl(g, backend, "program and uniform setup of " + label);
+      out.setup_ms += msSince(t0);
+
+      const auto t1 = clock_type::now();
+      g.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+      g.DrawElements(GL_TRIANGLES, geom->count, GL_UNSIGNED_INT, nullptr);
+      g.Finish();
+      checkGl(g, backend, "glDrawElements of " + label);
+      out.render_ms += msSince(t1);
+
+      const auto t2 = clock_type::now();
+      fb.readColor(out.data + k * npx * 4);
+      if (k == 0) fb.readCoverage(out.data + passes.size() * npx * 4);
+      checkGl(g, backend, "glReadPixels of " + label);
+      out.readback_ms += msSince(t2);
+    }
+  };
+  gl::IsolatedResult r =
+      gl::runIsolated(isolateOptions(backend, driver_, timeout_s_), passes.size() * npx * 4 + npx, body);
+  return gl::meshOutputFrom(r, passes.size(), scene.width, scene.height,
+                            options_.stage == GlslOptions::Stage::PerFragment);
+}
+
 std::vector<std::unique_ptr<Backend>> makeGlslBackends() {
   std::vector<std::unique_ptr<Backend>> v;
   for (const char* driver : {"llvmpipe", "softpipe"}) {
@@ -308,5 +420,20 @@ std::vector<std::unique_ptr<Backend>> makeGlslBackends() {
 }
 
 #endif  // GLP_HAVE_EGL
+
+std::vector<std::unique_ptr<Backend>> makeRobustGlslBackends() {
+  std::vector<std::unique_ptr<Backend>> v;
+#ifdef GLP_HAVE_EGL
+  for (const char* driver : {"llvmpipe", "softpipe"}) {
+    for (GlslOptions::Stage stage : {GlslOptions::Stage::PerVertex, GlslOptions::Stage::PerFragment}) {
+      GlslOptions o;
+      o.stage = stage;
+      o.robust = true;
+      v.push_back(std::make_unique<GlslBackend>(o, driver));
+    }
+  }
+#endif
+  return v;
+}
 
 }  // namespace glp

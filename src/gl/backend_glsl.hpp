@@ -20,9 +20,12 @@ class GlslBackend : public Backend {
   /// `driver` is the Gallium driver name: "llvmpipe" or "softpipe". `bug` plants one
   /// of the bug classes of GlslBug (for tests of the checker).
   GlslBackend(GlslOptions::Stage stage, std::string driver, GlslBug bug = GlslBug::None);
+  /// Any options, e.g. the robust variant (GlslOptions::robust).
+  GlslBackend(const GlslOptions& options, std::string driver);
 
   /// "glsl-vertex-llvmpipe", "glsl-fragment-softpipe", ...; with a planted bug the id
-  /// is suffixed "+bug-<name>", e.g. "glsl-vertex-llvmpipe+bug-attenuation-off-ambient".
+  /// is suffixed "+bug-<name>", e.g. "glsl-vertex-llvmpipe+bug-attenuation-off-ambient";
+  /// the robust variant is "glsl-vertex-robust-llvmpipe", ...
   std::string id() const override;
   std::string description() const override;
   /// Probes once, in an isolated child, whether a core 3.3 EGL context can be made
@@ -33,6 +36,12 @@ class GlslBackend : public Backend {
   /// compile or link failure with the info log, a GL error, a crash, the timeout).
   RenderOutput render(const Scene& scene, const SampleSet& samples,
                       const std::vector<Pass>& passes) override;
+
+  /// Mesh mode: the scene's triangles with glDrawElements, smooth varyings
+  /// (GlslOptions::Interpolation::Smooth: per vertex = Gouraud, per fragment = lit per
+  /// fragment), depth-tested, into an RGBA32F + DEPTH32F framebuffer object, one pass
+  /// each, in one isolated child. Throws as render() does.
+  MeshRenderOutput renderMesh(const Scene& scene, const std::vector<Pass>& passes) override;
 
   /// Wall-clock limit for one render's child process (default 300 s).
   void setTimeout(double seconds) { timeout_s_ = seconds; }
@@ -47,6 +56,11 @@ class GlslBackend : public Backend {
 /// The GLSL backends of this build (empty without EGL): vertex and fragment stage on
 /// llvmpipe, then on softpipe.
 std::vector<std::unique_ptr<Backend>> makeGlslBackends();
+
+/// The robust GLSL variant (GlslOptions::robust, glsl/lighting_robust.glsl) in the
+/// same four configurations (empty without EGL). Not part of makeAllBackends():
+/// `glparity stability` adds them to show what robustness repairs and costs.
+std::vector<std::unique_ptr<Backend>> makeRobustGlslBackends();
 
 /// The state a pass's program is generated from: `pass_state` with every colour input
 /// that is non-zero in `scene_state` taken from the scene, so that the term passes of

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
+#include <stdexcept>
 
 namespace glp {
 
@@ -165,17 +166,26 @@ std::vector<TermComparison> compareEvaluator(const Scene&, const SampleSet& samp
                                              const std::string& backend_id) {
   std::vector<TermComparison> results;
   const size_t n = samples.size();
+  // A malformed output (wrong number of passes, or a pass of the wrong size) means
+  // the passes cannot be trusted to be ev.terms: every term fails with the reason.
   std::string shape_error;
-  if (out.passes.size() != ev.terms.size())
+  if (out.passes.size() != ev.terms.size()) {
     shape_error = "render output has " + std::to_string(out.passes.size()) + " passes, expected " +
                   std::to_string(ev.terms.size());
+  } else {
+    for (size_t t = 0; t < out.passes.size() && shape_error.empty(); ++t)
+      if (out.passes[t].size() != 4 * n)
+        shape_error = "pass " + std::to_string(t) + " (" + ev.terms[t].label() + ") has " +
+                      std::to_string(out.passes[t].size()) + " floats, expected " + std::to_string(4 * n);
+  }
+  if (tol.terms.size() != ev.terms.size() || tol.ambiguous.size() != ev.terms.size() ||
+      ev.values.size() != ev.terms.size())
+    throw std::invalid_argument("compareEvaluator: tolerances do not match the evaluation");
   for (size_t t = 0; t < ev.terms.size(); ++t) {
+    if (ev.values[t].size() != 4 * n || tol.ambiguous[t].size() != n)
+      throw std::invalid_argument("compareEvaluator: evaluation does not match the samples");
     TermComparison r = blank(ev, tol, t, backend_id);
-    if (shape_error.empty() && out.passes[t].size() != 4 * n) {
-      r.status = Status::Fail;
-      r.reason = "pass " + std::to_string(t) + " has " + std::to_string(out.passes[t].size()) +
-                 " floats, expected " + std::to_string(4 * n);
-    } else if (!shape_error.empty()) {
+    if (!shape_error.empty()) {
       r.status = Status::Fail;
       r.reason = shape_error;
     } else {

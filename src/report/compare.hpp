@@ -56,6 +56,7 @@ struct TermComparison {
   std::string backend;
   Status status = Status::Pass;
   std::string reason;        // why fail / skip / n/a (empty for pass)
+  std::string deviation;     // a known, named deviation that explains the failure (deviations.hpp)
   size_t samples = 0;
   int channel_count = 3;     // 3 (RGB) for terms, 4 (RGBA) for the Sum
   std::array<ChannelStats, 4> channels{};

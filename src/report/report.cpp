@@ -216,6 +216,7 @@ json toJson(const std::vector<CaseResult>& cases) {
       j["backend"] = r.backend;
       j["status"] = statusName(r.status);
       j["reason"] = r.reason.empty() ? json(nullptr) : json(r.reason);
+      j["deviation"] = r.deviation.empty() ? json(nullptr) : json(r.deviation);
       j["samples"] = r.samples;
       const bool compared = r.status == Status::Pass || r.status == Status::Fail;
       if (compared) {

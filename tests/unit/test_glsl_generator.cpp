@@ -248,9 +248,15 @@ TEST(GlslGenerator, UniformValuesAreWhatGlLightStores) {
   EXPECT_EQ(find(glslUniformValues(p, pass, dmat4(1.0), dmat4(1.0), false), "u_light1_diffuse").value,
             (std::vector<float>{0, 0, 0}));
   // The normal matrix is the inverse of the upper 3x3: scale 2 -> 0.5 on the diagonal.
-  const auto& inv = find(glslUniformValues(p, s, glm::scale(dmat4(1.0), dvec3(2.0)), dmat4(1.0), true),
-                         "u_eyeFromObjectInv").value;
-  EXPECT_EQ(inv, (std::vector<float>{0.5f, 0, 0, 0, 0.5f, 0, 0, 0, 0.5f}));
+  // (Keep the returned vector alive: find() returns a reference into it.)
+  const auto scaled = glslUniformValues(p, s, glm::scale(dmat4(1.0), dvec3(2.0)), dmat4(1.0), true);
+  EXPECT_EQ(find(scaled, "u_eyeFromObjectInv").value, (std::vector<float>{0.5f, 0, 0, 0, 0.5f, 0, 0, 0, 0.5f}));
+  // Not transposed, column-major: the shear x += y (M[1][0] = 1) has the inverse
+  // x -= y, i.e. column 1 = (-1, 1, 0).
+  dmat4 shear(1.0);
+  shear[1][0] = 1.0;
+  const auto sheared = glslUniformValues(p, s, shear, dmat4(1.0), true);
+  EXPECT_EQ(find(sheared, "u_eyeFromObjectInv").value, (std::vector<float>{1, 0, 0, -1, 1, 0, 0, 0, 1}));
 }
 
 }  // namespace

@@ -1,0 +1,66 @@
+// glparity explain SCENE --pixel X,Y: the whole GL 2.1 §2.14.1 equation at one
+// sample, and what each evaluator produced there (issue 6).
+#include <iostream>
+
+#include "cli.hpp"
+#include "errors.hpp"
+#include "teach_common.hpp"
+#include "teach_explain.hpp"
+
+namespace glp::cli {
+namespace {
+
+struct ExplainArgs {
+  std::string scene;
+  std::string pixel;
+  std::string variant;
+  std::string backends;
+  bool no_evaluators = false;
+  bool json = false;
+};
+
+int explainCommand(const ExplainArgs& a) {
+  int x = 0, y = 0;
+  teach::parsePixel(a.pixel, &x, &y);
+  const std::string path = a.scene.empty() ? defaultScenePath() : a.scene;
+  std::vector<Scene> scenes = teach::pickVariants(loadScenes({path}), a.variant, path);
+  BackendSelection sel;
+  if (!a.no_evaluators) sel = selectBackends(a.backends);
+  std::vector<Backend*> backends;
+  for (auto& b : sel.backends) backends.push_back(b.get());
+  // Refuse a bad pixel before rendering anything.
+  std::vector<SampleSet> sets;
+  std::vector<size_t> index;
+  for (const Scene& s : scenes) {
+    sets.push_back(rasterizeSamples(s.mesh, s.eyeFromObject, s.clipFromEye, s.width, s.height));
+    index.push_back(teach::findSample(sets.back(), x, y, s.name));
+  }
+  nlohmann::json all = nlohmann::json::array();
+  bool unavailable_requested = false;
+  for (size_t k = 0; k < scenes.size(); ++k) {
+    teach::Explanation e = teach::explainSample(scenes[k], sets[k], index[k]);
+    teach::addEvaluators(e, scenes[k], sets[k], index[k], backends);
+    for (const auto& ep : e.evaluators) unavailable_requested = unavailable_requested || (sel.explicit_request && ep.status == "unavailable");
+    if (a.json) all.push_back(teach::explanationJson(e));
+    else std::cout << (k ? "\n" : "") << teach::formatExplanation(e);
+  }
+  if (a.json) std::cout << (all.size() == 1 ? all[0] : all).dump(2) << "\n";
+  return unavailable_requested ? kExitUnavailable : kExitPass;
+}
+
+GLP_REGISTER_COMMAND("explain", 40, [](CLI::App& app) -> std::function<int()> {
+  auto a = std::make_shared<ExplainArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "explain", "Print the whole lighting equation (GL 2.1 §2.14.1) at one pixel, and each evaluator's value there");
+  sub->add_option("scene", a->scene, "Scene file (default: scenes/default.json; every variant unless --variant)");
+  sub->add_option("--pixel", a->pixel, "X,Y in GL window coordinates: (0,0) is the LOWER-left pixel, as the JSON report's worst pixel")
+      ->required();
+  sub->add_option("--variant", a->variant, "Only this variant of the scene file");
+  sub->add_option("--backends", a->backends, "Evaluators to show (ids or globs; default: all)");
+  sub->add_flag("--no-evaluators", a->no_evaluators, "The reference only (no GL context is made)");
+  sub->add_flag("--json", a->json, "Print JSON instead of text");
+  return [a] { return explainCommand(*a); };
+});
+
+}  // namespace
+}  // namespace glp::cli

@@ -1,0 +1,37 @@
+// glparity state SCENE: the exact legacy GL calls (C) that set the scene's lighting
+// state, and the GL defaults it relies on (issue 6).
+#include <iostream>
+
+#include "cli.hpp"
+#include "errors.hpp"
+#include "teach_common.hpp"
+#include "teach_state.hpp"
+
+namespace glp::cli {
+namespace {
+
+struct StateArgs {
+  std::string scene;
+  std::string variant;
+  std::string out;
+};
+
+GLP_REGISTER_COMMAND("state", 41, [](CLI::App& app) -> std::function<int()> {
+  auto a = std::make_shared<StateArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "state", "Print the glLight*/glMaterial*/glLightModel*/glColorMaterial/glEnable calls (C) that set a scene's state");
+  sub->add_option("scene", a->scene, "Scene file (default: scenes/default.json; one function per variant)");
+  sub->add_option("--variant", a->variant, "Only this variant of the scene file");
+  sub->add_option("-o,--out", a->out, "Write the C file here instead of printing it");
+  return [a] {
+    const std::string path = a->scene.empty() ? defaultScenePath() : a->scene;
+    const std::vector<Scene> scenes = teach::pickVariants(loadScenes({path}), a->variant, path);
+    const std::string text = teach::stateProgramText(scenes);
+    if (a->out.empty()) std::cout << text;
+    else writeFileAtomic(a->out, text);
+    return kExitPass;
+  };
+});
+
+}  // namespace
+}  // namespace glp::cli

@@ -1,0 +1,692 @@
+// Mesh mode: the reference side, the comparison, the text and JSON (mesh_compare.hpp).
+#include "mesh_compare.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+#include "lighting.hpp"
+#include "samples.hpp"
+
+namespace glp {
+
+namespace {
+
+using namespace mesh_tolerance_constants;
+using nlohmann::json;
+constexpr double u = kUnitRoundoff;
+
+int channelCount(const TermId& t) { return t.kind == TermKind::Sum ? 4 : 3; }
+
+/// Canonical id per mesh vertex: vertices with the same position, normal and colour
+/// light the same, so triangles sharing such a vertex join without a colour step.
+std::vector<uint32_t> weldVertices(const Mesh& m) {
+  const size_t n = m.positions.size();
+  const bool has_normals = m.normals.size() == n, has_colors = m.colors.size() == n;
+  std::map<std::array<float, 10>, uint32_t> seen;
+  std::vector<uint32_t> id(n);
+  for (size_t v = 0; v < n; ++v) {
+    std::array<float, 10> key{};
+    for (int k = 0; k < 3; ++k) key[k] = m.positions[v][k];
+    for (int k = 0; k < 3; ++k) key[3 + k] = has_normals ? m.normals[v][k] : 0.0f;
+    for (int k = 0; k < 4; ++k) key[6 + k] = has_colors ? m.colors[v][k] : 1.0f;
+    id[v] = seen.emplace(key, uint32_t(v)).first->second;
+  }
+  return id;
+}
+
+bool shareVertex(const Mesh& m, const std::vector<uint32_t>& weld, uint32_t t1, uint32_t t2) {
+  if (t1 == t2) return true;
+  const glm::uvec3 a = m.triangles[t1], b = m.triangles[t2];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      if (weld[a[i]] == weld[b[j]]) return true;
+  return false;
+}
+
+/// Every mesh vertex lit in double, front (and back when two-sided).
+struct VertexLighting {
+  size_t nv = 0;
+  bool two = false;
+  SampleSet set;
+  ref::SampleEvaluation<double> ev;
+  std::vector<glm::dvec4> P;  // primary (rgb, lit alpha) as the Sum interpolates it
+  std::vector<glm::dvec3> S;  // secondary
+  size_t index(uint32_t v, bool front) const { return two && !front ? v + nv : v; }
+};
+
+VertexLighting lightVertices(const Scene& sc, const ref::Plan<double>& plan) {
+  VertexLighting vl;
+  const Mesh& m = sc.mesh;
+  vl.nv = m.positions.size();
+  vl.two = plan.two_side;
+  const size_t count = vl.two ? 2 * vl.nv : vl.nv;
+  const bool has_normals = m.normals.size() == vl.nv, has_colors = m.colors.size() == vl.nv;
+  SampleSet& s = vl.set;
+  s.width = sc.width;
+  s.height = sc.height;
+  s.resize(count);
+  for (size_t i = 0; i < count; ++i) {
+    const size_t v = i % std::max<size_t>(vl.nv, 1);
+    s.px[i] = s.py[i] = 0;
+    for (int k = 0; k < 3; ++k) {
+      s.pos_obj[k][i] = s.tri_a_obj[k][i] = s.tri_b_obj[k][i] = m.positions[v][k];
+      s.nrm_obj[k][i] = has_normals ? m.normals[v][k] : 0.0f;
+    }
+    for (int k = 0; k < 4; ++k) s.color[k][i] = has_colors ? m.colors[v][k] : 1.0f;
+    s.front_facing[i] = i < vl.nv ? 1 : 0;
+    s.triangle[i] = 0;
+    for (int k = 0; k < 3; ++k) s.bary[k][i] = k == 0 ? 1.0 : 0.0;
+  }
+  vl.ev = ref::evaluateSamples<double>(sc.state, sc.eyeFromObject, s);
+  vl.P.resize(count);
+  vl.S.resize(count);
+  for (size_t i = 0; i < count; ++i) {
+    const glm::dvec3 p(s.pos_obj[0][i], s.pos_obj[1][i], s.pos_obj[2][i]);
+    const glm::dvec3 n(s.nrm_obj[0][i], s.nrm_obj[1][i], s.nrm_obj[2][i]);
+    const glm::dvec4 c(s.color[0][i], s.color[1][i], s.color[2][i], s.color[3][i]);
+    const ref::Lit<double> lit = ref::evaluate(plan, p, n, c, s.front_facing[i] != 0);
+    if (plan.clamp) {
+      // GL_CLAMP_VERTEX_COLOR: primary and secondary are clamped apart at the vertex.
+      vl.P[i] = glm::clamp(lit.primary, 0.0, 1.0);
+      vl.S[i] = glm::clamp(lit.secondary, 0.0, 1.0);
+    } else {
+      vl.P[i] = lit.primary;
+      vl.S[i] = lit.secondary;
+    }
+  }
+  return vl;
+}
+
+/// The Gouraud reference at the samples `ps` ([term][4*sample]); `vmax` (optional)
+/// gets max_k |vertex value| per term and channel.
+std::vector<std::vector<double>> gouraudAt(const SampleSet& ps, const Mesh& m, const VertexLighting& vl,
+                                           const std::vector<TermId>& terms, bool clamp,
+                                           std::vector<std::vector<float>>* vmax) {
+  const size_t n = ps.size();
+  std::vector<std::vector<double>> g(terms.size(), std::vector<double>(4 * n, 0.0));
+  if (vmax) vmax->assign(terms.size(), std::vector<float>(4 * n, 0.0f));
+  for (size_t i = 0; i < n; ++i) {
+    const glm::uvec3 tri = m.triangles[ps.triangle[i]];
+    const bool front = ps.front_facing[i] != 0;
+    size_t idx[3];
+    for (int k = 0; k < 3; ++k) idx[k] = vl.index(tri[k], front);
+    const double b[3] = {ps.bary[0][i], ps.bary[1][i], ps.bary[2][i]};
+    for (size_t t = 0; t < terms.size(); ++t) {
+      double* dst = &g[t][4 * i];
+      float* mx = vmax ? &(*vmax)[t][4 * i] : nullptr;
+      if (terms[t].kind != TermKind::Sum) {
+        const std::vector<double>& v = vl.ev.values[t];
+        for (int c = 0; c < 4; ++c) {
+          double acc = 0, big = 0;
+          for (int k = 0; k < 3; ++k) {
+            acc += b[k] * v[4 * idx[k] + c];
+            big = std::max(big, std::abs(v[4 * idx[k] + c]));
+          }
+          dst[c] = acc;
+          if (mx) mx[c] = float(big);
+        }
+        continue;
+      }
+      // GL's colour path: interpolate primary and secondary, add, fragment clamp.
+      glm::dvec4 P(0);
+      glm::dvec3 S(0);
+      for (int k = 0; k < 3; ++k) {
+        P += b[k] * vl.P[idx[k]];
+        S += b[k] * vl.S[idx[k]];
+      }
+      glm::dvec3 rgb = glm::dvec3(P) + S;
+      if (clamp) rgb = glm::clamp(rgb, 0.0, 1.0);
+      dst[0] = rgb.x;
+      dst[1] = rgb.y;
+      dst[2] = rgb.z;
+      dst[3] = P.w;
+      if (mx) {
+        for (int k = 0; k < 3; ++k) {
+          const glm::dvec3 c = glm::dvec3(vl.P[idx[k]]) + vl.S[idx[k]];
+          for (int ch = 0; ch < 3; ++ch) mx[ch] = std::max(mx[ch], float(std::abs(c[ch])));
+          mx[3] = std::max(mx[3], float(std::abs(vl.P[idx[k]].w)));
+        }
+      }
+    }
+  }
+  return g;
+}
+
+std::vector<int32_t> pixelMap(const SampleSet& s) {
+  std::vector<int32_t> m(size_t(s.width) * size_t(s.height), -1);
+  for (size_t i = 0; i < s.size(); ++i) m[size_t(s.py[i]) * size_t(s.width) + size_t(s.px[i])] = int32_t(i);
+  return m;
+}
+
+}  // namespace
+
+MeshReference buildMeshReference(const Scene& scene) {
+  const auto t0 = std::chrono::steady_clock::now();
+  MeshReference r;
+  const Mesh& mesh = scene.mesh;
+  r.width = scene.width;
+  r.height = scene.height;
+  r.vertices = mesh.positions.size();
+  r.triangles = mesh.triangles.size();
+  r.pixels = rasterizeSamplesAt(mesh, scene.eyeFromObject, scene.clipFromEye, scene.width, scene.height,
+                                kPixelCentre, kPixelCentre);
+  r.sample_of_pixel = pixelMap(r.pixels);
+  r.terms = activeTerms(scene.state);
+  r.per_pixel = ref::evaluateSamples<double>(scene.state, scene.eyeFromObject, r.pixels);
+  const ref::Plan<double> plan = ref::makePlan<double>(scene.state, scene.eyeFromObject);
+  const VertexLighting vl = lightVertices(scene, plan);
+  r.lit_vertices = vl.set.size();
+  std::vector<std::vector<float>> vmax;
+  r.gouraud = gouraudAt(r.pixels, mesh, vl, r.terms, plan.clamp, &vmax);
+  r.pixel_tolerance = deriveTolerances(scene, r.pixels, r.per_pixel);
+  r.vertex_tolerance = deriveTolerances(scene, vl.set, vl.ev);
+  const std::vector<uint32_t> weld = weldVertices(mesh);
+
+  const size_t n = r.pixels.size(), nt = r.terms.size();
+  // Δ_i: the largest move along x and along y, per kind.
+  std::vector<std::vector<float>> dx_pp(nt, std::vector<float>(4 * n, 0.0f)), dy_pp = dx_pp, dx_g = dx_pp,
+                                                                               dy_g = dx_pp;
+  r.near_edge.assign(n, 0);
+  r.coverage_ambiguous.assign(r.sample_of_pixel.size(), 0);
+  const double d = kPositionPx;
+  const std::array<std::array<double, 2>, 4> moves{{{d, 0}, {-d, 0}, {0, d}, {0, -d}}};
+  for (const auto& mv : moves) {
+    const SampleSet ps = rasterizeSamplesAt(mesh, scene.eyeFromObject, scene.clipFromEye, scene.width,
+                                            scene.height, kPixelCentre + mv[0], kPixelCentre + mv[1]);
+    const std::vector<int32_t> map = pixelMap(ps);
+    const ref::SampleEvaluation<double> ev = ref::evaluateSamples<double>(scene.state, scene.eyeFromObject, ps);
+    const std::vector<std::vector<double>> g = gouraudAt(ps, mesh, vl, r.terms, plan.clamp, nullptr);
+    auto& acc_pp = mv[0] != 0 ? dx_pp : dy_pp;
+    auto& acc_g = mv[0] != 0 ? dx_g : dy_g;
+    for (size_t p = 0; p < map.size(); ++p) {
+      const int32_t i = r.sample_of_pixel[p], j = map[p];
+      if ((i >= 0) != (j >= 0)) r.coverage_ambiguous[p] = 1;
+      if (i < 0) continue;
+      if (j < 0 || r.pixels.front_facing[size_t(i)] != ps.front_facing[size_t(j)] ||
+          !shareVertex(mesh, weld, r.pixels.triangle[size_t(i)], ps.triangle[size_t(j)])) {
+        r.near_edge[size_t(i)] = 1;
+        continue;
+      }
+      for (size_t t = 0; t < nt; ++t) {
+        for (int c = 0; c < 4; ++c) {
+          const size_t a = 4 * size_t(i) + size_t(c), b = 4 * size_t(j) + size_t(c);
+          const double e_pp = std::abs(ev.values[t][b] - r.per_pixel.values[t][a]);
+          const double e_g = std::abs(g[t][b] - r.gouraud[t][a]);
+          if (e_pp > acc_pp[t][a]) acc_pp[t][a] = float(e_pp);
+          if (e_g > acc_g[t][a]) acc_g[t][a] = float(e_g);
+        }
+      }
+    }
+  }
+
+  r.shift_per_pixel.assign(nt, std::vector<float>(4 * n, 0.0f));
+  r.shift_gouraud = r.shift_per_pixel;
+  r.tol_per_pixel = r.shift_per_pixel;
+  r.tol_gouraud = r.shift_per_pixel;
+  r.amb_per_pixel.assign(nt, std::vector<uint8_t>(n, 0));
+  r.amb_gouraud = r.amb_per_pixel;
+  for (size_t t = 0; t < nt; ++t) {
+    const ToleranceInfo& tp = r.pixel_tolerance.terms[t];
+    const ToleranceInfo& tv = r.vertex_tolerance.terms[t];
+    for (size_t i = 0; i < n; ++i) {
+      const glm::uvec3 tri = mesh.triangles[r.pixels.triangle[i]];
+      const bool front = r.pixels.front_facing[i] != 0;
+      uint8_t amb_v = 0;
+      for (int k = 0; k < 3; ++k) amb_v |= r.vertex_tolerance.ambiguous[t][vl.index(tri[k], front)];
+      const uint8_t edge = r.near_edge[i] ? kMeshNearEdge : uint8_t(0);
+      r.amb_per_pixel[t][i] = r.pixel_tolerance.ambiguous[t][i] | edge;
+      r.amb_gouraud[t][i] = amb_v | edge;
+      for (int c = 0; c < 4; ++c) {
+        const size_t a = 4 * i + size_t(c);
+        r.shift_per_pixel[t][a] = dx_pp[t][a] + dy_pp[t][a];
+        r.shift_gouraud[t][a] = dx_g[t][a] + dy_g[t][a];
+        r.tol_per_pixel[t][a] = float(kPerFragmentLightingFactor * tp.abs[size_t(c)] + r.shift_per_pixel[t][a]);
+        r.tol_gouraud[t][a] = float(tv.abs[size_t(c)] + kInterpUnits * u * vmax[t][a] + r.shift_gouraud[t][a]);
+      }
+    }
+  }
+  r.reference_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+namespace {
+
+void addError(MeshErrorStats& s, double& sum2, double value, double reference, double tol, bool judged,
+              int x, int y, int c) {
+  if (!std::isfinite(reference)) return;  // unspecified reference: not counted
+  if (!std::isfinite(value)) {
+    if (std::isnan(value)) ++s.nan_count;
+    else ++s.inf_count;
+    if (!s.worst_valid || std::isfinite(s.worst_value)) {
+      s.worst_valid = true;
+      s.worst_x = x, s.worst_y = y, s.worst_channel = c;
+      s.worst_value = value, s.worst_reference = reference, s.worst_tolerance = tol;
+    }
+    return;
+  }
+  const double err = std::abs(value - reference);
+  ++s.counted;
+  sum2 += err * err;
+  if (judged) {
+    if (err > tol) ++s.over;
+    if (tol > 0) s.max_ratio = std::max(s.max_ratio, err / tol);
+    else if (err > 0) s.max_ratio = INFINITY;
+  }
+  if (err > s.max_abs || !s.worst_valid) {
+    if (s.worst_valid && !std::isfinite(s.worst_value)) {  // keep the first NaN/Inf as the worst
+      s.max_abs = std::max(s.max_abs, err);
+      return;
+    }
+    s.max_abs = std::max(s.max_abs, err);
+    s.worst_valid = true;
+    s.worst_x = x, s.worst_y = y, s.worst_channel = c;
+    s.worst_value = value, s.worst_reference = reference, s.worst_tolerance = tol;
+  }
+}
+
+std::string fmt(double v, const char* f = "%.3g") {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char b[48];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+}  // namespace
+
+MeshComparison compareMesh(const MeshReference& ref, const MeshRenderOutput& out, const std::string& backend_id) {
+  MeshComparison mc;
+  mc.backend = backend_id;
+  mc.renderer = out.renderer;
+  mc.version = out.version;
+  mc.per_fragment = out.per_fragment;
+  mc.judged_against = out.per_fragment ? "per_pixel" : "gouraud";
+  mc.setup_ms = out.setup_ms;
+  mc.render_ms = out.render_ms;
+  mc.readback_ms = out.readback_ms;
+  const size_t npx = size_t(ref.width) * size_t(ref.height);
+
+  std::string bad;
+  if (out.width != ref.width || out.height != ref.height)
+    bad = "render is " + std::to_string(out.width) + "x" + std::to_string(out.height) + ", the scene " +
+          std::to_string(ref.width) + "x" + std::to_string(ref.height);
+  else if (out.passes.size() != ref.terms.size())
+    bad = std::to_string(out.passes.size()) + " passes for " + std::to_string(ref.terms.size()) + " terms";
+  else if (out.coverage.size() != npx)
+    bad = "coverage of " + std::to_string(out.coverage.size()) + " pixels for " + std::to_string(npx);
+  for (size_t k = 0; bad.empty() && k < out.passes.size(); ++k)
+    if (out.passes[k].size() != 4 * npx)
+      bad = "pass " + std::to_string(k) + " holds " + std::to_string(out.passes[k].size()) + " floats, not " +
+            std::to_string(4 * npx);
+  if (!bad.empty()) {
+    mc.status = Status::Fail;
+    mc.reason = bad;
+    mc.coverage_status = Status::Fail;
+    for (const TermId& t : ref.terms) {
+      MeshTermComparison tc;
+      tc.term = t;
+      tc.channel_count = channelCount(t);
+      tc.status = Status::Fail;
+      tc.reason = bad;
+      mc.terms.push_back(tc);
+    }
+    return mc;
+  }
+
+  // Coverage.
+  for (size_t p = 0; p < npx; ++p) {
+    const bool rc = ref.sample_of_pixel[p] >= 0, gc = out.coverage[p] != 0;
+    mc.ref_covered += rc;
+    mc.gl_covered += gc;
+    mc.both += rc && gc;
+    mc.only_ref += rc && !gc;
+    mc.only_gl += gc && !rc;
+    if (rc != gc && !ref.coverage_ambiguous[p]) ++mc.unexplained;
+  }
+  mc.mismatch_fraction = mc.ref_covered ? double(mc.only_gl + mc.only_ref) / double(mc.ref_covered)
+                                        : (mc.only_gl ? 1.0 : 0.0);
+  if (double(mc.unexplained) > kMaxUnexplainedCoverage * double(mc.ref_covered))
+    mc.coverage_status = Status::Fail;
+
+  // Terms.
+  const size_t n = ref.pixels.size();
+  bool any_fail = false;
+  for (size_t t = 0; t < ref.terms.size(); ++t) {
+    MeshTermComparison tc;
+    tc.term = ref.terms[t];
+    tc.channel_count = channelCount(tc.term);
+    const int cc = tc.channel_count;
+    const auto& J = out.per_fragment ? ref.per_pixel.values[t] : ref.gouraud[t];
+    const auto& O = out.per_fragment ? ref.gouraud[t] : ref.per_pixel.values[t];
+    const auto& tol = out.per_fragment ? ref.tol_per_pixel[t] : ref.tol_gouraud[t];
+    const auto& shift = out.per_fragment ? ref.shift_per_pixel[t] : ref.shift_gouraud[t];
+    const auto& amb = out.per_fragment ? ref.amb_per_pixel[t] : ref.amb_gouraud[t];
+    const ToleranceInfo& light = out.per_fragment ? ref.pixel_tolerance.terms[t] : ref.vertex_tolerance.terms[t];
+    const double factor = out.per_fragment ? kPerFragmentLightingFactor : 1.0;
+    tc.tolerance_lighting = factor * light.maxAbs();
+    if (cc == 4) tc.tolerance_lighting = std::max(tc.tolerance_lighting, factor * light.abs[3]);
+    const std::vector<float>& img = out.passes[t];
+    double s2j = 0, s2o = 0;
+    for (size_t i = 0; i < n; ++i) {
+      const int x = ref.pixels.px[i], y = ref.pixels.py[i];
+      const size_t p = size_t(y) * size_t(ref.width) + size_t(x);
+      if (!out.coverage[p]) continue;
+      if (amb[i]) {
+        if (amb[i] & kMeshNearEdge) ++tc.ambiguous_edge;
+        else ++tc.ambiguous_lighting;
+        continue;
+      }
+      ++tc.judged;
+      for (int c = 0; c < cc; ++c) {
+        const size_t a = 4 * i + size_t(c);
+        const double v = img[4 * p + size_t(c)];
+        tc.tolerance_max = std::max(tc.tolerance_max, double(tol[a]));
+        tc.tolerance_shift_max = std::max(tc.tolerance_shift_max, double(shift[a]));
+        addError(tc.judged_error, s2j, v, J[a], tol[a], true, x, y, c);
+        addError(tc.other_error, s2o, v, O[a], 0, false, x, y, c);
+      }
+    }
+    if (tc.judged_error.counted) tc.judged_error.rms = std::sqrt(s2j / double(tc.judged_error.counted));
+    if (tc.other_error.counted) tc.other_error.rms = std::sqrt(s2o / double(tc.other_error.counted));
+    const MeshErrorStats& e = tc.judged_error;
+    if (n > 0 && mc.both == 0) {
+      tc.status = Status::Fail;
+      tc.reason = "the GL drew none of the reference's " + std::to_string(n) + " pixels";
+    } else if (e.nan_count || e.inf_count) {
+      tc.status = Status::Fail;
+      tc.reason = std::to_string(e.nan_count) + " NaN and " + std::to_string(e.inf_count) +
+                  " Inf where the " + mc.judged_against + " reference is finite";
+    } else if (e.over) {
+      tc.status = Status::Fail;
+      tc.reason = std::to_string(e.over) + " values over tolerance against the " + mc.judged_against +
+                  " reference; worst at (" + std::to_string(e.worst_x) + ", " + std::to_string(e.worst_y) + ") " +
+                  std::string(1, "RGBA"[e.worst_channel]) + ": " + fmt(e.worst_value, "%.9g") + " vs " +
+                  fmt(e.worst_reference, "%.9g") + " (tolerance " + fmt(e.worst_tolerance) + ")";
+    }
+    any_fail = any_fail || tc.status == Status::Fail;
+    mc.terms.push_back(std::move(tc));
+  }
+  if (mc.coverage_status == Status::Fail) {
+    mc.status = Status::Fail;
+    mc.reason = "coverage: " + std::to_string(mc.unexplained) +
+                " pixels covered by one side only, away from any edge";
+  } else if (any_fail) {
+    mc.status = Status::Fail;
+  }
+  return mc;
+}
+
+std::vector<MeshInterpolationError> referenceInterpolationError(const MeshReference& ref) {
+  std::vector<MeshInterpolationError> out;
+  const size_t n = ref.pixels.size();
+  for (size_t t = 0; t < ref.terms.size(); ++t) {
+    MeshInterpolationError e;
+    e.term = ref.terms[t];
+    const int cc = channelCount(e.term);
+    double s2 = 0;
+    for (size_t i = 0; i < n; ++i) {
+      if (ref.near_edge[i]) continue;
+      for (int c = 0; c < cc; ++c) {
+        const size_t a = 4 * i + size_t(c);
+        const double g = ref.gouraud[t][a], p = ref.per_pixel.values[t][a];
+        if (!std::isfinite(g) || !std::isfinite(p)) continue;
+        const double err = std::abs(g - p);
+        ++e.counted;
+        s2 += err * err;
+        if (err > e.max_abs || e.worst_x < 0) {
+          e.max_abs = std::max(e.max_abs, err);
+          e.worst_x = ref.pixels.px[i];
+          e.worst_y = ref.pixels.py[i];
+        }
+      }
+    }
+    if (e.counted) e.rms = std::sqrt(s2 / double(e.counted));
+    out.push_back(e);
+  }
+  return out;
+}
+
+MeshCaseResult checkSceneMesh(const Scene& scene, const std::vector<Backend*>& backends, MeshCheckData* data) {
+  MeshCheckData local;
+  MeshCheckData& d = data ? *data : local;
+  d.reference = buildMeshReference(scene);
+  const MeshReference& ref = d.reference;
+  MeshCaseResult cr;
+  cr.scene_name = scene.name;
+  cr.scene_path = scene.source_path;
+  cr.width = scene.width;
+  cr.height = scene.height;
+  cr.pixels = ref.pixels.size();
+  cr.vertices = ref.vertices;
+  cr.triangles = ref.triangles;
+  for (uint8_t e : ref.near_edge) cr.near_edge += e;
+  cr.reference_ms = ref.reference_ms;
+  cr.interpolation = referenceInterpolationError(ref);
+  const std::vector<Pass> passes = makePasses(scene.state);
+
+  auto notCompared = [&](Backend* b, Status s, const std::string& why) {
+    MeshComparison mc;
+    mc.backend = b->id();
+    mc.description = b->description();
+    mc.status = s;
+    mc.reason = why;
+    mc.coverage_status = s;
+    return mc;
+  };
+  for (Backend* b : backends) {
+    if (auto why = b->notApplicable(scene)) {
+      cr.evaluators.push_back(notCompared(b, Status::NotApplicable, *why));
+      continue;
+    }
+    if (auto why = b->unavailableReason()) {
+      cr.evaluators.push_back(notCompared(b, Status::Skip, *why));
+      continue;
+    }
+    try {
+      MeshRenderOutput out = b->renderMesh(scene, passes);
+      MeshComparison mc = compareMesh(ref, out, b->id());
+      mc.description = b->description();
+      cr.evaluators.push_back(std::move(mc));
+      d.outputs.emplace_back(b->id(), std::move(out));
+    } catch (const BackendUnavailable& e) {
+      cr.evaluators.push_back(notCompared(b, Status::Skip, e.what()));
+    } catch (const BackendError& e) {
+      cr.evaluators.push_back(notCompared(b, Status::Fail, e.what()));
+    }
+  }
+  return cr;
+}
+
+std::string meshOverallStatusName(const std::vector<MeshCaseResult>& cases) {
+  bool any_pass = false;
+  for (const auto& c : cases)
+    for (const auto& e : c.evaluators) {
+      if (e.status == Status::Fail) return "fail";
+      any_pass = any_pass || e.status == Status::Pass;
+    }
+  return any_pass ? "pass" : "skip";
+}
+
+std::string meshToleranceModelSummary() {
+  return "mesh mode: the GL draws the real triangles; per-vertex evaluators are judged against the Gouraud "
+         "reference (vertices lit in double, colours interpolated perspective-correctly; primary and secondary "
+         "clamped at the vertex, summed and clamped per fragment), per-fragment ones against the per-pixel "
+         "reference (the double equation at the interpolated position and normal), both at the pixel centres. "
+         "Tolerance = samples-mode tolerance (at the vertices for Gouraud; at the pixels, doubled, for per-pixel) "
+         "+ 8u*max|vertex value| (Gouraud: float interpolation) + the change of the reference when the sample "
+         "point moves by 1/256 px along x plus along y (snapped and float-rounded vertex positions). Pixels "
+         "whose moved sample leaves the coverage, changes facing or reaches a triangle sharing no vertex are "
+         "near an edge and counted apart, as are lighting steps; coverage differences are counted apart and "
+         "fail only away from edges. The difference to the other reference is reported, not judged.";
+}
+
+std::string formatMeshText(const std::vector<MeshCaseResult>& cases) {
+  std::ostringstream o;
+  o << meshToleranceModelSummary() << "\n";
+  for (const MeshCaseResult& c : cases) {
+    o << "\nmesh mode: " << c.scene_name << "  " << c.width << "x" << c.height << ", " << c.pixels
+      << " covered pixels (" << c.near_edge << " near an edge), " << c.vertices << " vertices, " << c.triangles
+      << " triangles, reference " << fmt(c.reference_ms, "%.0f") << " ms\n";
+    o << "  interpolation error of a correct per-vertex implementation (Gouraud vs per-pixel reference):\n";
+    char line[512];
+    for (const auto& e : c.interpolation) {
+      std::snprintf(line, sizeof line, "    %-22s max %-10s rms %-10s worst at (%d, %d)\n", e.term.label().c_str(),
+                    fmt(e.max_abs).c_str(), fmt(e.rms).c_str(), e.worst_x, e.worst_y);
+      o << line;
+    }
+    for (const MeshComparison& m : c.evaluators) {
+      o << "  " << m.backend << ": " << statusName(m.status);
+      if (m.status == Status::Skip || m.status == Status::NotApplicable ||
+          (m.status == Status::Fail && m.terms.empty())) {
+        o << " (" << m.reason << ")\n";
+        continue;
+      }
+      o << ", judged against the " << (m.per_fragment ? "per-pixel" : "Gouraud") << " reference\n";
+      o << "    coverage " << statusName(m.coverage_status) << ": reference " << m.ref_covered << ", GL "
+        << m.gl_covered << ", both " << m.both << ", GL only " << m.only_gl << ", reference only " << m.only_ref
+        << " (" << fmt(100 * m.mismatch_fraction) << "%), away from edges " << m.unexplained << "\n";
+      std::snprintf(line, sizeof line, "    %-22s %-6s %8s %6s %6s %-10s %-10s %-10s %-8s | %-10s %-10s\n", "term",
+                    "status", "judged", "edge", "step", "max_err", "rms", "tol_max", "err/tol",
+                    m.per_fragment ? "vs_gouraud" : "vs_pixel", "rms");
+      o << line;
+      for (const MeshTermComparison& t : m.terms) {
+        std::snprintf(line, sizeof line, "    %-22s %-6s %8zu %6zu %6zu %-10s %-10s %-10s %-8s | %-10s %-10s\n",
+                      t.term.label().c_str(), statusName(t.status).c_str(), t.judged, t.ambiguous_edge,
+                      t.ambiguous_lighting, fmt(t.judged_error.max_abs).c_str(), fmt(t.judged_error.rms).c_str(),
+                      fmt(t.tolerance_max).c_str(), fmt(t.judged_error.max_ratio, "%.2f").c_str(),
+                      fmt(t.other_error.max_abs).c_str(), fmt(t.other_error.rms).c_str());
+        o << line;
+        if (t.status == Status::Fail && !t.reason.empty()) o << "      " << t.reason << "\n";
+      }
+      if (!m.reason.empty()) o << "    " << m.reason << "\n";
+    }
+  }
+  return o.str();
+}
+
+namespace {
+
+void putNumber(json& obj, const std::string& key, double v) {
+  if (std::isfinite(v)) {
+    obj[key] = v;
+  } else {
+    obj[key] = nullptr;
+    if (!obj.contains("nonfinite")) obj["nonfinite"] = json::array();
+    obj["nonfinite"].push_back(key);
+  }
+}
+
+json statsJson(const MeshErrorStats& s, bool judged) {
+  json j;
+  putNumber(j, "max_abs", s.max_abs);
+  putNumber(j, "rms", s.rms);
+  j["counted"] = s.counted;
+  j["nan_count"] = s.nan_count;
+  j["inf_count"] = s.inf_count;
+  if (judged) {
+    j["over"] = s.over;
+    putNumber(j, "max_ratio", s.max_ratio);
+  }
+  if (s.worst_valid) {
+    json w;
+    w["x"] = s.worst_x;
+    w["y"] = s.worst_y;
+    w["channel"] = std::string(1, "RGBA"[s.worst_channel]);
+    putNumber(w, "value", s.worst_value);
+    putNumber(w, "reference", s.worst_reference);
+    if (judged) putNumber(w, "tolerance", s.worst_tolerance);
+    j["worst"] = w;
+  } else {
+    j["worst"] = nullptr;
+  }
+  return j;
+}
+
+json termJson(const TermId& t) {
+  json j;
+  j["term"] = t.kindName();
+  j["label"] = t.label();
+  j["light"] = t.light >= 0 ? json(t.light) : json(nullptr);
+  return j;
+}
+
+}  // namespace
+
+nlohmann::json meshToJson(const std::vector<MeshCaseResult>& cases) {
+  json root;
+  root["mode"] = "mesh";
+  root["status"] = meshOverallStatusName(cases);
+  root["tolerance_model"] = meshToleranceModelSummary();
+  root["cases"] = json::array();
+  for (const MeshCaseResult& c : cases) {
+    json jc;
+    jc["scene"] = c.scene_name;
+    jc["scene_path"] = c.scene_path;
+    jc["width"] = c.width;
+    jc["height"] = c.height;
+    jc["pixels"] = c.pixels;
+    jc["vertices"] = c.vertices;
+    jc["triangles"] = c.triangles;
+    jc["near_edge"] = c.near_edge;
+    putNumber(jc, "reference_ms", c.reference_ms);
+    jc["interpolation"] = json::array();
+    for (const auto& e : c.interpolation) {
+      json je = termJson(e.term);
+      putNumber(je, "max_abs", e.max_abs);
+      putNumber(je, "rms", e.rms);
+      je["counted"] = e.counted;
+      je["worst"] = e.worst_x >= 0 ? json{{"x", e.worst_x}, {"y", e.worst_y}} : json(nullptr);
+      jc["interpolation"].push_back(je);
+    }
+    jc["evaluators"] = json::array();
+    for (const MeshComparison& m : c.evaluators) {
+      json je;
+      je["backend"] = m.backend;
+      je["description"] = m.description;
+      je["renderer"] = m.renderer;
+      je["version"] = m.version;
+      je["status"] = statusName(m.status);
+      je["reason"] = m.reason;
+      je["per_fragment"] = m.per_fragment;
+      je["judged_against"] = m.judged_against;
+      putNumber(je, "setup_ms", m.setup_ms);
+      putNumber(je, "render_ms", m.render_ms);
+      putNumber(je, "readback_ms", m.readback_ms);
+      json cov;
+      cov["status"] = statusName(m.coverage_status);
+      cov["reference"] = m.ref_covered;
+      cov["gl"] = m.gl_covered;
+      cov["both"] = m.both;
+      cov["only_gl"] = m.only_gl;
+      cov["only_reference"] = m.only_ref;
+      cov["away_from_edges"] = m.unexplained;
+      putNumber(cov, "mismatch_fraction", m.mismatch_fraction);
+      je["coverage"] = cov;
+      je["terms"] = json::array();
+      for (const MeshTermComparison& t : m.terms) {
+        json jt = termJson(t.term);
+        jt["status"] = statusName(t.status);
+        jt["reason"] = t.reason;
+        jt["channels"] = t.channel_count;
+        jt["judged"] = t.judged;
+        jt["ambiguous_edge"] = t.ambiguous_edge;
+        jt["ambiguous_lighting"] = t.ambiguous_lighting;
+        jt["judged_error"] = statsJson(t.judged_error, true);
+        jt["other_error"] = statsJson(t.other_error, false);
+        putNumber(jt, "tolerance_lighting", t.tolerance_lighting);
+        putNumber(jt, "tolerance_shift_max", t.tolerance_shift_max);
+        putNumber(jt, "tolerance_max", t.tolerance_max);
+        je["terms"].push_back(jt);
+      }
+      jc["evaluators"].push_back(je);
+    }
+    root["cases"].push_back(jc);
+  }
+  return root;
+}
+
+}  // namespace glp
