@@ -12,7 +12,8 @@ const glm::vec4 kWhite{1, 1, 1, 1};
 }
 
 Mesh makeSphere(int level) {
-  if (level < 1) throw std::invalid_argument("makeSphere: level must be >= 1");
+  // The upper bound keeps every index below in int range (level 4096: 1.3e8 vertices).
+  if (level < 1 || level > 4096) throw std::invalid_argument("makeSphere: level must be in [1, 4096]");
   const int slices = 4 * level, stacks = 2 * level;
   const int ring = slices + 1;  // the seam column is duplicated so the grid is regular
   Mesh m;
@@ -45,7 +46,7 @@ Mesh makeSphere(int level) {
 }
 
 Mesh makePlane(int level) {
-  if (level < 1) throw std::invalid_argument("makePlane: level must be >= 1");
+  if (level < 1 || level > 4096) throw std::invalid_argument("makePlane: level must be in [1, 4096]");
   const int n = level + 1;
   Mesh m;
   for (int i = 0; i < n; ++i) {

@@ -7,6 +7,7 @@
 #include "check.hpp"
 #include "cli.hpp"
 #include "errors.hpp"
+#include "mesh_compare.hpp"
 #include "report.hpp"
 
 namespace glp::cli {
@@ -18,6 +19,7 @@ struct RunArgs {
   bool no_images = false;
   std::string json_file;
   std::string backends;
+  std::string mode = "samples";
   bool quiet = false;
 };
 
@@ -37,12 +39,15 @@ int runCommand(const RunArgs& a) {
   CheckOptions opt;
   if (!a.no_images) opt.out_dir = a.out_dir;
 
+  const bool samples_mode = a.mode != "mesh", mesh_mode = a.mode != "samples";
   std::vector<CaseResult> cases;
+  std::vector<MeshCaseResult> mesh_cases;
   const bool progress = stdoutIsTerminal() && !a.quiet;
   for (size_t i = 0; i < scenes.size(); ++i) {
     if (progress)
       std::fprintf(stderr, "\r[%zu/%zu] %s ...\x1b[K", i + 1, scenes.size(), scenes[i].name.c_str());
-    cases.push_back(checkScene(scenes[i], backends, opt));
+    if (samples_mode) cases.push_back(checkScene(scenes[i], backends, opt));
+    if (mesh_mode) mesh_cases.push_back(checkSceneMesh(scenes[i], backends));
   }
   if (progress) std::fprintf(stderr, "\r\x1b[K");
   const double wall_ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
@@ -56,13 +61,15 @@ int runCommand(const RunArgs& a) {
       }
 
   if (!a.json_file.empty()) {
-    nlohmann::json j = toJson(cases);
+    nlohmann::json j = samples_mode ? toJson(cases) : meshToJson(mesh_cases);
+    if (samples_mode && mesh_mode) j["mesh"] = meshToJson(mesh_cases);
     j["wall_ms"] = wall_ms;
     j["gl_evaluator_ms"] = gl_ms;
     writeFileAtomic(a.json_file, j.dump(2) + "\n");
   }
   if (!a.quiet) {
-    std::cout << formatTextReport(cases);
+    if (samples_mode) std::cout << formatTextReport(cases);
+    if (mesh_mode) std::cout << (samples_mode ? "\nmesh mode (the real triangles):\n" : "") << formatMeshText(mesh_cases);
     if (!opt.out_dir.empty()) std::cout << "images: " << opt.out_dir << "/<scene>/<evaluator>/<term>.{png,exr}, error maps <term>.error.{png,exr}\n";
     if (!a.json_file.empty()) std::cout << "json: " << a.json_file << "\n";
     char line[256];
@@ -77,8 +84,9 @@ int runCommand(const RunArgs& a) {
       std::cerr << "glparity: requested evaluator " << id << " is unavailable: " << why << "\n";
     return kExitUnavailable;
   }
-  const std::string overall = overallStatusName(cases);
-  return overall == "fail" ? kExitFail : kExitPass;
+  const bool failed = (samples_mode && overallStatusName(cases) == "fail") ||
+                      (mesh_mode && meshOverallStatusName(mesh_cases) == "fail");
+  return failed ? kExitFail : kExitPass;
 }
 
 GLP_REGISTER_COMMAND("run", 10, [](CLI::App& app) -> std::function<int()> {
@@ -92,6 +100,12 @@ GLP_REGISTER_COMMAND("run", 10, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--json", a->json_file, "Write the machine-readable report here");
   sub->add_option("--backends", a->backends,
                   "Comma-separated evaluator ids or globs (see `glparity backends`); naming one makes its absence exit code 3");
+  sub->add_option("--mode", a->mode,
+                  "samples: one lighting sample per pixel, identical in every evaluator (lighting error only); "
+                  "mesh: the real triangles (Gouraud per vertex, or per fragment), judged against the reference of "
+                  "the same kind, coverage counted apart; both")
+      ->check(CLI::IsMember({"samples", "mesh", "both"}))
+      ->capture_default_str();
   sub->add_flag("-q,--quiet", a->quiet, "Print nothing but errors");
   return [a] { return runCommand(*a); };
 });

@@ -87,22 +87,17 @@ struct DuplicateKey {
   std::string key;
 };
 
-enum class Find { Depth, DuplicateKey, Literal };
+enum class Find { Depth, DuplicateKey };
 
-/// Offset of the first container opened deeper than kMaxJsonDepth, of the first key
-/// repeated in one object, or of the first literal (number, true, ...) equal to
-/// `literal`; npos when there is none. Only used on text that nlohmann has parsed
+/// Offset of the first container opened deeper than kMaxJsonDepth, or of the first
+/// key repeated in one object; npos when there is none. Only used on text that nlohmann has parsed
 /// without error up to the place looked for, so a simple scanner is exact there.
-size_t locate(const std::string& text, Find what, const std::string& literal = "") {
+size_t locate(const std::string& text, Find what) {
   struct Frame {
     bool object = false, expect_key = false;
     std::set<std::string> keys;
   };
   std::vector<Frame> stack;
-  auto isPunct = [](char c) {
-    return c == '{' || c == '}' || c == '[' || c == ']' || c == ':' || c == ',' || c == '"' || c == ' ' ||
-           c == '\t' || c == '\n' || c == '\r';
-  };
   size_t i = 0;
   while (i < text.size()) {
     const char c = text[i];
@@ -129,17 +124,74 @@ size_t locate(const std::string& text, Find what, const std::string& literal = "
       if (!stack.empty()) stack.pop_back();
     } else if (c == ',') {
       if (!stack.empty() && stack.back().object) stack.back().expect_key = true;
-    } else if (!isPunct(c)) {
-      size_t j = i;
-      while (j < text.size() && !isPunct(text[j])) ++j;
-      if (what == Find::Literal && text.compare(i, j - i, literal) == 0) return i;
-      i = j;
-      continue;
     }
     ++i;
   }
   return std::string::npos;
 }
+
+/// nlohmann SAX events -> a json tree, refusing deep nesting and duplicate keys.
+struct JsonBuilder {
+  json root;
+  std::vector<json*> open;                 // containers being filled
+  std::vector<std::set<std::string>> keys;  // keys of the open objects
+  json* slot = nullptr;                    // where an object's next value goes
+  size_t error_byte = 0;
+  int error_id = 0;
+  std::string error_what;
+
+  json* put(json&& v) {
+    if (open.empty()) {
+      root = std::move(v);
+      return &root;
+    }
+    json& top = *open.back();
+    if (top.is_array()) {
+      top.push_back(std::move(v));
+      return &top.back();
+    }
+    *slot = std::move(v);
+    return slot;
+  }
+  bool null() { return put(json(nullptr)), true; }
+  bool boolean(bool v) { return put(json(v)), true; }
+  bool number_integer(json::number_integer_t v) { return put(json(v)), true; }
+  bool number_unsigned(json::number_unsigned_t v) { return put(json(v)), true; }
+  bool number_float(json::number_float_t v, const std::string&) { return put(json(v)), true; }
+  bool string(std::string& v) { return put(json(std::move(v))), true; }
+  bool binary(json::binary_t& v) { return put(json(std::move(v))), true; }
+  bool start_object(std::size_t) {
+    if (open.size() >= size_t(kMaxJsonDepth)) throw TooDeep{};
+    open.push_back(put(json::object()));
+    keys.emplace_back();
+    return true;
+  }
+  bool key(std::string& k) {
+    if (!keys.back().insert(k).second) throw DuplicateKey{k};
+    slot = &(*open.back())[k];
+    return true;
+  }
+  bool end_object() {
+    open.pop_back();
+    keys.pop_back();
+    return true;
+  }
+  bool start_array(std::size_t) {
+    if (open.size() >= size_t(kMaxJsonDepth)) throw TooDeep{};
+    open.push_back(put(json::array()));
+    return true;
+  }
+  bool end_array() {
+    open.pop_back();
+    return true;
+  }
+  bool parse_error(std::size_t byte, const std::string&, const nlohmann::detail::exception& ex) {
+    error_byte = byte;
+    error_id = ex.id;
+    error_what = ex.what();
+    return false;
+  }
+};
 
 }  // namespace
 
@@ -176,6 +228,12 @@ std::string readFileCapped(const std::string& path, size_t max_bytes, const char
   if (fs::is_directory(st)) throw InputError(path, "", std::string("is a directory, not a ") + what + " file");
   if (!fs::is_regular_file(st))
     throw InputError(path, "", std::string("is not a regular file (a device, pipe or socket), not a ") + what + " file");
+  auto tooLarge = [&] {
+    return InputError(path, "", std::string(what) + " file is larger than " + std::to_string(max_bytes >> 20) +
+                                    " MiB (memory cap)");
+  };
+  const auto size = fs::file_size(path, ec);
+  if (!ec && size > max_bytes) throw tooLarge();
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", std::string("cannot open ") + what + " file (permission denied?)");
   // Read at most max_bytes + 1: the size on disk may be wrong (/proc) or change.
@@ -184,9 +242,7 @@ std::string readFileCapped(const std::string& path, size_t max_bytes, const char
   while (in) {
     in.read(buf, sizeof buf);
     text.append(buf, size_t(in.gcount()));
-    if (text.size() > max_bytes)
-      throw InputError(path, "", std::string(what) + " file is larger than " + std::to_string(max_bytes >> 20) +
-                                     " MiB (memory cap)");
+    if (text.size() > max_bytes) throw tooLarge();
   }
   if (in.bad()) throw InputError(path, "", std::string("cannot read ") + what + " file (I/O error)");
   return text;
@@ -209,51 +265,37 @@ json parseJsonText(const std::string& text, const std::string& file) {
   if (text.find_first_not_of(" \t\r\n") == std::string::npos)
     throw InputError(file, "line 1, column 1", "empty file (expected a JSON object)");
 
-  // Depth and duplicate keys are checked while parsing (the callback sees each
-  // container and key as it opens), so a 16 MiB "[[[[..." stops at level 33.
-  std::vector<std::set<std::string>> keys;
-  const json::parser_callback_t cb = [&keys](int depth, json::parse_event_t ev, json& parsed) {
-    switch (ev) {
-      case json::parse_event_t::object_start:
-      case json::parse_event_t::array_start:
-        if (depth >= kMaxJsonDepth) throw TooDeep{};
-        keys.emplace_back();
-        break;
-      case json::parse_event_t::object_end:
-      case json::parse_event_t::array_end:
-        if (!keys.empty()) keys.pop_back();
-        break;
-      case json::parse_event_t::key:
-        if (!keys.empty() && parsed.is_string() && !keys.back().insert(parsed.get<std::string>()).second)
-          throw DuplicateKey{parsed.get<std::string>()};
-        break;
-      default:
-        break;
-    }
-    return true;
-  };
+  // Depth and duplicate keys are checked while parsing, so a 16 MiB "[[[[..." stops
+  // at level 33. (A SAX handler, not nlohmann's parser callback: that one rescans
+  // the parent array at every closing brace, quadratic in [{}, {}, ...].)
+  JsonBuilder b;
+  bool ok = false;
   try {
-    return json::parse(text, cb);
+    ok = json::sax_parse(text, &b);
   } catch (const TooDeep&) {
     throw InputError(file, lineColumn(text, locate(text, Find::Depth)),
                      "nested deeper than " + std::to_string(kMaxJsonDepth) + " levels (scene files need 6)");
   } catch (const DuplicateKey& d) {
     throw InputError(file, lineColumn(text, locate(text, Find::DuplicateKey)),
                      "duplicate key " + inQuotes(d.key) + " in one object (JSON leaves its meaning open)");
-  } catch (const json::parse_error& e) {
-    // e.byte is the 1-based index of the last character read.
-    throw InputError(file, lineColumn(text, e.byte == 0 ? 0 : e.byte - 1), printable(stripPrefix(e.what()), 300));
-  } catch (const json::exception& e) {
-    // Number overflow (1e999) carries no position: locate the literal it quotes.
-    const std::string msg = stripPrefix(e.what());
-    std::string where;
-    const size_t q1 = msg.find('\''), q2 = msg.rfind('\'');
-    if (q1 != std::string::npos && q2 > q1) {
-      const size_t at = locate(text, Find::Literal, msg.substr(q1 + 1, q2 - q1 - 1));
-      if (at != std::string::npos) where = lineColumn(text, at);
-    }
-    throw InputError(file, where, printable(msg, 300) + " (GL takes finite floats)");
   }
+  if (!ok) {
+    // b.error_byte is the 1-based index of the last character read.
+    const std::string raw = stripPrefix(b.error_what);
+    size_t at = b.error_byte == 0 ? 0 : b.error_byte - 1;
+    std::string msg = printable(raw, 300);
+    if (b.error_id == 406) {
+      // Number overflow (1e999): point at the literal's start, not past its end.
+      msg += " (GL takes finite floats)";
+      const size_t q1 = raw.find('\''), q2 = raw.rfind('\'');
+      if (q1 != std::string::npos && q2 > q1 + 1) {
+        const size_t start = text.rfind(raw.substr(q1 + 1, q2 - q1 - 1), at);
+        if (start != std::string::npos) at = start;
+      }
+    }
+    throw InputError(file, lineColumn(text, at), msg);
+  }
+  return std::move(b.root);
 }
 
 std::string child(const std::string& ptr, std::string_view key) {

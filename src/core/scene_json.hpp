@@ -25,7 +25,7 @@ inline constexpr int kMaxImageSide = 4096;                       // so width*hei
 inline constexpr size_t kMaxMeshVertices = size_t(1) << 22;      // 4M (sphere level 512: 2.1M)
 inline constexpr size_t kMaxMeshTriangles = size_t(1) << 23;     // 8M (sphere level 512: 4.2M)
 inline constexpr size_t kMaxVariants = 1024;
-inline constexpr size_t kMaxSceneMeshBytes = size_t(1) << 30;    // all variants' meshes together
+inline constexpr size_t kMaxSceneMeshBytes = size_t(512) << 20;  // all variants' meshes together
 
 /// `s` fit for a message: control characters and bytes that are not UTF-8 become
 /// \xNN, and text past `max_bytes` is cut off with "...".

@@ -131,17 +131,19 @@ Mesh readMesh(const Reader& rd, const json& root, const std::string& scene_dir, 
     if (given.find('\0') != std::string::npos) rd.fail("/mesh/path", "the mesh path contains a NUL character");
     fs::path path = given;
     if (path.is_relative()) path = fs::path(scene_dir) / path;
-    const std::string shown = inQuotes(path.lexically_normal().string());
-    std::string ext = path.extension().string();
-    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-    if (ext != ".json" && ext != ".obj")
-      rd.fail("/mesh/path", "mesh file " + shown + ": unknown mesh file type " +
-                                (ext.empty() ? std::string("(no extension)") : inQuotes(ext)) + " (expected .json or .obj)");
+    const std::string shown = inQuotes(given) + (fs::path(given).is_relative()
+                                                     ? " (in " + inQuotes(fs::path(scene_dir).lexically_normal().string()) + ")"
+                                                     : std::string());
     std::error_code ec;
     const fs::file_status st = fs::status(path, ec);
     if (ec || !fs::exists(st)) rd.fail("/mesh/path", "mesh file " + shown + " not found");
     if (fs::is_directory(st)) rd.fail("/mesh/path", "mesh file " + shown + " is a directory");
     if (!fs::is_regular_file(st)) rd.fail("/mesh/path", "mesh file " + shown + " is not a regular file");
+    std::string ext = path.extension().string();
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    if (ext != ".json" && ext != ".obj")
+      rd.fail("/mesh/path", "mesh file " + shown + ": unknown mesh file type " +
+                                (ext.empty() ? std::string("(no extension)") : inQuotes(ext)) + " (expected .json or .obj)");
     m = loadCached(path.lexically_normal().string(), cache);
   }
 

@@ -104,11 +104,9 @@ VertexLighting lightVertices(const Scene& sc, const ref::Plan<double>& plan) {
 /// The Gouraud reference at the samples `ps` ([term][4*sample]); `vmax` (optional)
 /// gets max_k |vertex value| per term and channel.
 std::vector<std::vector<double>> gouraudAt(const SampleSet& ps, const Mesh& m, const VertexLighting& vl,
-                                           const std::vector<TermId>& terms, bool clamp,
-                                           std::vector<std::vector<float>>* vmax) {
+                                           const std::vector<TermId>& terms, bool clamp) {
   const size_t n = ps.size();
   std::vector<std::vector<double>> g(terms.size(), std::vector<double>(4 * n, 0.0));
-  if (vmax) vmax->assign(terms.size(), std::vector<float>(4 * n, 0.0f));
   for (size_t i = 0; i < n; ++i) {
     const glm::uvec3 tri = m.triangles[ps.triangle[i]];
     const bool front = ps.front_facing[i] != 0;
@@ -117,17 +115,12 @@ std::vector<std::vector<double>> gouraudAt(const SampleSet& ps, const Mesh& m, c
     const double b[3] = {ps.bary[0][i], ps.bary[1][i], ps.bary[2][i]};
     for (size_t t = 0; t < terms.size(); ++t) {
       double* dst = &g[t][4 * i];
-      float* mx = vmax ? &(*vmax)[t][4 * i] : nullptr;
       if (terms[t].kind != TermKind::Sum) {
         const std::vector<double>& v = vl.ev.values[t];
         for (int c = 0; c < 4; ++c) {
-          double acc = 0, big = 0;
-          for (int k = 0; k < 3; ++k) {
-            acc += b[k] * v[4 * idx[k] + c];
-            big = std::max(big, std::abs(v[4 * idx[k] + c]));
-          }
+          double acc = 0;
+          for (int k = 0; k < 3; ++k) acc += b[k] * v[4 * idx[k] + c];
           dst[c] = acc;
-          if (mx) mx[c] = float(big);
         }
         continue;
       }
@@ -144,16 +137,113 @@ std::vector<std::vector<double>> gouraudAt(const SampleSet& ps, const Mesh& m, c
       dst[1] = rgb.y;
       dst[2] = rgb.z;
       dst[3] = P.w;
-      if (mx) {
-        for (int k = 0; k < 3; ++k) {
-          const glm::dvec3 c = glm::dvec3(vl.P[idx[k]]) + vl.S[idx[k]];
-          for (int ch = 0; ch < 3; ++ch) mx[ch] = std::max(mx[ch], float(std::abs(c[ch])));
-          mx[3] = std::max(mx[3], float(std::abs(vl.P[idx[k]].w)));
-        }
-      }
     }
   }
   return g;
+}
+
+/// Window position and 1/w of every mesh vertex, as GL's viewport transform gives them.
+struct WindowVertex {
+  double x = 0, y = 0, q = 0;
+};
+
+/// Forward-error bound of a float plane-equation interpolator at window point (x, y):
+/// the plane through (X_k, Y_k, f_k) evaluated as a0 + fx·x + fy·y with its origin at
+/// window (0, 0), where a0, fx, fy were solved in float from the vertices. Returns
+/// the magnitude M with |error| ≤ kInterpUnits·u·M: |a0| + |fx·x| + |fy·y| (the
+/// evaluation) plus Σ|f_k| times the lever of the coefficients' own error,
+/// (|x−X0|(|e1y|+|e2y|) + |y−Y0|(|e1x|+|e2x|)) / |area|.
+struct PlaneBound {
+  double X0, Y0, e1x, e1y, e2x, e2y, area, lever, x, y;
+  PlaneBound(const WindowVertex* v, double px, double py)
+      : X0(v[0].x), Y0(v[0].y), e1x(v[1].x - v[0].x), e1y(v[1].y - v[0].y), e2x(v[2].x - v[0].x),
+        e2y(v[2].y - v[0].y), area(e1x * e2y - e2x * e1y), x(px), y(py) {
+    lever = (std::abs(x - X0) * (std::abs(e1y) + std::abs(e2y)) + std::abs(y - Y0) * (std::abs(e1x) + std::abs(e2x))) /
+            std::abs(area);
+  }
+  double magnitude(double f0, double f1, double f2) const {
+    const double fx = ((f1 - f0) * e2y - (f2 - f0) * e1y) / area;
+    const double fy = ((f2 - f0) * e1x - (f1 - f0) * e2x) / area;
+    const double a0 = f0 - fx * X0 - fy * Y0;
+    return std::abs(a0) + std::abs(fx * x) + std::abs(fy * y) + (std::abs(f0) + std::abs(f1) + std::abs(f2)) * lever;
+  }
+};
+
+/// Samples-mode input error, in u, that the samples-mode tolerance model charges the
+/// lighting inputs (transform + normalize, tolerance_constants).
+constexpr double kSamplesInputUnits = tolerance_constants::kTransform + tolerance_constants::kNormRadial;
+
+/// Perspective-correct interpolation c = (c/w)(x,y) / (1/w)(x,y) in float: both planes
+/// round by PlaneBound, the division by 2.5 ULP:
+///   |δc| ≤ kInterpUnits·u·(M(c/w) + |c|·M(1/w)) / (1/w) + 5u·|c|.
+/// `rounding` gets that bound for the Gouraud colours ([term][4*sample]; the Sum adds the
+/// primary's and the secondary's); `input_factor` the per-fragment lighting factor
+/// 1 + ε/kSamplesInputUnits, ε (in u) the larger relative bound of the interpolated
+/// eye-space position and normal.
+void interpolationRounding(const Scene& sc, const SampleSet& ps, const VertexLighting& vl,
+                           const std::vector<TermId>& terms, std::vector<std::vector<float>>& rounding,
+                           std::vector<float>& input_factor) {
+  const Mesh& m = sc.mesh;
+  const size_t n = ps.size();
+  const glm::dmat4 clipFromObject = sc.clipFromEye * sc.eyeFromObject;
+  std::vector<WindowVertex> wv(m.positions.size());
+  for (size_t v = 0; v < wv.size(); ++v) {
+    const glm::dvec4 c = clipFromObject * glm::dvec4(glm::dvec3(m.positions[v]), 1.0);
+    wv[v] = {(c.x / c.w + 1) * 0.5 * sc.width, (c.y / c.w + 1) * 0.5 * sc.height, 1.0 / c.w};
+  }
+  const glm::dmat3 m3(sc.eyeFromObject);
+  const double m3norm = std::sqrt(glm::dot(m3[0], m3[0]) + glm::dot(m3[1], m3[1]) + glm::dot(m3[2], m3[2]));
+  const bool has_normals = m.normals.size() == m.positions.size();
+  rounding.assign(terms.size(), std::vector<float>(4 * n, 0.0f));
+  input_factor.assign(n, 1.0f);
+  for (size_t i = 0; i < n; ++i) {
+    const glm::uvec3 tri = m.triangles[ps.triangle[i]];
+    const WindowVertex v[3] = {wv[tri[0]], wv[tri[1]], wv[tri[2]]};
+    const PlaneBound pb(v, ps.px[i] + ps.offset_x, ps.py[i] + ps.offset_y);
+    const double b[3] = {ps.bary[0][i], ps.bary[1][i], ps.bary[2][i]};
+    // 1/w at the pixel from the perspective-correct barycentrics: q = 1 / Σ b_k w_k.
+    const double q = 1.0 / (b[0] / v[0].q + b[1] / v[1].q + b[2] / v[2].q);
+    const double Mq = pb.magnitude(v[0].q, v[1].q, v[2].q);
+    auto bound = [&](double f0, double f1, double f2) {
+      const double c = b[0] * f0 + b[1] * f1 + b[2] * f2;
+      const double Mp = pb.magnitude(f0 * v[0].q, f1 * v[1].q, f2 * v[2].q);
+      return kInterpUnits * u * (Mp + std::abs(c) * Mq) / q + 5 * u * std::abs(c);
+    };
+    const bool front = ps.front_facing[i] != 0;
+    size_t idx[3];
+    for (int k = 0; k < 3; ++k) idx[k] = vl.index(tri[k], front);
+    for (size_t t = 0; t < terms.size(); ++t) {
+      float* dst = &rounding[t][4 * i];
+      if (terms[t].kind != TermKind::Sum) {
+        const std::vector<double>& val = vl.ev.values[t];
+        for (int c = 0; c < 4; ++c)
+          dst[c] = float(bound(val[4 * idx[0] + c], val[4 * idx[1] + c], val[4 * idx[2] + c]));
+        continue;
+      }
+      for (int c = 0; c < 3; ++c)
+        dst[c] = float(bound(vl.P[idx[0]][c], vl.P[idx[1]][c], vl.P[idx[2]][c]) +
+                       bound(vl.S[idx[0]][c], vl.S[idx[1]][c], vl.S[idx[2]][c]));
+      dst[3] = float(bound(vl.P[idx[0]].w, vl.P[idx[1]].w, vl.P[idx[2]].w));
+    }
+    // Per fragment: the interpolated object-space position and normal.
+    double dp = 0, dn = 0;
+    glm::dvec3 p(0), nn(0);
+    for (int c = 0; c < 3; ++c) {
+      const double p0 = m.positions[tri[0]][c], p1 = m.positions[tri[1]][c], p2 = m.positions[tri[2]][c];
+      dp += bound(p0, p1, p2);
+      p[c] = b[0] * p0 + b[1] * p1 + b[2] * p2;
+      if (has_normals) {
+        const double n0 = m.normals[tri[0]][c], n1 = m.normals[tri[1]][c], n2 = m.normals[tri[2]][c];
+        dn += bound(n0, n1, n2);
+        nn[c] = b[0] * n0 + b[1] * n1 + b[2] * n2;
+      }
+    }
+    const double veye = glm::length(glm::dvec3(sc.eyeFromObject * glm::dvec4(p, 1.0)));
+    const double eps_p = veye > 0 ? m3norm * dp / veye : 0;
+    const double nl = glm::length(nn);
+    const double eps_n = nl > 0 ? dn / nl : 0;
+    input_factor[i] = float(1 + std::max(eps_p, eps_n) / (kSamplesInputUnits * u));
+  }
 }
 
 std::vector<int32_t> pixelMap(const SampleSet& s) {
@@ -180,8 +270,8 @@ MeshReference buildMeshReference(const Scene& scene) {
   const ref::Plan<double> plan = ref::makePlan<double>(scene.state, scene.eyeFromObject);
   const VertexLighting vl = lightVertices(scene, plan);
   r.lit_vertices = vl.set.size();
-  std::vector<std::vector<float>> vmax;
-  r.gouraud = gouraudAt(r.pixels, mesh, vl, r.terms, plan.clamp, &vmax);
+  r.gouraud = gouraudAt(r.pixels, mesh, vl, r.terms, plan.clamp);
+  interpolationRounding(scene, r.pixels, vl, r.terms, r.rounding_gouraud, r.per_fragment_factor);
   r.pixel_tolerance = deriveTolerances(scene, r.pixels, r.per_pixel);
   r.vertex_tolerance = deriveTolerances(scene, vl.set, vl.ev);
   const std::vector<uint32_t> weld = weldVertices(mesh);
@@ -199,7 +289,7 @@ MeshReference buildMeshReference(const Scene& scene) {
                                             scene.height, kPixelCentre + mv[0], kPixelCentre + mv[1]);
     const std::vector<int32_t> map = pixelMap(ps);
     const ref::SampleEvaluation<double> ev = ref::evaluateSamples<double>(scene.state, scene.eyeFromObject, ps);
-    const std::vector<std::vector<double>> g = gouraudAt(ps, mesh, vl, r.terms, plan.clamp, nullptr);
+    const std::vector<std::vector<double>> g = gouraudAt(ps, mesh, vl, r.terms, plan.clamp);
     auto& acc_pp = mv[0] != 0 ? dx_pp : dy_pp;
     auto& acc_g = mv[0] != 0 ? dx_g : dy_g;
     for (size_t p = 0; p < map.size(); ++p) {
@@ -244,8 +334,8 @@ MeshReference buildMeshReference(const Scene& scene) {
         const size_t a = 4 * i + size_t(c);
         r.shift_per_pixel[t][a] = dx_pp[t][a] + dy_pp[t][a];
         r.shift_gouraud[t][a] = dx_g[t][a] + dy_g[t][a];
-        r.tol_per_pixel[t][a] = float(kPerFragmentLightingFactor * tp.abs[size_t(c)] + r.shift_per_pixel[t][a]);
-        r.tol_gouraud[t][a] = float(tv.abs[size_t(c)] + kInterpUnits * u * vmax[t][a] + r.shift_gouraud[t][a]);
+        r.tol_per_pixel[t][a] = float(r.per_fragment_factor[i] * tp.abs[size_t(c)] + r.shift_per_pixel[t][a]);
+        r.tol_gouraud[t][a] = float(tv.abs[size_t(c)] + r.rounding_gouraud[t][a] + r.shift_gouraud[t][a]);
       }
     }
   }
@@ -365,10 +455,6 @@ MeshComparison compareMesh(const MeshReference& ref, const MeshRenderOutput& out
     const auto& tol = out.per_fragment ? ref.tol_per_pixel[t] : ref.tol_gouraud[t];
     const auto& shift = out.per_fragment ? ref.shift_per_pixel[t] : ref.shift_gouraud[t];
     const auto& amb = out.per_fragment ? ref.amb_per_pixel[t] : ref.amb_gouraud[t];
-    const ToleranceInfo& light = out.per_fragment ? ref.pixel_tolerance.terms[t] : ref.vertex_tolerance.terms[t];
-    const double factor = out.per_fragment ? kPerFragmentLightingFactor : 1.0;
-    tc.tolerance_lighting = factor * light.maxAbs();
-    if (cc == 4) tc.tolerance_lighting = std::max(tc.tolerance_lighting, factor * light.abs[3]);
     const std::vector<float>& img = out.passes[t];
     double s2j = 0, s2o = 0;
     for (size_t i = 0; i < n; ++i) {
@@ -386,6 +472,7 @@ MeshComparison compareMesh(const MeshReference& ref, const MeshRenderOutput& out
         const double v = img[4 * p + size_t(c)];
         tc.tolerance_max = std::max(tc.tolerance_max, double(tol[a]));
         tc.tolerance_shift_max = std::max(tc.tolerance_shift_max, double(shift[a]));
+        tc.tolerance_lighting = std::max(tc.tolerance_lighting, double(tol[a]) - double(shift[a]));
         addError(tc.judged_error, s2j, v, J[a], tol[a], true, x, y, c);
         addError(tc.other_error, s2o, v, O[a], 0, false, x, y, c);
       }
@@ -516,8 +603,9 @@ std::string meshToleranceModelSummary() {
          "reference (vertices lit in double, colours interpolated perspective-correctly; primary and secondary "
          "clamped at the vertex, summed and clamped per fragment), per-fragment ones against the per-pixel "
          "reference (the double equation at the interpolated position and normal), both at the pixel centres. "
-         "Tolerance = samples-mode tolerance (at the vertices for Gouraud; at the pixels, doubled, for per-pixel) "
-         "+ 8u*max|vertex value| (Gouraud: float interpolation) + the change of the reference when the sample "
+         "Tolerance = samples-mode tolerance (Gouraud: at the vertices, plus 8u of the magnitudes of the float "
+         "plane equations that interpolate c/w and 1/w from the window origin; per-pixel: at the pixels, scaled by "
+         "1 + the interpolated position's and normal's relative error / 12u) + the change of the reference when the sample "
          "point moves by 1/256 px along x plus along y (snapped and float-rounded vertex positions). Pixels "
          "whose moved sample leaves the coverage, changes facing or reaches a triangle sharing no vertex are "
          "near an edge and counted apart, as are lighting steps; coverage differences are counted apart and "

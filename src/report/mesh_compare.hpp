@@ -20,18 +20,23 @@
 // Coverage is counted apart: pixels covered by only one side.
 //
 // Tolerance of pixel i, term t, channel c (u = 2^-24):
-//   Gouraud:   T_vertex[t][c]                       samples-mode tolerance (tolerance.hpp)
-//                                                   derived at the mesh's vertices: each lit
-//                                                   vertex colour is within it, and a convex
-//                                                   combination cannot leave it
-//            + kInterpUnits·u·max_k |c_k|           float interpolation (plane equation,
-//                                                   a/w, the division by 1/w)
-//            + Δ_i                                  position uncertainty (below)
-//   per-pixel: kPerFragmentLightingFactor·T_pixel[t][c]   samples-mode tolerance at the pixel
-//                                                   samples, doubled: the fragment stage lights
-//                                                   inputs that were interpolated in float,
-//                                                   which adds about the float error of the
-//                                                   transforms that tolerance already counts
+//   Gouraud:   T_vertex[t][c]         the samples-mode tolerance (tolerance.hpp) derived at
+//                                     the mesh's vertices: every lit vertex colour is within
+//                                     it, and a convex combination cannot leave it
+//            + R_i                    float interpolation: GL interpolates c/w and 1/w with
+//                                     plane equations a0 + ax·x + ay·y solved in float and
+//                                     evaluated from the window origin, then divides; each
+//                                     plane is charged kInterpUnits·u of its magnitude
+//                                     |a0| + |ax·x| + |ay·y| + Σ|f_k|·lever (the lever carries
+//                                     the coefficients' own rounding to the pixel), the
+//                                     division 2.5 ULP (the Sum: primary and secondary apart)
+//            + Δ_i
+//   per-pixel: F_i·T_pixel[t][c]      the samples-mode tolerance at the pixel samples, scaled
+//                                     by F_i = 1 + ε_i / (kTransform + kNormRadial): the
+//                                     model charges the lighting inputs 12u of error, and the
+//                                     fragment stage's inputs carry ε_i more (the same plane
+//                                     bound for the interpolated position, relative to the
+//                                     eye distance, and normal, relative to its length)
 //            + Δ_i
 //   Δ_i = max(|r(+δx) − r|, |r(−δx) − r|) + max(|r(+δy) − r|, |r(−δy) − r|), the
 //   reference of the same kind re-rasterized with the sample point moved by
@@ -69,11 +74,10 @@ namespace mesh_tolerance_constants {
 /// ≤ 1/512, ≤ √2/512 ≈ 0.0028 px in all) and the float transform moves them by about
 /// 5u·|window coordinate| ≈ 3e-4 px at 1024 px; 1/256 px bounds both.
 inline constexpr double kPositionPx = 1.0 / 256;
-/// Float interpolation of a varying: plane equation (3 roundings), a/w and the division
-/// by the interpolated 1/w (2.5 ULP): ≤ 8u of the largest |vertex value|.
+/// Float plane-equation interpolation, charged in u of the plane's magnitude: the
+/// evaluation a0 + ax·x + ay·y (2 products, 2 sums: 4u), the products f_k/w_k (1u), the
+/// coefficients (differences, 2 products, a difference, the division: ≤ 3u at the lever).
 inline constexpr double kInterpUnits = 8;
-/// The per-pixel kind doubles the samples-mode tolerance (see the file comment).
-inline constexpr double kPerFragmentLightingFactor = 2;
 /// Unexplained coverage differences allowed, as a fraction of the reference's covered
 /// pixels (0: every one fails).
 inline constexpr double kMaxUnexplainedCoverage = 0;
@@ -95,6 +99,8 @@ struct MeshReference {
   CaseTolerance vertex_tolerance;             // ... at the lit vertices
   std::vector<std::vector<float>> tol_per_pixel, tol_gouraud;   // [term][4*sample], total
   std::vector<std::vector<float>> shift_per_pixel, shift_gouraud;  // [term][4*sample]: Δ_i
+  std::vector<std::vector<float>> rounding_gouraud;  // [term][4*sample]: R_i
+  std::vector<float> per_fragment_factor;            // [sample]: F_i
   std::vector<std::vector<uint8_t>> amb_per_pixel, amb_gouraud;    // [term][sample]: 0 = judged
   std::vector<uint8_t> near_edge;             // [sample]
   std::vector<uint8_t> coverage_ambiguous;    // width*height: coverage changes under the moves
@@ -131,7 +137,7 @@ struct MeshTermComparison {
   size_t ambiguous_lighting = 0;  // covered by both, near a lighting step (not near an edge)
   MeshErrorStats judged_error;    // against the reference of the evaluator's kind
   MeshErrorStats other_error;     // against the other reference (reported, not judged)
-  double tolerance_lighting = 0;  // max over RGB of the lighting part of the tolerance
+  double tolerance_lighting = 0;  // largest lighting + rounding part (tolerance − Δ_i) over judged pixels
   double tolerance_shift_max = 0; // largest Δ_i over judged pixels
   double tolerance_max = 0;       // largest total tolerance over judged pixels
 };

@@ -11,14 +11,16 @@
 //   ΔK = the same with ±K ULPs (K = kBackwardUlps): a correct float implementation is
 //        the exact result of inputs perturbed by a few ULPs, which also decides on
 //        which side of a step (n·VP = 0, the cone edge) a sample near it may land
-//   ΔF = max over trials |ref_float(x') − ref(x)|: what the reference computed in float
-//        (a correct float implementation of the same formulas) gets there, which
-//        carries the rounding inside the formulas (VP + VPe cancelling, ...)
+//   ΔF = max over trials |ref_F24(x') − ref(x)|: the reference with every operation
+//        rounded to float's 24-bit significand but double's exponent range
+//        (stability_f24.cpp): the rounding a correct float implementation of the spec's
+//        formulas cannot avoid (VP + VPe cancelling near h = 0, ...), without float's
+//        overflow and flush (|v|^2 beyond ~1.8e19 or below ~1e-19), which are judged
 //   κ  = Δ1 / (2u · max(|ref|, tiny)): the empirical condition number
 //   B  = max(K·Δ1, ΔK, kFloatTrialFactor·ΔF, kMinRelative·u·|ref|) + pow + floor
 //        where pow is the precision GLSL grants pow = exp2(y·log2 x) (with llvmpipe's
-//        18-bit polynomials, tolerance.hpp) and floor = kFloorUlps ULPs of the term's
-//        peak (at least FLT_MIN: denormals may flush)
+//        18-bit polynomials, tolerance.hpp) and floor = kFloorUlps · FLT_MIN (results
+//        below FLT_MIN may flush to zero)
 //   Bwc = kWellConditioned·u·|ref| + pow + floor: what a well-conditioned input allows.
 // Verdicts (per sample, term and channel; a case × evaluator takes the worst):
 //   undefined       GL leaves the result unspecified (the double reference is NaN/Inf,
@@ -56,6 +58,11 @@ struct SampleNote {
   std::string label;       // short, e.g. "n.h=-1e-08"
   bool undefined = false;  // placed on a configuration GL leaves unspecified
   std::string undefined_reason;
+  /// Defined, but so close to a degenerate configuration that the double reference's
+  /// own formula loses more than 1e-12 there (e.g. h = VP + VPe formed from rounded unit
+  /// vectors at |h| < 1e-4: ~1e-16/|h|). Judged as usual (the double's error stays far
+  /// below the float bound), left out of the 1e-12 self-agreement and reported apart.
+  bool reference_limited = false;
 };
 
 /// One case: a scene (state, modelview, projection, image size) and its samples,
@@ -79,6 +86,11 @@ struct Case {
   /// normals): no scene file.
   bool replayable = true;
   std::string not_replayable_reason;
+  std::string scene_file;  // "scenes/stability/<name>.json" (relative to the source tree), "" if none
+  /// Lights whose inputs GL leaves unspecified (an Inf position): their terms and the
+  /// Sum are undefined at every sample.
+  std::vector<int> undefined_lights;
+  std::string undefined_lights_reason;
   /// Colours outside [0,1] on purpose: check "colours are clamped only after lighting".
   bool color_rule = false;
   /// What is known beforehand (spec facts, known implementation behaviour), for the report.
@@ -117,7 +129,14 @@ inline constexpr double kReferenceAgreement = 1e-12;
 
 /// The reference's own stability on one case.
 struct ReferenceCheck {
-  double max_rel_diff = 0;     // double vs long double, relative, over defined values
+  /// double vs long double, |d − ld| / max(|ld|, 2^-30 · the term's peak, FLT_MIN), over
+  /// defined values of samples not marked reference_limited (values more than nine
+  /// decades below the term's peak, far below any float evaluator's resolution, are
+  /// measured against 2^-30 of the peak).
+  double max_rel_diff = 0;
+  double max_rel_diff_limited = 0;  // the same over the reference_limited samples
+  size_t limited = 0;          // values of reference_limited samples
+  double max_diff_over_bound = 0;  // max |d − ld| / max(B, Bwc) over every defined value
   size_t compared = 0;         // defined (sample, term, channel) values compared
   size_t undefined = 0;        // values excluded: unspecified by GL
   size_t step_flips = 0;       // samples where double and long double fall on different

@@ -47,15 +47,37 @@ void Canvas::image(int x, int y, int w, int h, const std::vector<float>& rgb) {
   OIIO::ImageBufAlgo::paste(buf_, x, y, 0, 0, src);
 }
 
-void Canvas::text(int x, int y, const std::string& t, int size, Rgb color) {
-  if (t.empty()) return;
+std::string asciiLabel(const std::string& t) {
+  // OpenImageIO 2.4's render_text draws bytes, not UTF-8 code points.
+  static const std::pair<const char*, const char*> kFold[] = {
+      {"§", "sec. "}, {"×", "x"}, {"−", "-"}, {"≈", "~"}, {"≥", ">="}, {"≤", "<="}, {"·", "."}, {"ĥ", "h"},
+      {"⊙", "(.)"}, {"²", "^2"}, {"⁻¹", "^-1"}, {"—", "-"}, {"–", "-"}, {"‖", "|"}, {"…", "..."}};
+  std::string r = t;
+  for (auto [from, to] : kFold)
+    for (size_t p = r.find(from); p != std::string::npos; p = r.find(from, p + std::char_traits<char>::length(to)))
+      r.replace(p, std::char_traits<char>::length(from), to);
+  for (char& ch : r)
+    if (static_cast<unsigned char>(ch) >= 0x80) ch = '?';
+  return r;
+}
+
+void Canvas::text(int x, int y, const std::string& t_in, int size, Rgb color) {
+  if (t_in.empty()) return;
+  const std::string t = asciiLabel(t_in);
   const float col[3] = {color[0], color[1], color[2]};
   if (!OIIO::ImageBufAlgo::render_text(buf_, x, y + int(std::lround(size * 0.8)), t, size, font_, col))
     throw InputError(font_, "", "cannot draw text with this font: " + buf_.geterror());
 }
 
+int Canvas::textFitted(int x, int y, int max_width, const std::string& t, int size, Rgb color) {
+  int s = size;
+  while (s > 10 && textWidth(t, s) > max_width) --s;
+  text(x, y, t, s, color);
+  return s;
+}
+
 int Canvas::textWidth(const std::string& t, int size) const {
-  const OIIO::ROI r = OIIO::ImageBufAlgo::text_size(t, size, font_);
+  const OIIO::ROI r = OIIO::ImageBufAlgo::text_size(asciiLabel(t), size, font_);
   return r.defined() ? r.width() : int(t.size()) * size / 2;
 }
 
@@ -116,8 +138,7 @@ std::vector<float> samplesImage(const SampleSet& s, const std::vector<double>& v
 
 int drawErrorScale(Canvas& c, int x, int y, int w, Rgb no_sample) {
   const int bar_h = 18, font = 13;
-  c.text(x, y, "error heat map: e = |evaluator − reference| / tolerance (max over RGB and terms)", font);
-  y += 20;
+  y += c.textWrapped(x, y, w, "error heat map: e = |evaluator - reference| / tolerance, the largest over RGB and over the terms", font);
   // Half the bar for e in [0,1] (linear), half for [1,10] (log10), as heatColor maps them.
   auto eAt = [&](double u) { return u <= 0.5 ? 2 * u : std::pow(10.0, 2 * (u - 0.5)); };
   std::vector<float> bar(size_t(3 * w * bar_h));
@@ -142,6 +163,10 @@ int drawErrorScale(Canvas& c, int x, int y, int w, Rgb no_sample) {
       {no_sample, "no sample"}};
   int sx = x;
   for (auto& [col, label] : swatches) {
+    if (sx > x && sx + 18 + c.textWidth(label, font) > x + w) {
+      sx = x;
+      y += 20;
+    }
     c.fill(sx, y, 14, 14, col);
     c.text(sx + 18, y, label, font);
     sx += 18 + c.textWidth(label, font) + 14;

@@ -31,6 +31,8 @@ class Canvas {
   void text(int x, int y, const std::string& text, int size, Rgb color = {0, 0, 0});
   /// Text wrapped at `max_width` pixels; returns the height used.
   int textWrapped(int x, int y, int max_width, const std::string& text, int size, Rgb color = {0, 0, 0});
+  /// Text shrunk (down to size 10) to fit `max_width`; returns the size used.
+  int textFitted(int x, int y, int max_width, const std::string& text, int size, Rgb color = {0, 0, 0});
   /// Width of `text` in pixels at `size`.
   int textWidth(const std::string& text, int size) const;
   /// Writes an 8-bit PNG through a temporary file renamed into place. Throws InputError.
@@ -41,6 +43,10 @@ class Canvas {
   std::string font_;
   OIIO::ImageBuf buf_;
 };
+
+/// `text` with the symbols labels use (§ × − ≈ ≥ · ĥ ...) spelled in ASCII: OpenImageIO
+/// 2.4's render_text draws bytes, not UTF-8.
+std::string asciiLabel(const std::string& text);
 
 /// An upright w*h RGB image of per-sample RGBA `values` (4 per sample, GL row 0 at the
 /// bottom); pixels without a sample get `background`.

@@ -57,7 +57,7 @@ void addMaterial(Lines& ls, const ref::FaceMaterial<double>& m, const V4& color,
 }
 
 void addLight(Lines& ls, const ref::Plan<double>& plan, const ref::LightPlan<double>& lp,
-              const ref::LightEval<double>& e, double shininess) {
+              const ref::LightEval<double>& e, double shininess, const V3& position_eye, const V3& n) {
   const int i = lp.index;
   const std::string s = L(i);
   const std::string pre = "light" + s + ".";
@@ -72,6 +72,11 @@ void addLight(Lines& ls, const ref::Plan<double>& plan, const ref::LightPlan<dou
     ls.add(pre + "d", "d_" + s, "distance from the vertex to the light", v(e.distance),
            "GL 2.1 §2.14.1: ‖VP_i‖ before normalizing, used by att_i", "", i);
   if (plan.phong) {
+    // GL's half vector, for comparison: the Phong model does not use it.
+    const V3 h = ref::halfVector(e.vp, position_eye, plan.local_viewer);
+    ls.add(pre + "h", "ĥ_" + s, "half vector, normalized (what GL would use)", v(h),
+           "GL 2.1 §2.14.1: h_i = VP_i + VP_e, ĥ_i = h_i/‖h_i‖; not used by the article's Phong",
+           "n·ĥ = " + num(glm::dot(n, h)), i);
     ls.add(pre + "r", "R_" + s, "reflected light vector 2(n·VP)n − VP (the article's Phong)", v(e.h),
            "not GL: the article's Phong model replaces §2.14.1's n·ĥ_i by R·VP_e", "", i);
     ls.add(pre + "n_dot_h", "R_" + s + "·VP_e", "cosine between reflected light and view", v(e.n_dot_h),
@@ -106,7 +111,8 @@ void addLight(Lines& ls, const ref::Plan<double>& plan, const ref::LightPlan<dou
   ls.add(pre + "spot", "spot_" + s, "spotlight factor", v(e.spot),
          "GL 2.1 §2.14.1: spot_i = (−VP_i ⊙ ŝ_di)^s_rli inside the cone, 0 outside, 1 for cutoff 180",
          lp.cutoff180 ? "cutoff 180: no cone" : "exponent s_rli = " + num(lp.spot_exponent), i);
-  ls.add(pre + "spec_factor", "f_" + s + "(n⊙ĥ_" + s + ")^s_rm", "specular factor", v(e.spec_factor),
+  ls.add(pre + "spec_factor", plan.phong ? "f_" + s + "(R_" + s + "⊙VP_e)^s_rm" : "f_" + s + "(n⊙ĥ_" + s + ")^s_rm",
+         "specular factor", v(e.spec_factor),
          plan.phong ? "the article's Phong: f_i (R ⊙ VP_e)^s_rm (0^0 = 1, GL 2.1 §2.1.1)"
                     : "GL 2.1 §2.14.1: f_i (n ⊙ ĥ_i)^s_rm (0^0 = 1, §2.1.1)",
          "s_rm = " + num(shininess), i);
@@ -115,7 +121,8 @@ void addLight(Lines& ls, const ref::Plan<double>& plan, const ref::LightPlan<dou
   ls.add(pre + "diffuse", "diffuse_" + s, "light diffuse term", v(e.diffuse),
          "GL 2.1 §2.14.1: att_i spot_i (n ⊙ VP_i) d_cm d_cli", "d_cli = " + vecText(&lp.diffuse.x, 3), i);
   ls.add(pre + "specular", "specular_" + s, "light specular term", v(e.specular),
-         "GL 2.1 §2.14.1: att_i spot_i f_i (n ⊙ ĥ_i)^s_rm s_cm s_cli" +
+         std::string(plan.phong ? "GL 2.1 §2.14.1 with the article's Phong: att_i spot_i f_i (R_i ⊙ VP_e)^s_rm s_cm s_cli"
+                                : "GL 2.1 §2.14.1: att_i spot_i f_i (n ⊙ ĥ_i)^s_rm s_cm s_cli") +
              std::string(plan.separate_specular ? " (goes to c_sec)" : " (part of c_pri)"),
          "s_cli = " + vecText(&lp.specular.x, 3), i);
 }
@@ -186,10 +193,10 @@ Explanation explainSample(const Scene& scene, const SampleSet& samples, size_t i
                            : "GL 2.1 §2.14.1: infinite viewer, VP_e replaced by (0,0,1)");
   const ref::FaceMaterial<double>& m = lit.back ? plan.back : plan.front;
   addMaterial(ls, m, color, lit.back);
-  ls.add("emission", "e_cm", "emission term", v(lit.emission), "GL 2.1 §2.14.1: c_pri's first term e_cm");
+  ls.add("emission", "emission", "emission term", v(lit.emission), "GL 2.1 §2.14.1: c_pri's first term e_cm");
   ls.add("scene_ambient", "a_cm·a_cs", "scene ambient term", v(lit.scene_ambient),
          "GL 2.1 §2.14.1: a_cm a_cs (a_cs = GL_LIGHT_MODEL_AMBIENT)", "a_cs = " + vecText(&plan.scene_ambient.x, 3));
-  for (const ref::LightPlan<double>& lp : plan.lights) addLight(ls, plan, lp, lit.light[lp.index], m.shininess);
+  for (const ref::LightPlan<double>& lp : plan.lights) addLight(ls, plan, lp, lit.light[lp.index], m.shininess, lit.position_eye, lit.normal_eye);
 
   ls.add("primary", "c_pri", "primary colour, before clamping (A = d_cm's alpha)", v(lit.primary),
          plan.separate_specular ? "GL 2.1 §2.14.1: c_pri = e_cm + a_cm a_cs + Σ att spot (ambient + diffuse)"

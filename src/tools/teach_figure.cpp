@@ -38,6 +38,7 @@ struct Column {
   SampleSet samples;
   ref::SampleEvaluation<double> ev;
   bool fitted = false;
+  std::string fitted_to;  // the Phong column's title
   std::string not_gl;  // why no GL evaluator can draw it ("" = they can)
   std::map<std::string, Cell> cells;
 };
@@ -167,7 +168,8 @@ FigureResult writeFigure(const std::vector<Scene>& variants, const std::vector<B
               exponentText(fs.state.front.shininess) + "-fitted";
     Column fc = makeColumn(fs);
     fc.fitted = true;
-    fc.title += " (fitted to " + c.title + ")";
+    fc.fitted_to = c.title;
+    fc.title += " (fitted)";
     if (fs.state.front.shininess > kGlMaxShininess)
       fc.not_gl = "shininess " + exponentText(fs.state.front.shininess) + " is outside GL's [0,128]";
     size_t at = cols.size();
@@ -237,12 +239,12 @@ FigureResult writeFigure(const std::vector<Scene>& variants, const std::vector<B
   });
   auto panel = [&](int col, int row_y, const std::string& label, const std::vector<float>& img, int w, int h) {
     const int x = kMargin + col * pitch_x;
-    cv.text(x, row_y, label, kLabelFont);
+    cv.textFitted(x, row_y, W, label, kLabelFont);
     cv.image(x, row_y + kLabelH, w, h, img);
   };
   auto offPanel = [&](int col, int row_y, const std::string& label, const std::string& why) {
     const int x = kMargin + col * pitch_x;
-    cv.text(x, row_y, label, kLabelFont);
+    cv.textFitted(x, row_y, W, label, kLabelFont);
     cv.fill(x, row_y + kLabelH, W, H, kPanelOff);
     cv.textWrapped(x + 10, row_y + kLabelH + 10, W - 20, why, 13, {0.2f, 0.2f, 0.2f});
   };
@@ -252,7 +254,13 @@ FigureResult writeFigure(const std::vector<Scene>& variants, const std::vector<B
   panel(1, y, "diffuse", samplesImage(c0.samples, termValues(c0.ev, TermKind::Diffuse), kBlack), c0.samples.width,
         c0.samples.height);
   for (int k = 0; k < ncol; ++k)
-    panel(2 + k, y, "specular " + cols[size_t(k)].title,
+    panel(2 + k, y,
+          "specular " + columnTitle(cols[size_t(k)].scene) +
+              (cols[size_t(k)].fitted ? ", fitted to " + cols[size_t(k)].fitted_to
+               : (cols[size_t(k)].scene.state.specular_model == SpecularModel::Blinn &&
+                  float(cols[size_t(k)].scene.state.front.shininess) == float(kArticleBlinn))
+                   ? " (article)"
+                   : ""),
           samplesImage(cols[size_t(k)].samples, termValues(cols[size_t(k)].ev, TermKind::Specular), kBlack),
           cols[size_t(k)].samples.width, cols[size_t(k)].samples.height);
   y += pitch_y;
@@ -281,7 +289,7 @@ FigureResult writeFigure(const std::vector<Scene>& variants, const std::vector<B
         offPanel(2 * k + 1, y, "error: " + cell.status, cell.status == "n/a" ? "not applicable" : cell.status);
         continue;
       }
-      panel(2 * k, y, col.title + ": sum (" + cell.status + ")", cell.sum, col.samples.width, col.samples.height);
+      panel(2 * k, y, col.title + ": sum, " + cell.status, cell.sum, col.samples.width, col.samples.height);
       panel(2 * k + 1, y, "error, max " + num(cell.worst_e, 2) + " × tol" + (cell.nan ? ", NaN!" : ""), cell.heat,
             col.samples.width, col.samples.height);
     }

@@ -15,7 +15,7 @@ namespace glp::teach {
 namespace {
 
 std::string f(double v) {
-  std::string s = floatText(float(v));
+  std::string s = floatText(float(v) == 0.f ? 0.f : float(v));  // -0 prints as 0: same lighting
   if (s.find_first_of(".en") == std::string::npos) s += ".0";  // "1" is an int in C; "1.0f" a float
   return s + "f";
 }
@@ -71,16 +71,23 @@ class Writer {
   std::ostringstream o;
   std::vector<ReliedDefault> defaults;
   void comment(const std::string& c) { o << "  /* " << c << " */\n"; }
-  void call(const std::string& c) { o << "  " << c << ";\n"; }
+  /// A comment printed only if a call follows before the next section.
+  void section(const std::string& c) { pending_ = c; }
+  void call(const std::string& c) {
+    flush();
+    o << "  " << c << ";\n";
+  }
   void rely(std::string what, std::string value, std::string note = "") {
     defaults.push_back({std::move(what), std::move(value), std::move(note)});
   }
   /// `const GLfloat name[n] = {...}; call(..., name);`
   void arrayCall(const std::string& name, const double* v, int n, const std::string& fn, const std::string& args) {
+    flush();
     o << "  static const GLfloat " << name << "[" << n << "] = " << arrayText(v, n) << ";\n";
     o << "  " << fn << "(" << args << ", " << name << ");\n";
   }
   void matrix(const std::string& name, const glm::dmat4& m) {
+    flush();
     o << "  static const GLfloat " << name << "[16] = {  /* column-major */\n";
     for (int c = 0; c < 4; ++c) {
       const double col[4] = {m[c][0], m[c][1], m[c][2], m[c][3]};
@@ -90,18 +97,27 @@ class Writer {
     o << "  };\n";
     call("glLoadMatrixf(" + name + ")");
   }
+
+ private:
+  void flush() {
+    if (!pending_.empty()) comment(pending_);
+    pending_.clear();
+  }
+  std::string pending_;
 };
 
 void writeLight(Writer& w, const Light& L, const Light& D, int i, bool identity_light_space) {
   const std::string id = "GL_LIGHT" + std::to_string(i);
   const std::string p = "light" + std::to_string(i) + "_";
-  w.comment(id);
+  w.section(id);
   w.call("glEnable(" + id + ")");
   auto color = [&](const char* pname, const char* suffix, const dvec4& v, const dvec4& d) {
     if (sameFloat(v, d)) {
+      const bool white_or_black = std::string(pname) != "GL_AMBIENT";
       w.rely(id + " " + pname, tupleText(&d.x, 4),
-             i == 0 && std::string(pname) != "GL_AMBIENT" ? "GL_LIGHT0's default; GL_LIGHT1..7 start at (0, 0, 0, 1)"
-                                                          : "");
+             !white_or_black ? ""
+             : i == 0        ? "GL_LIGHT0's default; GL_LIGHT1..7 start at (0, 0, 0, 1)"
+                             : "the default of GL_LIGHT1..7; only GL_LIGHT0 starts white");
       return;
     }
     w.arrayCall(p + suffix, &v.x, 4, "glLightfv", id + ", " + pname);
@@ -113,7 +129,9 @@ void writeLight(Writer& w, const Light& L, const Light& D, int i, bool identity_
     w.rely(id + " GL_POSITION", tupleText(&D.position.x, 4), "a directional light along +z, towards the viewer");
   else
     w.arrayCall(p + "position", &L.position.x, 4, "glLightfv", id + ", GL_POSITION");
-  if (identity_light_space && sameFloat(L.spot_direction, D.spot_direction))
+  if (L.spot_cutoff == 180)
+    w.rely(id + " GL_SPOT_DIRECTION", tupleText(&D.spot_direction.x, 3), "unused: cutoff 180 has no cone");
+  else if (identity_light_space && sameFloat(L.spot_direction, D.spot_direction))
     w.rely(id + " GL_SPOT_DIRECTION", tupleText(&D.spot_direction.x, 3));
   else
     w.arrayCall(p + "spot_direction", &L.spot_direction.x, 3, "glLightfv", id + ", GL_SPOT_DIRECTION");
@@ -131,7 +149,7 @@ void writeLight(Writer& w, const Light& L, const Light& D, int i, bool identity_
 
 void writeMaterial(Writer& w, const Material& front, const Material& back) {
   const Material D;  // GL's initial material (both faces)
-  w.comment("Material (GL 2.1 table 2.10); one call for both faces where they agree");
+  w.section("Material (GL 2.1 table 2.10); one call for both faces where they agree");
   auto color = [&](const char* pname, const char* suffix, const dvec4& fv, const dvec4& bv, const dvec4& d) {
     const bool fd = sameFloat(fv, d), bd = sameFloat(bv, d);
     if (fd && bd) {
@@ -193,7 +211,7 @@ StateCode stateCode(const Scene& scene, const std::string& function_name) {
   // the enable, so tracking starts with the right property.
   writeMaterial(w, s.front, s.back);
   if (s.color_material.enabled) {
-    w.comment("Colour material: the current colour (glColor) replaces the tracked material property (GL 2.1 §2.14.3)");
+    w.section("Colour material: the current colour (glColor) replaces the tracked material property (GL 2.1 §2.14.3)");
     if (s.color_material.face == D.color_material.face && s.color_material.mode == D.color_material.mode)
       w.rely("glColorMaterial", "(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE)", "its initial face and mode");
     else
@@ -202,7 +220,7 @@ StateCode stateCode(const Scene& scene, const std::string& function_name) {
   } else {
     w.rely("GL_COLOR_MATERIAL", "disabled", "materials come from glMaterial only");
   }
-  w.comment("Light model");
+  w.section("Light model");
   if (sameFloat(s.model.ambient, D.model.ambient))
     w.rely("GL_LIGHT_MODEL_AMBIENT", tupleText(&D.model.ambient.x, 4), "the scene ambient a_cs");
   else
@@ -213,7 +231,7 @@ StateCode stateCode(const Scene& scene, const std::string& function_name) {
   else w.rely("GL_LIGHT_MODEL_TWO_SIDE", "GL_FALSE", "back faces are lit like front faces, with n and the front material");
   if (s.model.separate_specular) w.call("glLightModeli(GL_LIGHT_MODEL_COLOR_CONTROL, GL_SEPARATE_SPECULAR_COLOR)");
   else w.rely("GL_LIGHT_MODEL_COLOR_CONTROL", "GL_SINGLE_COLOR", "the specular sum is part of c_pri");
-  w.comment("Normals (GL 2.1 §2.11.3)");
+  w.section("Normals (GL 2.1 §2.11.3)");
   if (s.normalize) w.call("glEnable(GL_NORMALIZE)");
   else w.rely("GL_NORMALIZE", "disabled", "normals are used with the length M⁻¹ gives them");
   if (s.rescale_normal) w.call("glEnable(GL_RESCALE_NORMAL)");
@@ -228,7 +246,7 @@ StateCode stateCode(const Scene& scene, const std::string& function_name) {
   } else {
     w.rely("GL_CLAMP_VERTEX_COLOR", "GL_TRUE", "lit colours are clamped to [0,1]");
   }
-  w.comment("The modelview at draw time (eye from object): vertices and normals go through it.");
+  w.section("The modelview at draw time (eye from object): vertices and normals go through it.");
   if (isIdentity(scene.eyeFromObject)) w.call("glLoadIdentity()");
   else w.matrix("eye_from_object", scene.eyeFromObject);
   w.o << "}\n";
@@ -280,8 +298,10 @@ std::string stateProgramText(const std::vector<Scene>& scenes) {
 std::string osmesaHarnessText(const std::string& fn) {
   std::ostringstream o;
   o << R"(/* glparity OSMesa harness: draws the per-sample tiny triangles with the state of )" << fn << R"((). */
+#define GL_GLEXT_PROTOTYPES 1
 #include <GL/osmesa.h>
 #include <GL/gl.h>
+#include <GL/glext.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -304,6 +324,11 @@ int main(int argc, char** argv) {
   OSMesaContext ctx = OSMesaCreateContextExt(OSMESA_RGBA, 0, 0, 0, NULL);
   if (!ctx || !OSMesaMakeCurrent(ctx, buffer, GL_FLOAT, w, h)) { fprintf(stderr, "no OSMesa context\n"); return 3; }
   )" << fn << R"(();
+  /* Read back clamped exactly when the scene clamps (as glparity's evaluator does): Mesa's
+     OSMesa GL_FLOAT buffer skips the fragment clamp of primary + secondary colour. */
+  GLboolean clamp_vertex = GL_TRUE;
+  glGetBooleanv(GL_CLAMP_VERTEX_COLOR, &clamp_vertex);
+  glClampColor(GL_CLAMP_READ_COLOR, clamp_vertex ? GL_TRUE : GL_FALSE);
   glShadeModel(GL_FLAT); /* the last vertex of each tiny triangle is the sample */
   glClearColor(0, 0, 0, 0);
   glClear(GL_COLOR_BUFFER_BIT);

@@ -74,8 +74,10 @@ TEST(BadInput, EveryCorpusFileIsRefusedWithItsMessage) {
     EXPECT_EQ(e.at("exit").get<int>(), 2);  // InputError is exit code 2
     const InputError err = catchInputError([&] { loadSceneFile((kBadDir / file).string()); }, file);
     const std::string msg = err.what();
-    for (const json& c : e.at("contains")) EXPECT_NE(msg.find(c.get<std::string>()), std::string::npos)
-        << "message: " << msg << "\nlacks: " << c.get<std::string>();
+    for (const json& c : e.at("contains")) {
+      EXPECT_NE(msg.find(c.get<std::string>()), std::string::npos)
+          << "message: " << msg << "\nlacks: " << c.get<std::string>();
+    }
     // The structured fields agree with the message.
     EXPECT_FALSE(err.file.empty());
     EXPECT_FALSE(err.reason.empty());
@@ -95,8 +97,9 @@ TEST(BadInput, CorpusIsComplete) {
   }
   for (const auto& de : fs::directory_iterator(kBadDir)) {
     const std::string name = de.path().filename().string();
-    if (de.is_regular_file() && name != "expected.json" && name != "README.md")
+    if (de.is_regular_file() && name != "expected.json" && name != "README.md") {
       EXPECT_TRUE(listed.count(name)) << name << " is not in expected.json";
+    }
   }
   for (const auto& de : fs::directory_iterator(kBadDir / "meshes")) {
     const std::string rel = (fs::path("meshes") / de.path().filename()).string();
@@ -149,12 +152,9 @@ TEST(BadInput, EnormousSceneFileHitsTheMemoryCap) {
 
 TEST(BadInput, EnormousMeshFileHitsTheMemoryCap) {
   TempDir tmp;
-  std::string text;
-  text.reserve(scene_detail::kMaxMeshFileBytes + 64);
-  while (text.size() <= scene_detail::kMaxMeshFileBytes) text += "# padding padding padding padding padding padding\n";
-  const std::string path = tmp.write("big.obj", text);
-  text.clear();
-  text.shrink_to_fit();
+  // A sparse file: one byte over the cap costs no disk and no time.
+  const std::string path = tmp.write("big.obj", "v 0 0 0\n");
+  fs::resize_file(path, scene_detail::kMaxMeshFileBytes + 1);
   const InputError e = catchInputError([&] { loadMeshFile(path); }, "big mesh");
   EXPECT_NE(std::string(e.what()).find("memory cap"), std::string::npos) << e.what();
 }

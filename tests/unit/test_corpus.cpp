@@ -1,7 +1,7 @@
 // The scene corpus (tests/scenes/*.json): every scene, every evaluator of the build,
 // every term. Each result must pass within the derived tolerance, or be n/a for a
 // stated reason (the Phong model on fixed function), or fail with a known deviation
-// that tests/scenes/known_deviations.json pins by name for that scene and evaluator.
+// that tests/known_deviations.json pins by name for that scene and evaluator.
 // A pinned deviation that no longer occurs is a failure too (unpin it).
 #include <fnmatch.h>
 
@@ -25,7 +25,7 @@ namespace fs = std::filesystem;
 std::vector<std::string> corpusFiles() {
   std::vector<std::string> v;
   for (auto& e : fs::directory_iterator(fs::path(GLP_TEST_DIR) / "scenes"))
-    if (e.path().extension() == ".json" && e.path().filename() != "known_deviations.json")
+    if (e.path().extension() == ".json")
       v.push_back(e.path().string());
   std::sort(v.begin(), v.end());
   return v;
@@ -36,7 +36,7 @@ struct Pin {
 };
 
 std::vector<Pin> pins() {
-  std::ifstream f(fs::path(GLP_TEST_DIR) / "scenes" / "known_deviations.json");
+  std::ifstream f(fs::path(GLP_TEST_DIR) / "known_deviations.json");
   nlohmann::json j = nlohmann::json::parse(f);
   std::vector<Pin> v;
   for (auto& p : j.at("pins")) v.push_back({p.at("scene"), p.at("backends"), p.at("deviation")});
@@ -105,7 +105,7 @@ TEST_P(Corpus, EveryEvaluatorPassesOrShowsAPinnedDeviation) {
     if (covered)
       EXPECT_TRUE(pins_seen.count(p.scene + "|" + p.backends + "|" + p.deviation))
           << "pinned deviation " << p.deviation << " on " << p.backends
-          << " no longer occurs: unpin it in tests/scenes/known_deviations.json";
+          << " no longer occurs: unpin it in tests/known_deviations.json";
   }
 }
 

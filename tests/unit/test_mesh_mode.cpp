@@ -77,11 +77,30 @@ TEST(MeshReference, GouraudMatchesPerPixelAtVerticesAndDiffersBetween) {
   const auto ie = referenceInterpolationError(r);
   ASSERT_EQ(ie.size(), r.terms.size());
   // Diffuse and specular vary across a triangle of a coarse sphere; Gouraud is visibly off.
-  for (const auto& e : ie)
-    if (e.term.kind == TermKind::Diffuse || e.term.kind == TermKind::Specular) EXPECT_GT(e.max_abs, 1e-3) << e.term.label();
+  for (const auto& e : ie) {
+    if (e.term.kind == TermKind::Diffuse || e.term.kind == TermKind::Specular) {
+      EXPECT_GT(e.max_abs, 1e-3) << e.term.label();
+    }
+  }
   // Ambient is constant: no interpolation error at all beyond rounding.
-  for (const auto& e : ie)
-    if (e.term.kind == TermKind::Ambient) EXPECT_LT(e.max_abs, 1e-12) << e.term.label();
+  for (const auto& e : ie) {
+    if (e.term.kind == TermKind::Ambient) {
+      EXPECT_LT(e.max_abs, 1e-12) << e.term.label();
+    }
+  }
+  // The raster's new fields: the source triangle and barycentrics that rebuild the sample.
+  for (size_t i = 0; i < r.pixels.size(); i += 97) {
+    const glm::uvec3 tri = sc.mesh.triangles.at(r.pixels.triangle[i]);
+    glm::dvec3 p(0);
+    double sum = 0;
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_GE(r.pixels.bary[k][i], 0.0);
+      sum += r.pixels.bary[k][i];
+      p += r.pixels.bary[k][i] * glm::dvec3(sc.mesh.positions[tri[k]]);
+    }
+    EXPECT_NEAR(sum, 1.0, 1e-12);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(p[k], r.pixels.pos_obj[k][i], 1e-6);
+  }
   // Near-edge pixels are few.
   size_t edge = 0;
   for (uint8_t e : r.near_edge) edge += e;
@@ -268,14 +287,33 @@ TEST_P(MeshModeGl, TwoSidedSeparateSpecularHemisphere) {
 
 INSTANTIATE_TEST_SUITE_P(Evaluators, MeshModeGl,
                          testing::Values("ff-osmesa-llvmpipe", "ff-osmesa-softpipe", "ff-egl-llvmpipe",
-                                         "glsl-vertex-llvmpipe", "glsl-fragment-llvmpipe",
-                                         "glsl-fragment-softpipe"),
+                                         "glsl-vertex-llvmpipe", "glsl-vertex-softpipe",
+                                         "glsl-fragment-llvmpipe", "glsl-fragment-softpipe"),
                          [](const testing::TestParamInfo<const char*>& info) {
                            std::string s = info.param;
                            for (char& ch : s)
                              if (ch == '-') ch = '_';
                            return s;
                          });
+
+// A planted bug (the half vector of the wrong viewer) fails in mesh mode too, in the
+// specular term only, for both kinds.
+TEST(MeshModeGl, PlantedBugFailsTheSpecularTerm) {
+  const Scene sc = sphere(8, 96, R"(, "light_model": {"local_viewer": true})");
+  for (auto stage : {GlslOptions::Stage::PerVertex, GlslOptions::Stage::PerFragment}) {
+    GlslBackend b(stage, "llvmpipe", GlslBug::HalfVectorWrongViewer);
+    if (auto why = b.unavailableReason()) GTEST_SKIP() << b.id() << " unavailable: " << *why;
+    std::vector<Backend*> v{&b};
+    const MeshCaseResult c = checkSceneMesh(sc, v);
+    const MeshComparison& m = c.evaluators.at(0);
+    EXPECT_EQ(m.status, Status::Fail) << b.id();
+    EXPECT_EQ(m.coverage_status, Status::Pass);
+    for (const MeshTermComparison& t : m.terms) {
+      const bool specular = t.term.kind == TermKind::Specular || t.term.kind == TermKind::Sum;
+      EXPECT_EQ(t.status, specular ? Status::Fail : Status::Pass) << b.id() << " " << t.term.label() << ": " << t.reason;
+    }
+  }
+}
 
 TEST(MeshModeGl, EvaluatorWithoutMeshModeIsSkipped) {
   struct NoMesh : Backend {
@@ -292,16 +330,3 @@ TEST(MeshModeGl, EvaluatorWithoutMeshModeIsSkipped) {
 
 }  // namespace
 }  // namespace glp
-namespace glp { namespace {
-TEST(MeshDebug, WorstShift) {
-  if (!std::getenv("GLP_MESH_DEBUG")) GTEST_SKIP();
-  const MeshReference r = buildMeshReference(sphere(4));
-  for (size_t t = 0; t < r.terms.size(); ++t) {
-    size_t wi = 0; float w = -1;
-    for (size_t i = 0; i < r.pixels.size(); ++i) if (!r.amb_gouraud[t][i] && r.shift_gouraud[t][4*i] > w) { w = r.shift_gouraud[t][4*i]; wi = i; }
-    std::printf("%s: vertex tol %g pixel tol %g; worst shift_g %g at (%d,%d) tri %u bary %g %g %g facing %d; shift_pp there %g\n", r.terms[t].label().c_str(),
-      r.vertex_tolerance.terms[t].abs[0], r.pixel_tolerance.terms[t].abs[0], w, r.pixels.px[wi], r.pixels.py[wi], r.pixels.triangle[wi],
-      r.pixels.bary[0][wi], r.pixels.bary[1][wi], r.pixels.bary[2][wi], r.pixels.front_facing[wi], r.shift_per_pixel[t][4*wi]);
-  }
-}
-}}

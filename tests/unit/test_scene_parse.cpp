@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <glm/gtc/matrix_transform.hpp>
 #include "errors.hpp"
 #include "mesh_io.hpp"
@@ -248,7 +249,8 @@ TEST(SceneParse, MeshOptions) {
   for (const glm::vec4& c : w.mesh.colors) EXPECT_EQ(c, glm::vec4(0.5f, 0.25f, 1.0f, 1.0f));
   const Scene b = one(R"({"mesh": {"type": "sphere", "level": 2, "colors": [128, 0, 255], "color_scale": 2,
                                    "color_offset": [0, 0, 0, -0.5]}, "colors_8bit": true})");
-  EXPECT_EQ(b.mesh.colors[0], glm::vec4(float(f(128 / 255.0) * 2), 0.0f, 2.0f, 1.5f));
+  // c * scale + offset; the offset is a colour, so 8-bit too; the scale is not.
+  EXPECT_EQ(b.mesh.colors[0], glm::vec4(float(f(128 / 255.0) * 2), 0.0f, 2.0f, float(2 + f(-0.5 / 255))));
   const Scene n = one(R"({"mesh": {"type": "sphere", "level": 2, "colors": "normal", "normal_length": 2.5}})");
   for (size_t i = 0; i < n.mesh.normals.size(); ++i) EXPECT_NEAR(glm::length(glm::dvec3(n.mesh.normals[i])), 2.5, 1e-5);
   EXPECT_NEAR(n.mesh.colors[0].y, 1.0f, 1e-6);  // north pole: n = +y
@@ -300,6 +302,12 @@ TEST(SceneParse, ShippedScenesAndBunnyLoad) {
   for (const auto& de : fs::directory_iterator(fs::path(GLP_TEST_DIR) / "scenes")) {
     if (de.path().extension() != ".json") continue;
     SCOPED_TRACE(de.path().string());
+    {
+      std::ifstream in(de.path());
+      std::stringstream ss;
+      ss << in.rdbuf();
+      if (ss.str().find("\"mesh\"") == std::string::npos) continue;  // not a scene (e.g. a list of deviations)
+    }
     try {
       EXPECT_FALSE(loadSceneFile(de.path().string()).empty());
     } catch (const InputError& e) {

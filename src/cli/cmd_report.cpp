@@ -1,0 +1,43 @@
+// glparity report RESULTS.json --html DIR: a self-contained static HTML page of a run
+// (issue 6).
+#include <iostream>
+
+#include "cli.hpp"
+#include "errors.hpp"
+#include "teach_html.hpp"
+
+namespace glp::cli {
+namespace {
+
+struct ReportArgs {
+  std::string results;
+  std::string html_dir;
+  std::string stability;
+};
+
+GLP_REGISTER_COMMAND("report", 44, [](CLI::App& app) -> std::function<int()> {
+  auto a = std::make_shared<ReportArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "report", "Write a static HTML page (no network) of a `glparity run --json` (or `stability --json`) result, with its images");
+  sub->add_option("results", a->results, "The JSON written by `glparity run --json FILE` (or by `glparity stability --json FILE`)")->required();
+  sub->add_option("--html", a->html_dir, "Directory for index.html and the copied images")->required();
+  sub->add_option("--stability", a->stability, "Also show the stability table of this `glparity stability --json` file");
+  return [a] {
+    const nlohmann::json j = teach::readResultsJson(a->results);
+    nlohmann::json st;
+    if (!a->stability.empty()) st = teach::readResultsJson(a->stability);
+    const teach::HtmlReport r =
+        teach::writeHtmlReport(j, a->results, a->html_dir, a->stability.empty() ? nullptr : &st, a->stability);
+    std::cout << "report: " << r.index_path << " (" << r.images_copied << " images copied";
+    if (r.timing_plot) std::cout << ", error-against-run-time plot";
+    if (r.stability_table) std::cout << ", stability table";
+    for (const auto& k : r.extra_tables) std::cout << ", table \"" << k << "\"";
+    std::cout << ")\n";
+    for (const auto& m : r.missing_images)
+      std::cerr << "glparity: warning: images not found: " << m << " (run from the directory `glparity run` ran in)\n";
+    return kExitPass;
+  };
+});
+
+}  // namespace
+}  // namespace glp::cli

@@ -1,0 +1,163 @@
+// End-to-end tests of the glparity executable: exit codes, the JSON report's keys,
+// images, and that a failed run leaves existing outputs alone.
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "gl_skip.hpp"
+#include "selection.hpp"
+
+namespace glp {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int code = -1;
+  std::string out;  // stdout + stderr
+};
+
+CliRun glparity(const std::string& args, const std::string& env = "") {
+  const std::string cmd = env + (env.empty() ? "" : " ") + "'" + std::string(GLP_CLI_PATH) + "' " + args + " 2>&1";
+  CliRun r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int st = pclose(p);
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+std::string scene(const std::string& name) { return std::string(GLP_TEST_DIR) + "/scenes/" + name; }
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("glparity-cli-" + std::to_string(::getpid()) + "-" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  bool haveGl(const std::string& id) {
+    auto sel = selectBackends(id);
+    auto why = sel.backends.at(0)->unavailableReason();
+    if (why) reason_ = *why;
+    return !why;
+  }
+  fs::path dir_;
+  std::string reason_;
+};
+
+TEST_F(Cli, PassingRunExitsZeroWithJsonAndImages) {
+  if (!haveGl("ff-osmesa-llvmpipe")) GLP_SKIP_WITHOUT_GL(reason_);
+  const fs::path json = dir_ / "r.json", out = dir_ / "img";
+  CliRun r = glparity("run '" + scene("directional.json") + "' --backends reference-float,ff-osmesa-llvmpipe --json '" +
+                   json.string() + "' --out '" + out.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("light0.diffuse"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("inside the GL evaluators"), std::string::npos) << r.out;
+  std::ifstream f(json);
+  nlohmann::json j = nlohmann::json::parse(f);
+  EXPECT_EQ(j.at("status"), "pass");
+  EXPECT_NE(j.at("scene").get<std::string>().find("directional.json"), std::string::npos);
+  ASSERT_EQ(j.at("backends").size(), 2u);
+  for (auto& b : j.at("backends"))
+    for (const char* k : {"id", "renderer", "available", "reason"}) EXPECT_TRUE(b.contains(k)) << k;
+  EXPECT_NE(j["backends"][1]["renderer"].get<std::string>().find("llvmpipe"), std::string::npos);
+  ASSERT_FALSE(j.at("results").empty());
+  std::set<std::string> terms;
+  for (auto& res : j.at("results")) {
+    for (const char* k : {"term", "light", "model", "backend", "status", "samples", "max_abs", "rms", "max_ulp",
+                          "tolerance", "time_ms", "worst"})
+      EXPECT_TRUE(res.contains(k)) << k;
+    terms.insert(res["term"]);
+    EXPECT_EQ(res["status"], "pass");
+    EXPECT_GT(res["samples"].get<int>(), 100);
+    if (res["term"] == "scene_ambient" || res["term"] == "sum" || res["term"] == "emission")
+      EXPECT_TRUE(res["light"].is_null());
+    else
+      EXPECT_EQ(res["light"], 0);
+  }
+  EXPECT_TRUE(terms.count("diffuse") && terms.count("specular") && terms.count("sum"));
+  // Images: per evaluator and term, PNG and EXR, and error maps.
+  bool png = false, exr = false, err = false;
+  for (auto& e : fs::recursive_directory_iterator(out)) {
+    const std::string n = e.path().filename().string();
+    png = png || n == "light0.diffuse.png";
+    exr = exr || n == "light0.diffuse.exr";
+    err = err || n == "light0.diffuse.error.png";
+    EXPECT_EQ(n.find(".tmp"), std::string::npos) << "temporary file left: " << e.path();
+  }
+  EXPECT_TRUE(png && exr && err);
+}
+
+TEST_F(Cli, PlantedBugExitsOneAndNamesTheTerm) {
+  if (!haveGl("glsl-vertex-llvmpipe")) GLP_SKIP_WITHOUT_GL(reason_);
+  const fs::path json = dir_ / "r.json";
+  CliRun r = glparity("run '" + scene("attenuation_linear.json") +
+                   "' --no-images --backends glsl-vertex-llvmpipe+bug-attenuation-off-ambient --json '" +
+                   json.string() + "'");
+  ASSERT_EQ(r.code, 1) << r.out;
+  std::ifstream f(json);
+  nlohmann::json j = nlohmann::json::parse(f);
+  EXPECT_EQ(j.at("status"), "fail");
+  bool ambient_failed = false;
+  for (auto& res : j.at("results")) {
+    if (res["label"] == "light0.ambient") ambient_failed = res["status"] == "fail";
+    if (res["label"] == "light0.diffuse" || res["label"] == "light0.specular") EXPECT_EQ(res["status"], "pass");
+  }
+  EXPECT_TRUE(ambient_failed);
+}
+
+TEST_F(Cli, BadSceneExitsTwoNamingFileAndFieldAndKeepsOutputs) {
+  const fs::path bad = dir_ / "bad.json", json = dir_ / "r.json";
+  { std::ofstream(bad) << R"({"mesh": {"type": "sphere"}, "lights": [{"spot_cutoff": 95}]})"; }
+  { std::ofstream(json) << "previous"; }
+  CliRun r = glparity("run '" + bad.string() + "' --no-images --json '" + json.string() + "'");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("bad.json"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("/lights/0/spot_cutoff"), std::string::npos) << r.out;
+  std::ifstream f(json);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  EXPECT_EQ(ss.str(), "previous") << "a failed run must not clobber existing outputs";
+}
+
+TEST_F(Cli, UsageErrorsExitTwo) {
+  EXPECT_EQ(glparity("run --no-such-option").code, 2);
+  EXPECT_EQ(glparity("").code, 2);
+  CliRun r = glparity("run --backends no-such-evaluator --no-images");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("no-such-evaluator"), std::string::npos) << r.out;
+  r = glparity("run '" + (dir_ / "missing.json").string() + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("missing.json"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, RequestedEvaluatorUnavailableExitsThree) {
+  // With no EGL vendor library, the EGL evaluators cannot make a context.
+  CliRun r = glparity("run '" + scene("directional.json") + "' --no-images --backends glsl-vertex-llvmpipe",
+                   "__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent");
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("unavailable"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, BackendsListsEveryEvaluator) {
+  CliRun r = glparity("backends");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("reference-float"), std::string::npos);
+  EXPECT_NE(r.out.find("attenuation-off-ambient"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace glp

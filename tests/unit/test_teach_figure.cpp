@@ -1,0 +1,111 @@
+// `glparity figure`: the contact sheet is written, holds the fitted Blinn panel beside
+// the article's, and draws a row per GL evaluator.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <OpenImageIO/imagebuf.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "errors.hpp"
+#include "gl_skip.hpp"
+#include "selection.hpp"
+#include "teach_canvas.hpp"
+#include "teach_figure.hpp"
+
+namespace glp::teach {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string defaultScene() { return std::string(GLP_SOURCE_DIR) + "/scenes/default.json"; }
+
+class TeachFiles : public testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("glparity-teach-" + std::to_string(::getpid()) + "-" +
+                                        testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+int run(const std::string& args, std::string* out = nullptr) {
+  FILE* p = popen(("'" + std::string(GLP_CLI_PATH) + "' " + args + " 2>&1").c_str(), "r");
+  if (!p) return -1;
+  std::string text;
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) text.append(buf.data(), n);
+  const int st = pclose(p);
+  if (out) *out = text;
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+TEST(Canvas, LabelsAreSpelledInAscii) {
+  EXPECT_EQ(asciiLabel("GL 2.1 §2.14.1: 3 × 4 ≈ 12, a − b ≥ 0"), "GL 2.1 sec. 2.14.1: 3 x 4 ~ 12, a - b >= 0");
+  EXPECT_EQ(asciiLabel("n·ĥ"), "n.h");
+}
+
+TEST_F(TeachFiles, FigureReferenceRowsAndTheFittedPanel) {
+  const std::vector<Scene> scenes = loadSceneFile(defaultScene());
+  const FigureResult r = writeFigure(scenes, {}, dir_.string());
+  ASSERT_TRUE(fs::is_regular_file(r.png_path));
+  ASSERT_TRUE(r.fit.has_value());
+  ASSERT_EQ(r.columns.size(), 4u);
+  EXPECT_EQ(r.columns[0], "Phong 23");
+  EXPECT_EQ(r.columns[1], "Blinn 6.94");
+  EXPECT_NE(r.columns[2].find("fitted"), std::string::npos) << "the fitted panel sits beside the article's";
+  EXPECT_EQ(r.columns[3], "Blinn 23");
+  OIIO::ImageBuf img(r.png_path);
+  ASSERT_TRUE(img.read()) << img.geterror();
+  EXPECT_GE(img.spec().width, 6 * 256);
+  EXPECT_GE(img.spec().height, 2 * 256);
+  // Not blank: somewhere the bunny's diffuse blue shows.
+  float px[3];
+  bool blue = false;
+  for (int y = 0; y < img.spec().height && !blue; y += 4)
+    for (int x = 0; x < img.spec().width && !blue; x += 4) {
+      img.getpixel(x, y, px, 3);
+      blue = px[2] > 0.5f && px[0] < 0.3f;
+    }
+  EXPECT_TRUE(blue);
+}
+
+TEST_F(TeachFiles, FigureHasARowPerGlEvaluator) {
+  auto sel = selectBackends("ff-osmesa-llvmpipe,glsl-vertex-llvmpipe");
+  for (auto& b : sel.backends)
+    if (auto why = b->unavailableReason()) GLP_SKIP_WITHOUT_GL(b->id() << ": " << *why);
+  std::vector<Backend*> bs;
+  for (auto& b : sel.backends) bs.push_back(b.get());
+  auto ref = selectBackends("reference-float");
+  bs.push_back(ref.backends[0].get());  // not a GL evaluator: no row
+  const FigureResult with = writeFigure(loadSceneFile(defaultScene()), bs, (dir_ / "a").string());
+  ASSERT_EQ(with.evaluators.size(), 2u);
+  EXPECT_EQ(with.evaluators[0], "ff-osmesa-llvmpipe");
+  const FigureResult without = writeFigure(loadSceneFile(defaultScene()), {}, (dir_ / "b").string());
+  OIIO::ImageBuf a(with.png_path), b(without.png_path);
+  ASSERT_TRUE(a.read() && b.read());
+  EXPECT_GT(a.spec().height, b.spec().height + 2 * 256);
+}
+
+TEST_F(TeachFiles, FigureCliAndMissingFont) {
+  std::string out;
+  ASSERT_EQ(run("figure --no-evaluators --out '" + dir_.string() + "'", &out), 0) << out;
+  EXPECT_TRUE(fs::is_regular_file(dir_ / "figure2.png"));
+  EXPECT_NE(out.find("fit-blinn: Phong 23"), std::string::npos) << out;
+  EXPECT_EQ(run("figure --no-evaluators --out '" + (dir_ / "x").string() + "'", &out), 0);
+  const std::string cmd = "GLP_FONT=/nonexistent/font.ttf '" + std::string(GLP_CLI_PATH) + "' figure --no-evaluators --out '" +
+                          (dir_ / "y").string() + "' >/dev/null 2>&1";
+  const int st = std::system(cmd.c_str());
+  EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 2);
+}
+
+}  // namespace
+}  // namespace glp::teach
