@@ -8,6 +8,7 @@
 #              coordinate)
 #   thread, memory (clang), ... are passed through as they are.
 # Runtime options (ASAN_OPTIONS, UBSAN_OPTIONS, LSAN_OPTIONS) are set by .ci/sanitize.
+include_guard(GLOBAL)
 set(GLP_SANITIZE "" CACHE STRING "Sanitizers to build with, comma-separated (e.g. address,undefined)")
 if(GLP_SANITIZE)
   string(REPLACE ";" "," _glp_san "${GLP_SANITIZE}")

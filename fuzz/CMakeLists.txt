@@ -1,9 +1,25 @@
 # libFuzzer harnesses (issue 7): the scene parser, the mesh loaders and the
-# reference evaluator. Built only with -DGLP_FUZZ=ON and clang; run by .ci/fuzz.
-#   CC=clang CXX=clang++ cmake -S . -B build-fuzz -DGLP_FUZZ=ON
-#   cmake --build build-fuzz --target fuzz_scene fuzz_mesh fuzz_reference
-#   build-fuzz/fuzz/fuzz_scene -max_total_time=60 -dict=fuzz/scene.dict NEW_DIR fuzz/corpus/fuzz_scene
-option(GLP_FUZZ "Build the libFuzzer harnesses (needs clang)" OFF)
+# reference evaluator. Needs clang. Either stand-alone (what .ci/fuzz does):
+#   cmake -S fuzz -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ && cmake --build build-fuzz
+#   build-fuzz/fuzz_scene -max_total_time=60 -dict=fuzz/scene.dict NEW_DIR fuzz/corpus/fuzz_scene
+# or from the top-level build with add_subdirectory(fuzz) and -DGLP_FUZZ=ON.
+if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
+  cmake_minimum_required(VERSION 3.20)
+  project(glparity_fuzz LANGUAGES CXX)
+  set(CMAKE_CXX_STANDARD 20)
+  set(CMAKE_CXX_STANDARD_REQUIRED ON)
+  set(CMAKE_CXX_EXTENSIONS OFF)
+  if(NOT CMAKE_BUILD_TYPE)
+    set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
+  endif()
+  find_package(glm REQUIRED)
+  find_package(nlohmann_json 3 REQUIRED)
+  find_package(Threads REQUIRED)
+  add_compile_options(-Wall -Wextra)
+  option(GLP_FUZZ "Build the libFuzzer harnesses (needs clang)" ON)
+else()
+  option(GLP_FUZZ "Build the libFuzzer harnesses (needs clang)" OFF)
+endif()
 if(NOT GLP_FUZZ)
   return()
 endif()

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <map>
 #include <set>
+#include <stdexcept>
 
 #include "glsl_sources.hpp"
 #include "lighting.hpp"
@@ -49,6 +50,7 @@ std::vector<std::pair<std::string, std::string>> splitBlocks(std::string_view sr
 /// in place, and puts its own helpers (names lighting.glsl lacks) first.
 std::vector<std::pair<std::string, std::string>> twinBlocks(bool robust) {
   std::vector<std::pair<std::string, std::string>> blocks = splitBlocks(glsl_files::lighting);
+  for (auto& b : splitBlocks(glsl_files::lighting_bugs)) blocks.push_back(std::move(b));  // planted bugs
   if (!robust) return blocks;
   std::vector<std::pair<std::string, std::string>> helpers;
   for (auto& [name, text] : splitBlocks(glsl_files::lighting_robust)) {
@@ -136,7 +138,7 @@ void Generator::emitLight(std::string& f, const ref::LightPlan<double>& L, const
     f += "    float " + p + "att = attenuationFactor(true, " + k + ".x, " + k + ".y, " + k + ".z, " + p + "d);\n";
   }
   if (spot) {
-    f += "    float " + p + "spot = spotFactor(dot(-" + p + "vp, " + uni(u + "spot_direction", Type::Vec3) +
+    f += "    float " + p + "spot = " + (bug(GlslBug::UnguardedPow) ? "spotFactorUnguarded" : "spotFactor") + "(dot(-" + p + "vp, " + uni(u + "spot_direction", Type::Vec3) +
          "), " + uni(u + "cos_cutoff", Type::Float) + ", " + uni(u + "spot_exponent", Type::Float) +
          ", false);\n";
   }
@@ -176,7 +178,7 @@ void Generator::emitLight(std::string& f, const ref::LightPlan<double>& L, const
     }
     // The planted bug drops f_i: the facing argument is forced positive.
     const std::string facing = bug(GlslBug::SpecularWithoutFacingTest) ? "1.0" : p + "n_dot_vp";
-    f += "    vec3 " + p + "specular = " + factor + "specularFactor(" + facing + ", max(" + p +
+    f += "    vec3 " + p + "specular = " + factor + (bug(GlslBug::UnguardedPow) ? "specularFactorUnguarded(" : "specularFactor(") + facing + ", max(" + p +
          "n_dot_h, 0.0), " + uni("u_" + face + "_shininess", Type::Float) + ") * (s_cm * " +
          uni(u + "specular", Type::Vec3) + ");\n";
     f += std::string("    ") + (plan_.separate_specular ? "sec" : "pri") + " += " + p + "specular;\n";
@@ -386,9 +388,137 @@ GlslProgramSource Generator::run() {
   return out;
 }
 
+// ---- the uber-shader variant (GlslOptions::uber) -----------------------------------
+//
+// The same twins of lighting.glsl, called for all eight lights, each behind its
+// u_lightN_enabled; every choice the specialized generator makes from the state is a
+// uniform here (the names of glsl_uniforms.cpp). The state never changes the source,
+// so every scene and pass shares one program.
+
+GlslProgramSource uberProgram(const GlslOptions& o) {
+  if (o.interpolation != GlslOptions::Interpolation::Flat)
+    throw std::invalid_argument("the uber-shader variant has no mesh mode (smooth interpolation)");
+  const bool per_vertex = o.stage == GlslOptions::Stage::PerVertex;
+  std::vector<GlslUniform> lighting = {
+      {"u_clamp", Type::Bool}, {"u_rescale", Type::Bool}, {"u_normalize", Type::Bool},
+      {"u_two_side", Type::Bool}, {"u_local_viewer", Type::Bool}, {"u_phong", Type::Bool},
+      {"u_separate_specular", Type::Bool}, {"u_scene_ambient", Type::Vec3}};
+  for (const char* face : {"front", "back"}) {
+    const std::string f = std::string("u_") + face + "_";
+    for (auto [name, t] : {std::pair{"ambient", Type::Vec3}, {"diffuse", Type::Vec4}, {"specular", Type::Vec3},
+                           {"emission", Type::Vec3}, {"shininess", Type::Float}, {"track_ambient", Type::Bool},
+                           {"track_diffuse", Type::Bool}, {"track_specular", Type::Bool},
+                           {"track_emission", Type::Bool}})
+      lighting.push_back({f + name, t});
+  }
+  for (int i = 0; i < kMaxLights; ++i) {
+    const std::string u = "u_light" + std::to_string(i) + "_";
+    for (auto [name, t] : {std::pair{"enabled", Type::Bool}, {"cutoff180", Type::Bool}, {"position", Type::Vec4},
+                           {"spot_direction", Type::Vec3}, {"cos_cutoff", Type::Float},
+                           {"spot_exponent", Type::Float}, {"k", Type::Vec3}, {"ambient", Type::Vec3},
+                           {"diffuse", Type::Vec3}, {"specular", Type::Vec3}})
+      lighting.push_back({u + name, t});
+  }
+  std::string shade =
+      "struct Face { vec3 a_cm; vec3 d_cm; vec3 s_cm; float shininess; };\n\n"
+      "void uberLight(vec3 V, vec3 n, vec3 to_eye, Face f, bool enabled, vec4 position, vec3 spot_direction,\n"
+      "               bool cutoff180, float cos_cutoff, float spot_exponent, vec3 k, vec3 ambient,\n"
+      "               vec3 diffuse, vec3 specular, inout vec3 pri, inout vec3 sec) {\n"
+      "  if (!enabled) return;\n"
+      "  float d;\n"
+      "  vec3 vp = lightVector(position, V, d);\n"
+      "  float att_spot = attenuationFactor(position.w != 0.0, k.x, k.y, k.z, d) *\n"
+      "                   spotFactor(dot(-vp, spot_direction), cos_cutoff, spot_exponent, cutoff180);\n"
+      "  float n_dot_vp = dot(n, vp);\n"
+      "  pri += att_spot * (f.a_cm * ambient) + att_spot * max(n_dot_vp, 0.0) * (f.d_cm * diffuse);\n"
+      "  float n_dot_h = u_phong ? dot(reflectVector(n, vp), to_eye) : dot(n, halfVector(vp, V, u_local_viewer));\n"
+      "  vec3 s = att_spot * specularFactor(n_dot_vp, max(n_dot_h, 0.0), f.shininess) * (f.s_cm * specular);\n"
+      "  if (u_separate_specular) sec += s; else pri += s;\n"
+      "}\n\n"
+      "vec4 shade(vec3 V, vec3 n, vec4 color, bool back) {\n"
+      "  bool ta = back ? u_back_track_ambient : u_front_track_ambient;\n"
+      "  bool td = back ? u_back_track_diffuse : u_front_track_diffuse;\n"
+      "  bool ts = back ? u_back_track_specular : u_front_track_specular;\n"
+      "  bool te = back ? u_back_track_emission : u_front_track_emission;\n"
+      "  vec4 m_diffuse = back ? u_back_diffuse : u_front_diffuse;\n"
+      "  Face f;\n"
+      "  f.a_cm = ta ? color.rgb : (back ? u_back_ambient : u_front_ambient);\n"
+      "  f.d_cm = td ? color.rgb : m_diffuse.rgb;\n"
+      "  f.s_cm = ts ? color.rgb : (back ? u_back_specular : u_front_specular);\n"
+      "  f.shininess = back ? u_back_shininess : u_front_shininess;\n"
+      "  float alpha = td ? color.a : m_diffuse.a;\n"
+      "  vec3 pri = (te ? color.rgb : (back ? u_back_emission : u_front_emission)) + f.a_cm * u_scene_ambient;\n"
+      "  vec3 sec = vec3(0.0);\n"
+      "  vec3 to_eye = u_local_viewer ? normalizeVec(-V) : vec3(0.0, 0.0, 1.0);\n";
+  for (int i = 0; i < kMaxLights; ++i) {
+    const std::string u = "u_light" + std::to_string(i) + "_";
+    shade += "  uberLight(V, n, to_eye, f, " + u + "enabled, " + u + "position, " + u + "spot_direction, " + u +
+             "cutoff180, " + u + "cos_cutoff, " + u + "spot_exponent, " + u + "k, " + u + "ambient, " + u +
+             "diffuse, " + u + "specular, pri, sec);\n";
+  }
+  shade +=
+      "  if (u_clamp) return vec4(clamp(clamp(pri, 0.0, 1.0) + clamp(sec, 0.0, 1.0), 0.0, 1.0), clamp(alpha, 0.0, 1.0));\n"
+      "  return vec4(pri + sec, alpha);\n"
+      "}\n\n";
+
+  const std::vector<GlslUniform> vertex_uniforms = {{"u_clipFromObject", Type::Mat4},
+                                                    {"u_eyeFromObject", Type::Mat4},
+                                                    {"u_eyeFromObjectInv", Type::Mat3}};
+  std::string vs_io =
+      "layout(location = 0) in vec3 in_position_obj;\n"
+      "layout(location = 1) in vec3 in_normal_obj;\n"
+      "layout(location = 2) in vec4 in_color;\n";
+  std::string vs_main =
+      "void main() {\n"
+      "  vec4 V4 = u_eyeFromObject * vec4(in_position_obj, 1.0);\n"
+      "  vec3 V = V4.xyz / V4.w;\n"
+      "  vec3 n = eyeNormal(u_eyeFromObjectInv, in_normal_obj, u_rescale && !u_normalize, u_normalize);\n";
+  std::string fs_io, fs_main = "void main() {\n", vs_body, fs_body, fs_two_side;
+  if (per_vertex) {
+    vs_io += "flat out vec4 v_front;\nflat out vec4 v_back;\n";
+    fs_io += "flat in vec4 v_front;\nflat in vec4 v_back;\n";
+    vs_main += "  v_front = shade(V, n, in_color, false);\n"
+               "  v_back = u_two_side ? shade(V, -n, in_color, true) : v_front;\n";
+    fs_two_side = "uniform bool u_two_side;\n";
+    fs_main += "  out_color = (u_two_side && !gl_FrontFacing) ? v_back : v_front;\n";
+    vs_body = shade;
+  } else {
+    vs_io += "flat out vec3 v_position_eye;\nflat out vec3 v_normal_eye;\nflat out vec4 v_color;\n";
+    fs_io += "flat in vec3 v_position_eye;\nflat in vec3 v_normal_eye;\nflat in vec4 v_color;\n";
+    vs_main += "  v_position_eye = V;\n  v_normal_eye = n;\n  v_color = in_color;\n";
+    fs_main += "  vec3 V = v_position_eye, n = v_normal_eye;\n"
+               "  out_color = (u_two_side && !gl_FrontFacing) ? shade(V, -n, v_color, true)\n"
+               "                                             : shade(V, n, v_color, false);\n";
+    fs_body = shade;
+  }
+  vs_main += "  gl_Position = u_clipFromObject * vec4(in_position_obj, 1.0);\n}\n";
+  fs_main += "}\n";
+  fs_io += "layout(location = 0) out vec4 out_color;\n";
+
+  const std::string header =
+      "#version 330 core\n// Generated by glparity (glsl/glsl_generator.cpp), uber-shader variant.\n";
+  std::vector<GlslUniform> vs_uniforms = vertex_uniforms;
+  if (per_vertex) vs_uniforms.insert(vs_uniforms.end(), lighting.begin(), lighting.end());
+  GlslProgramSource out;
+  const std::string vs_code = vs_body + vs_main;
+  // Per fragment the vertex stage still transforms the normal: its two switches too.
+  const std::string vs_normal_switches = per_vertex ? "" : "uniform bool u_rescale;\nuniform bool u_normalize;\n";
+  out.vertex = header + vs_io + declare(vs_uniforms) + vs_normal_switches + "\n" + twinsUsedBy(vs_code, o.robust) +
+               vs_code;
+  const std::string fs_code = fs_body + fs_main;
+  out.fragment = header + fs_io + (per_vertex ? fs_two_side : declare(lighting)) + "\n" +
+                 twinsUsedBy(fs_code, o.robust) + fs_code;
+  out.uniforms = vertex_uniforms;
+  out.uniforms.insert(out.uniforms.end(), lighting.begin(), lighting.end());
+  out.uses_color = true;
+  out.key = std::string(per_vertex ? "uber-vertex-" : "uber-fragment-") + hexHash(out.vertex + '\0' + out.fragment);
+  return out;
+}
+
 }  // namespace
 
 GlslProgramSource generateGlsl(const LightingState& state, const GlslOptions& options) {
+  if (options.uber) return uberProgram(options);
   return Generator(state, options).run();
 }
 

@@ -26,6 +26,8 @@ enum class GlslBug {
   BackFaceFrontNormal,        // back faces keep +n (still the back material)
   RescaleAsNormalize,         // GL_RESCALE_NORMAL implemented as GL_NORMALIZE
   HalfVectorWrongViewer,      // local viewer when the state says infinite, and vice versa
+  UnguardedPow,               // pow(x, s) without the x^0 = 1 guard (GLSL's pow(0, 0) is undefined;
+                              // llvmpipe gives 0): glsl/lighting_bugs.glsl
 };
 
 /// "none", "specular-without-facing-test", "attenuation-off-ambient", ...
@@ -52,6 +54,13 @@ struct GlslOptions {
   /// ~1e-19), a zero vector normalizes to zero instead of NaN, pow guarded (x^0 = 1,
   /// 0^e = 0). Used by `glparity stability` to show what robustness repairs and costs.
   bool robust = false;
+  /// The uber-shader variant (`glparity timing`): one program for every state, with
+  /// every feature behind a uniform (all eight lights, directional or positional,
+  /// attenuation, spot, local viewer, Phong or Blinn, two-sided lighting, colour
+  /// material per face and property, separate specular, GL_NORMALIZE and
+  /// GL_RESCALE_NORMAL), against the specialized program that leaves out what the state
+  /// does not use. Samples mode only (Interpolation::Flat); planted bugs do not apply.
+  bool uber = false;
 };
 
 /// A uniform the generated program declares.

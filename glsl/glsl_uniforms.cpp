@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "glsl_generator.hpp"
+#include "terms.hpp"
 
 namespace glp {
 
@@ -16,6 +17,7 @@ std::string glslBugName(GlslBug bug) {
     case GlslBug::BackFaceFrontNormal: return "back-face-front-normal";
     case GlslBug::RescaleAsNormalize: return "rescale-as-normalize";
     case GlslBug::HalfVectorWrongViewer: return "half-vector-wrong-viewer";
+    case GlslBug::UnguardedPow: return "unguarded-pow";
   }
   return "?";
 }
@@ -67,6 +69,21 @@ Values allValues(const LightingState& s, const dmat4& eyeFromObject, const dmat4
   v["u_scene_ambient"] = {Type::Vec3, f3(s.model.ambient)};
   addFace(v, "front", s.front);
   addFace(v, "back", s.back);
+  // The uber-shader variant's switches (GlslOptions::uber).
+  auto flag = [](bool b) { return std::pair<Type, std::vector<float>>{Type::Bool, {b ? 1.0f : 0.0f}}; };
+  v["u_rescale"] = flag(s.rescale_normal);
+  v["u_normalize"] = flag(s.normalize);
+  v["u_two_side"] = flag(s.model.two_side);
+  v["u_local_viewer"] = flag(s.model.local_viewer);
+  v["u_phong"] = flag(s.specular_model == SpecularModel::Phong);
+  v["u_separate_specular"] = flag(s.model.separate_specular);
+  for (bool front : {true, false}) {
+    const std::string u = front ? "u_front_" : "u_back_";
+    v[u + "track_ambient"] = flag(tracksColor(s, front, ColorMaterialMode::Ambient));
+    v[u + "track_diffuse"] = flag(tracksColor(s, front, ColorMaterialMode::Diffuse));
+    v[u + "track_specular"] = flag(tracksColor(s, front, ColorMaterialMode::Specular));
+    v[u + "track_emission"] = flag(tracksColor(s, front, ColorMaterialMode::Emission));
+  }
   for (int i = 0; i < kMaxLights; ++i) {
     const Light& L = s.lights[i];
     const std::string u = "u_light" + std::to_string(i) + "_";
@@ -81,6 +98,8 @@ Values allValues(const LightingState& s, const dmat4& eyeFromObject, const dmat4
     v[u + "ambient"] = {Type::Vec3, f3(L.ambient)};
     v[u + "diffuse"] = {Type::Vec3, f3(L.diffuse)};
     v[u + "specular"] = {Type::Vec3, f3(L.specular)};
+    v[u + "enabled"] = flag(L.enabled);
+    v[u + "cutoff180"] = flag(L.spot_cutoff == 180.0);
   }
   return v;
 }

@@ -25,11 +25,14 @@ namespace {
 template <class T> SampleEvaluation<T> allocateOutput(const LightingState& state, const Plan<T>& plan, size_t n) {
   SampleEvaluation<T> out;
   out.terms = activeTerms(state);
-  out.values.assign(out.terms.size(), std::vector<T>(4 * n, T(0)));
+  // resize() zero-fills in place; assign(k, prototype) would copy a zeroed prototype.
+  out.values.resize(out.terms.size());
+  for (auto& v : out.values) v.resize(4 * n);
   for (const auto& L : plan.lights) out.lights.push_back(L.index);
-  out.n_dot_vp.assign(plan.lights.size(), std::vector<T>(n));
-  out.n_dot_h.assign(plan.lights.size(), std::vector<T>(n));
-  out.spot_cos.assign(plan.lights.size(), std::vector<T>(n));
+  for (auto* diag : {&out.n_dot_vp, &out.n_dot_h, &out.spot_cos}) {
+    diag->resize(plan.lights.size());
+    for (auto& v : *diag) v.resize(n);
+  }
   return out;
 }
 

@@ -13,21 +13,32 @@ struct ReportArgs {
   std::string results;
   std::string html_dir;
   std::string stability;
+  std::string timing;
 };
 
 GLP_REGISTER_COMMAND("report", 44, [](CLI::App& app) -> std::function<int()> {
   auto a = std::make_shared<ReportArgs>();
   CLI::App* sub = app.add_subcommand(
-      "report", "Write a static HTML page (no network) of a `glparity run --json` (or `stability --json`) result, with its images");
-  sub->add_option("results", a->results, "The JSON written by `glparity run --json FILE` (or by `glparity stability --json FILE`)")->required();
+      "report", "Write a static HTML page (no network) of a `glparity run --json` (or `stability --json`, `timing --json`) result, with its images");
+  sub->add_option("results", a->results, "The JSON written by `glparity run --json FILE` (or by `stability --json` / `timing --json`)")->required();
   sub->add_option("--html", a->html_dir, "Directory for index.html and the copied images")->required();
   sub->add_option("--stability", a->stability, "Also show the stability table of this `glparity stability --json` file");
+  sub->add_option("--timing", a->timing, "Also show the error-against-run-time plot of this `glparity timing --json` file");
   return [a] {
     const nlohmann::json j = teach::readResultsJson(a->results);
-    nlohmann::json st;
-    if (!a->stability.empty()) st = teach::readResultsJson(a->stability);
-    const teach::HtmlReport r =
-        teach::writeHtmlReport(j, a->results, a->html_dir, a->stability.empty() ? nullptr : &st, a->stability);
+    nlohmann::json st, tm;
+    teach::ReportExtras extras;
+    if (!a->stability.empty()) {
+      st = teach::readResultsJson(a->stability);
+      extras.stability = &st;
+      extras.stability_path = a->stability;
+    }
+    if (!a->timing.empty()) {
+      tm = teach::readResultsJson(a->timing);
+      extras.timing = &tm;
+      extras.timing_path = a->timing;
+    }
+    const teach::HtmlReport r = teach::writeHtmlReport(j, a->results, a->html_dir, extras);
     std::cout << "report: " << r.index_path << " (" << r.images_copied << " images copied";
     if (r.timing_plot) std::cout << ", error-against-run-time plot";
     if (r.stability_table) std::cout << ", stability table";

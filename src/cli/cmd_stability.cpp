@@ -1,6 +1,7 @@
 // glparity stability: the catalogue of stiff and extreme cases (issue 3).
 #include <fnmatch.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -9,6 +10,7 @@
 
 #include "backend_glsl.hpp"
 #include "cli.hpp"
+#include "common_worker.hpp"
 #include "errors.hpp"
 #include "selection.hpp"
 #include "stability.hpp"
@@ -27,6 +29,7 @@ struct StabilityArgs {
   std::string write_scenes;
   unsigned jobs = 2;
   bool no_cost = false;
+  bool workers = false;
   bool list = false;
   bool quiet = false;
 };
@@ -47,21 +50,87 @@ std::vector<std::string> split(const std::string& s) {
 
 bool matches(const std::string& glob, const std::string& id) { return fnmatch(glob.c_str(), id.c_str(), 0) == 0; }
 
-/// The standard selection plus the robust GLSL variants (glsl-*-robust-*), which
-/// `glparity run` does not know.
+/// A GLSL evaluator with a planted bug that `run`'s selection may not know
+/// ("glsl-vertex-llvmpipe+bug-unguarded-pow", also on the robust variant), or null.
+std::unique_ptr<Backend> plantedGlsl(const std::string& item) {
+  const size_t plus = item.find("+bug-");
+  if (plus == std::string::npos) return nullptr;
+  const std::string base = item.substr(0, plus), name = item.substr(plus + 5);
+  GlslOptions o;
+  bool found = false;
+  for (int b = 1; b <= int(GlslBug::UnguardedPow); ++b)
+    if (glslBugName(GlslBug(b)) == name) {
+      o.bug = GlslBug(b);
+      found = true;
+    }
+  if (!found) return nullptr;
+  std::string rest;
+  if (base.rfind("glsl-vertex-", 0) == 0) {
+    o.stage = GlslOptions::Stage::PerVertex;
+    rest = base.substr(12);
+  } else if (base.rfind("glsl-fragment-", 0) == 0) {
+    o.stage = GlslOptions::Stage::PerFragment;
+    rest = base.substr(14);
+  } else {
+    return nullptr;
+  }
+  if (rest.rfind("robust-", 0) == 0) {
+    o.robust = true;
+    rest = rest.substr(7);
+  }
+  if (rest != "llvmpipe" && rest != "softpipe") return nullptr;
+#ifndef GLP_HAVE_EGL
+  return nullptr;
+#else
+  return std::make_unique<GlslBackend>(o, rest);
+#endif
+}
+
+/// The default set: one evaluator per distinct implementation, so that the whole
+/// catalogue runs in about a minute on two cores (OSMesa and EGL reach the same Mesa
+/// fixed-function code; the GLSL stages compile the same math): reference-float, Mesa
+/// fixed function on llvmpipe and on softpipe, the project's GLSL (per vertex, llvmpipe)
+/// plain and robust. `--backends all` runs every evaluator.
+const char* const kDefaultSet[][2] = {{"reference-float", ""},
+                                      {"ff-osmesa-llvmpipe", "ff-egl-llvmpipe"},
+                                      {"ff-egl-softpipe", "ff-osmesa-softpipe"},
+                                      {"glsl-vertex-llvmpipe", ""},
+                                      {"glsl-vertex-robust-llvmpipe", ""}};
+
+/// The standard selection plus the robust GLSL variants (glsl-*-robust-*) and planted
+/// bugs `run` does not know.
 BackendSelection selectWithRobust(const std::string& spec) {
   std::vector<std::unique_ptr<Backend>> robust = makeRobustGlslBackends();
   const std::vector<std::string> items = split(spec);
   BackendSelection sel;
-  if (items.empty() || (items.size() == 1 && items[0] == "all")) {
+  if (items.size() == 1 && items[0] == "all") {
     sel = selectBackends("");
     for (auto& b : robust) sel.backends.push_back(std::move(b));
+    return sel;
+  }
+  if (items.empty()) {
+    BackendSelection all = selectBackends("");
+    for (auto& b : robust) all.backends.push_back(std::move(b));
+    for (const auto& choice : kDefaultSet)
+      for (const char* id : choice) {
+        if (!*id) continue;
+        auto it = std::find_if(all.backends.begin(), all.backends.end(),
+                               [&](const std::unique_ptr<Backend>& b) { return b && b->id() == id; });
+        if (it != all.backends.end()) {
+          sel.backends.push_back(std::move(*it));
+          break;
+        }
+      }
     return sel;
   }
   sel.explicit_request = true;
   std::set<std::string> have;
   std::vector<bool> robust_taken(robust.size(), false);
   for (const std::string& item : items) {
+    if (auto planted = plantedGlsl(item)) {
+      if (have.insert(planted->id()).second) sel.backends.push_back(std::move(planted));
+      continue;
+    }
     bool robust_match = false;
     for (size_t k = 0; k < robust.size(); ++k)
       if (matches(item, robust[k]->id())) {
@@ -123,6 +192,10 @@ int stabilityCommand(const StabilityArgs& a) {
   std::vector<Backend*> backends;
   for (auto& b : sel.backends) backends.push_back(b.get());
 
+  // Opt-in: persistent workers keep each evaluator's context and compiled programs across
+  // the cases (common_worker.hpp), so the catalogue's many small renders cost draws, not
+  // context creations. Off by default: every case renders in a fresh isolated child.
+  gl::setPersistentWorkers(a.workers);
   stability::Options opt;
   opt.jobs = std::max(1u, a.jobs);
   const bool progress = stdoutIsTerminal() && !a.quiet;
@@ -182,10 +255,15 @@ GLP_REGISTER_COMMAND("stability", 30, [](CLI::App& app) -> std::function<int()> 
       ->capture_default_str();
   sub->add_flag("--no-images", a->no_images, "Write no plots or tables");
   sub->add_option("--backends", a->backends,
-                  "Comma-separated evaluator ids or globs (as in `run`, plus glsl-*-robust-*); naming one makes its absence exit code 3");
+                  "Comma-separated evaluator ids or globs (as in `run`, plus glsl-*-robust-* and +bug-unguarded-pow), or all; "
+                  "default: reference-float, Mesa fixed function on llvmpipe and softpipe, glsl-vertex-llvmpipe plain and "
+                  "robust. Naming one makes its absence exit code 3");
   sub->add_option("--cases", a->cases, "Only these cases (comma-separated names or globs; see --list)");
   sub->add_option("--jobs", a->jobs, "Renders and analyses at once")->capture_default_str();
   sub->add_flag("--no-cost", a->no_cost, "Skip measuring the robust variant's cost per frame");
+  sub->add_flag("--workers", a->workers,
+                "Render through persistent per-evaluator workers (context and programs kept across cases) instead of "
+                "a fresh isolated child per case");
   sub->add_option("--write-scenes", a->write_scenes,
                   "Write the replayable cases as scene files (and meshes/) into this directory, then stop");
   sub->add_flag("--list", a->list, "List the cases and stop");

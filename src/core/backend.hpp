@@ -24,6 +24,12 @@ struct RenderOutput {
   double setup_ms = 0;       // context creation, state, shader compile
   double render_ms = 0;      // draw + finish, all passes
   double readback_ms = 0;    // glReadPixels, all passes
+  // Timing mode (Backend::setTiming; empty / 0 otherwise):
+  std::vector<double> frame_draw_ms;      // per repeated frame: every pass's state, clear, draw, finish
+  std::vector<double> frame_readback_ms;  // per repeated frame: every pass's readback
+  double context_ms = 0;     // context creation (part of setup_ms)
+  double compile_ms = 0;     // shader compile and link (part of setup_ms; GLSL)
+  int programs_compiled = 0; // programs compiled (GLSL: passes share one per state key)
 };
 
 /// Mesh mode (see Backend::renderMesh): whole images of the scene's real triangles.
@@ -43,6 +49,10 @@ struct MeshRenderOutput {
   std::string renderer;
   std::string version;
   double setup_ms = 0, render_ms = 0, readback_ms = 0;
+  // Timing mode, as in RenderOutput:
+  std::vector<double> frame_draw_ms, frame_readback_ms;
+  double context_ms = 0, compile_ms = 0;
+  int programs_compiled = 0;
 };
 
 class Backend {
@@ -71,6 +81,17 @@ class Backend {
     (void)passes;
     throw BackendUnavailable(id(), "mesh mode not supported");
   }
+  /// Timing mode (`glparity timing`): render() and renderMesh() then draw every pass
+  /// again `warmup` + `repeats` times in the same context (GL: in the same isolated
+  /// child) and report the last `repeats` frames in frame_draw_ms / frame_readback_ms.
+  /// The passes' results still come from the first frame. repeats 0 (the default) = off.
+  void setTiming(int warmup, int repeats) {
+    timing_warmup_ = warmup < 0 ? 0 : warmup;
+    timing_repeats_ = repeats < 0 ? 0 : repeats;
+  }
+
+ protected:
+  int timing_warmup_ = 0, timing_repeats_ = 0;
 };
 
 /// All backends compiled into this build, in report order.

@@ -33,6 +33,16 @@ template <class T> class ReferenceBackend final : public Backend {
       out.passes[p].assign(ev.values[t].begin(), ev.values[t].end());
     }
     out.render_ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
+    // Timing mode (Backend::setTiming): the evaluation again, warm-up then repeats.
+    for (int r = 0; timing_repeats_ > 0 && r < timing_warmup_ + timing_repeats_; ++r) {
+      const auto t1 = clock::now();
+      const ref::SampleEvaluation<T> again = ref::evaluateSamples<T>(scene.state, scene.eyeFromObject, samples);
+      const double ms = std::chrono::duration<double, std::milli>(clock::now() - t1).count();
+      if (r >= timing_warmup_) {
+        out.frame_draw_ms.push_back(ms);
+        out.frame_readback_ms.push_back(0);
+      }
+    }
     return out;
   }
 

@@ -9,9 +9,11 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "common_context.hpp"
+#include "common_devices.hpp"
 #include "common_draw.hpp"
 #include "common_isolate.hpp"
 #include "common_mesh.hpp"
+#include "common_worker.hpp"
 #include "errors.hpp"
 
 namespace glp {
@@ -127,8 +129,8 @@ void setLightingState(const Api& g, const LightingState& s, bool clamp) {
 
 /// Makes the context this backend asks for and checks that the driver is the one
 /// requested (GALLIUM_DRIVER is only a request).
-std::unique_ptr<gl::GlContext> makeContext(FixedFunctionBackend::Platform p, const std::string& driver,
-                                           int w, int h) {
+std::unique_ptr<gl::GlContext> createContext(FixedFunctionBackend::Platform p, const std::string& driver,
+                                             const std::string& device, int w, int h) {
   std::unique_ptr<gl::GlContext> ctx;
   if (p == FixedFunctionBackend::Platform::Osmesa) {
     ctx = gl::createOsmesaContext(w, h);
@@ -136,10 +138,11 @@ std::unique_ptr<gl::GlContext> makeContext(FixedFunctionBackend::Platform p, con
     // The implementation's default compatibility version first (llvmpipe 4.5);
     // softpipe tops out at 3.3 compatibility, so fall back to explicit versions.
     const std::array<std::pair<int, int>, 4> versions{{{0, 0}, {3, 3}, {3, 0}, {2, 1}}};
+    const std::string egl_device = device.empty() ? "" : gl::eglDeviceSelector(device);
     std::string first_error;
     for (auto [major, minor] : versions) {
       try {
-        ctx = gl::createEglContext(gl::EglOptions{false, major, minor, ""}, w, h);
+        ctx = gl::createEglContext(gl::EglOptions{false, major, minor, egl_device}, w, h);
         break;
       } catch (const BackendUnavailable& e) {
         if (first_error.empty()) first_error = e.what();
@@ -148,7 +151,7 @@ std::unique_ptr<gl::GlContext> makeContext(FixedFunctionBackend::Platform p, con
     if (!ctx) throw BackendUnavailable("egl", first_error);
   }
   const std::string renderer = ctx->renderer();
-  if (renderer.find(driver) == std::string::npos)
+  if (device.empty() && renderer.find(driver) == std::string::npos)
     throw BackendUnavailable(ctx->platform(), "asked for Gallium driver " + driver + " but got renderer '" +
                                                   renderer + "'");
   if (!ctx->api().ClampColor)
@@ -157,11 +160,22 @@ std::unique_ptr<gl::GlContext> makeContext(FixedFunctionBackend::Platform p, con
   return ctx;
 }
 
+/// The context of a render: a new one, or inside a persistent worker the one it keeps
+/// (common_worker.hpp).
+std::shared_ptr<gl::GlContext> makeContext(FixedFunctionBackend::Platform p, const std::string& driver,
+                                           const std::string& device, int w, int h) {
+  const std::string key = std::to_string(int(p)) + "/" + driver + "/" + device + "/" + std::to_string(w) + "x" +
+                          std::to_string(h);
+  return gl::reuseContext(key, [&] { return createContext(p, driver, device, w, h); });
+}
+
 gl::IsolateOptions isolateOptions(const std::string& id, const std::string& driver, double timeout_s,
-                                  bool egl) {
+                                  bool egl, bool device = false) {
   gl::IsolateOptions o;
   o.backend = id;
   o.timeout_s = timeout_s;
+  // On an EGL device the device's own driver runs (a GPU vendor's library included).
+  if (device) return o;
   o.env = {{"GALLIUM_DRIVER", driver}, {"LIBGL_ALWAYS_SOFTWARE", "1"}};
   // glvnd would otherwise let a GPU vendor (e.g. NVIDIA's) claim the surfaceless
   // platform first; the software drivers live in Mesa's vendor library.
@@ -173,14 +187,18 @@ gl::IsolateOptions isolateOptions(const std::string& id, const std::string& driv
 
 }  // namespace
 
-FixedFunctionBackend::FixedFunctionBackend(Platform platform, std::string driver)
-    : platform_(platform), driver_(std::move(driver)) {}
+FixedFunctionBackend::FixedFunctionBackend(Platform platform, std::string driver, std::string device)
+    : platform_(platform), driver_(std::move(driver)), device_(std::move(device)) {}
 
 std::string FixedFunctionBackend::id() const {
+  if (!device_.empty()) return "ff-egl-device:" + device_;
   return std::string(platform_ == Platform::Osmesa ? "ff-osmesa-" : "ff-egl-") + driver_;
 }
 
 std::string FixedFunctionBackend::description() const {
+  if (!device_.empty())
+    return "legacy GL lighting (glLight/glMaterial) on EGL device " + device_ +
+           " (its own driver), compatibility profile, RGBA32F FBO";
   return "legacy GL lighting (glLight/glMaterial) on Mesa " + driver_ +
          (platform_ == Platform::Osmesa ? " through OSMesa, GL_FLOAT colour buffer"
                                         : " through EGL surfaceless, compatibility profile, RGBA32F FBO");
@@ -198,9 +216,9 @@ std::optional<std::string> FixedFunctionBackend::unavailableReason() {
   const Platform p = platform_;
   const std::string driver = driver_;
   try {
-    gl::runIsolated(isolateOptions(id(), driver_, 60, p == Platform::Egl), 0,
+    gl::runIsolated(isolateOptions(id(), driver_, 60, p == Platform::Egl, !device_.empty()), 0,
                     [&](gl::ChildOutput& out) {
-                      auto ctx = makeContext(p, driver, 4, 4);
+                      auto ctx = makeContext(p, driver, device_, 4, 4);
                       out.renderer = ctx->renderer();
                     });
     unavailable_ = std::optional<std::string>();
@@ -217,7 +235,8 @@ RenderOutput FixedFunctionBackend::render(const Scene& scene, const SampleSet& s
   const std::string driver = driver_;
   auto body = [&](gl::ChildOutput& out) {
     const auto t_setup = clock_type::now();
-    auto ctx = makeContext(p, driver, scene.width, scene.height);
+    auto ctx = makeContext(p, driver, device_, scene.width, scene.height);
+    out.context_ms = msSince(t_setup);
     const Api& g = ctx->api();
     out.renderer = ctx->renderer();
     out.version = ctx->version();
@@ -245,6 +264,7 @@ RenderOutput FixedFunctionBackend::render(const Scene& scene, const SampleSet& s
       loadMatrix(g, GL_PROJECTION, scene.clipFromEye);
       setLightingState(g, pass.state, pass.clamp);
       loadMatrix(g, GL_MODELVIEW, scene.eyeFromObject);
+      beforeDraw(g, scene, pass);
       const gl::SampleTriangles* t = &tris;
       if (pass.zero_vertex_color) {
         if (!black) black = gl::buildSampleTriangles(samples, true);
@@ -270,9 +290,41 @@ RenderOutput FixedFunctionBackend::render(const Scene& scene, const SampleSet& s
                          out.data + k * n * 4);
       out.readback_ms += msSince(t2);
     }
+
+    // Timing mode (Backend::setTiming): every pass again in this context, as above.
+    std::vector<float> scratch(timing_repeats_ > 0 ? n * 4 : 0);
+    for (int r = 0; timing_repeats_ > 0 && r < timing_warmup_ + timing_repeats_; ++r) {
+      double draw = 0, read = 0;
+      for (size_t k = 0; k < passes.size(); ++k) {
+        const Pass& pass = passes[k];
+        const auto t1 = clock_type::now();
+        loadMatrix(g, GL_PROJECTION, scene.clipFromEye);
+        setLightingState(g, pass.state, pass.clamp);
+        loadMatrix(g, GL_MODELVIEW, scene.eyeFromObject);
+        const gl::SampleTriangles* t = pass.zero_vertex_color ? &*black : &tris;
+        g.VertexPointer(3, GL_FLOAT, 0, t->position.data());
+        g.NormalPointer(GL_FLOAT, 0, t->normal.data());
+        g.ColorPointer(4, GL_FLOAT, 0, t->color.data());
+        g.Clear(GL_COLOR_BUFFER_BIT);
+        g.DrawArrays(GL_TRIANGLES, 0, GLsizei(t->vertexCount()));
+        g.Finish();
+        draw += msSince(t1);
+        const auto t2 = clock_type::now();
+        g.ReadPixels(0, 0, scene.width, scene.height, GL_RGBA, GL_FLOAT, rgba.data());
+        gl::extractSamples(rgba.data(), rgba.size(), scene.width, scene.height, samples, scratch.data());
+        read += msSince(t2);
+      }
+      checkGl(g, "timed frame " + std::to_string(r));
+      if (r >= timing_warmup_) {
+        out.frame_draw_ms.push_back(draw);
+        out.frame_readback_ms.push_back(read);
+      }
+    }
   };
-  gl::IsolatedResult r =
-      gl::runIsolated(isolateOptions(id(), driver_, timeout_s_, p == Platform::Egl), passes.size() * n * 4, body);
+  gl::IsolatedResult r = gl::runEvaluatorBody(
+      isolateOptions(id(), driver_, timeout_s_, p == Platform::Egl, !device_.empty()), passes.size() * n * 4, body,
+      scene, samples, passes,
+      [this](const Scene& s, const SampleSet& ss, const std::vector<Pass>& ps) { return render(s, ss, ps); });
   RenderOutput out;
   out.passes.resize(passes.size());
   for (size_t k = 0; k < passes.size(); ++k)
@@ -282,6 +334,9 @@ RenderOutput FixedFunctionBackend::render(const Scene& scene, const SampleSet& s
   out.setup_ms = r.setup_ms;
   out.render_ms = r.render_ms;
   out.readback_ms = r.readback_ms;
+  out.frame_draw_ms = r.frame_draw_ms;
+  out.frame_readback_ms = r.frame_readback_ms;
+  out.context_ms = r.context_ms;
   return out;
 }
 
@@ -292,7 +347,8 @@ MeshRenderOutput FixedFunctionBackend::renderMesh(const Scene& scene, const std:
   const std::string backend = id();
   auto body = [&](gl::ChildOutput& out) {
     const auto t_setup = clock_type::now();
-    auto ctx = makeContext(p, driver, scene.width, scene.height);
+    auto ctx = makeContext(p, driver, device_, scene.width, scene.height);
+    out.context_ms = msSince(t_setup);
     const Api& g = ctx->api();
     out.renderer = ctx->renderer();
     out.version = ctx->version();
@@ -346,10 +402,43 @@ MeshRenderOutput FixedFunctionBackend::renderMesh(const Scene& scene, const std:
       checkGl(g, "glReadPixels of " + label);
       out.readback_ms += msSince(t2);
     }
+
+    // Timing mode (Backend::setTiming): every pass again in this context, as above.
+    std::vector<float> scratch(timing_repeats_ > 0 ? npx * 4 : 0);
+    for (int r = 0; timing_repeats_ > 0 && r < timing_warmup_ + timing_repeats_; ++r) {
+      double draw = 0, read = 0;
+      for (size_t k = 0; k < passes.size(); ++k) {
+        const Pass& pass = passes[k];
+        const auto t1 = clock_type::now();
+        loadMatrix(g, GL_PROJECTION, scene.clipFromEye);
+        setLightingState(g, pass.state, pass.clamp);
+        loadMatrix(g, GL_MODELVIEW, scene.eyeFromObject);
+        const gl::MeshArrays* m = pass.zero_vertex_color ? &*black : &mesh;
+        g.VertexPointer(3, GL_FLOAT, 0, m->position.data());
+        g.NormalPointer(GL_FLOAT, 0, m->normal.data());
+        g.ColorPointer(4, GL_FLOAT, 0, m->color.data());
+        g.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        g.DrawElements(GL_TRIANGLES, GLsizei(m->indices.size()), GL_UNSIGNED_INT, m->indices.data());
+        g.Finish();
+        draw += msSince(t1);
+        const auto t2 = clock_type::now();
+        fb.readColor(scratch.data());
+        read += msSince(t2);
+      }
+      checkGl(g, "timed mesh frame " + std::to_string(r));
+      if (r >= timing_warmup_) {
+        out.frame_draw_ms.push_back(draw);
+        out.frame_readback_ms.push_back(read);
+      }
+    }
   };
-  gl::IsolatedResult r = gl::runIsolated(isolateOptions(backend, driver_, timeout_s_, p == Platform::Egl),
+  gl::IsolatedResult r = gl::runIsolated(isolateOptions(backend, driver_, timeout_s_, p == Platform::Egl, !device_.empty()),
                                          passes.size() * npx * 4 + npx, body);
-  return gl::meshOutputFrom(r, passes.size(), scene.width, scene.height, false);
+  MeshRenderOutput mo = gl::meshOutputFrom(r, passes.size(), scene.width, scene.height, false);
+  mo.frame_draw_ms = r.frame_draw_ms;
+  mo.frame_readback_ms = r.frame_readback_ms;
+  mo.context_ms = r.context_ms;
+  return mo;
 }
 
 std::vector<std::unique_ptr<Backend>> makeFixedFunctionBackends() {

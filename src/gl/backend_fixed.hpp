@@ -11,14 +11,20 @@
 #include "backend.hpp"
 
 namespace glp {
+namespace gl {
+struct Api;
+}
 
 class FixedFunctionBackend : public Backend {
  public:
   enum class Platform { Osmesa, Egl };
-  /// `driver` is the Gallium driver name: "llvmpipe" or "softpipe".
-  FixedFunctionBackend(Platform platform, std::string driver);
+  /// `driver` is the Gallium driver name: "llvmpipe" or "softpipe". With a `device`
+  /// (Platform::Egl only; a name from eglDeviceList(), see common_devices.hpp) the
+  /// context is made on that EGL device, whatever its driver, and `driver` is unused.
+  FixedFunctionBackend(Platform platform, std::string driver, std::string device = "");
 
-  /// "ff-osmesa-llvmpipe", "ff-osmesa-softpipe", "ff-egl-llvmpipe", "ff-egl-softpipe".
+  /// "ff-osmesa-llvmpipe", "ff-osmesa-softpipe", "ff-egl-llvmpipe", "ff-egl-softpipe";
+  /// on an EGL device "ff-egl-device:<name>".
   std::string id() const override;
   std::string description() const override;
   /// The article's Phong R·V specular has no fixed-function counterpart: n/a when the
@@ -41,9 +47,18 @@ class FixedFunctionBackend : public Backend {
   /// Wall-clock limit for one render's child process (default 300 s).
   void setTimeout(double seconds) { timeout_s_ = seconds; }
 
+ protected:
+  /// Called in the rendering process after each pass's legacy state and matrices are
+  /// set, right before its draw (a user's GLSL binds its program here; see
+  /// backend_user_glsl.hpp). Throws BackendError.
+  virtual void beforeDraw(const gl::Api& g, const Scene& scene, const Pass& pass) const {
+    (void)g, (void)scene, (void)pass;
+  }
+
  private:
   Platform platform_;
   std::string driver_;
+  std::string device_;
   double timeout_s_ = 300;
   std::optional<std::optional<std::string>> unavailable_;  // cached probe
 };

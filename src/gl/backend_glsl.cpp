@@ -15,6 +15,7 @@
 #include "common_draw.hpp"
 #include "common_isolate.hpp"
 #include "common_mesh.hpp"
+#include "common_worker.hpp"
 #endif
 
 namespace glp {
@@ -55,7 +56,7 @@ GlslBackend::GlslBackend(const GlslOptions& options, std::string driver)
 
 std::string GlslBackend::id() const {
   std::string id = std::string(options_.stage == GlslOptions::Stage::PerVertex ? "glsl-vertex-" : "glsl-fragment-") +
-                   (options_.robust ? "robust-" : "") + driver_;
+                   (options_.robust ? "robust-" : "") + (options_.uber ? "uber-" : "") + driver_;
   if (options_.bug != GlslBug::None) id += "+bug-" + glslBugName(options_.bug);
   return id;
 }
@@ -65,6 +66,7 @@ std::string GlslBackend::description() const {
                   (options_.stage == GlslOptions::Stage::PerVertex ? "per vertex" : "per fragment") +
                   ", on Mesa " + driver_ + " through EGL surfaceless, core 3.3, RGBA32F FBO";
   if (options_.robust) d += " (robust variant: scaled norms, guarded normalize and pow)";
+  if (options_.uber) d += " (uber-shader variant: one program, every feature behind a uniform)";
   if (options_.bug != GlslBug::None) d += " (planted bug: " + glslBugName(options_.bug) + ")";
   return d;
 }
@@ -104,7 +106,7 @@ void checkGl(const Api& g, const std::string& backend, const std::string& where)
   throw BackendError(backend, "GL error after " + where + ": " + all);
 }
 
-std::unique_ptr<gl::GlContext> makeContext(const std::string& driver, int w, int h) {
+std::unique_ptr<gl::GlContext> createContext(const std::string& driver, int w, int h) {
   // Core 3.3: softpipe's highest core version, and enough for the generated GLSL.
   auto ctx = gl::createEglContext(gl::EglOptions{true, 3, 3, ""}, w, h);
   const std::string renderer = ctx->renderer();
@@ -112,6 +114,13 @@ std::unique_ptr<gl::GlContext> makeContext(const std::string& driver, int w, int
     throw BackendUnavailable(ctx->platform(), "asked for Gallium driver " + driver + " but got renderer '" +
                                                   renderer + "'");
   return ctx;
+}
+
+/// The context of a render: a new one, or inside a persistent worker the one it keeps
+/// (common_worker.hpp), with its compiled programs.
+std::shared_ptr<gl::GlContext> makeContext(const std::string& driver, int w, int h) {
+  const std::string key = driver + "/" + std::to_string(w) + "x" + std::to_string(h);
+  return gl::reuseContext(key, [&] { return createContext(driver, w, h); });
 }
 
 gl::IsolateOptions isolateOptions(const std::string& id, const std::string& driver, double timeout_s) {
@@ -273,6 +282,7 @@ RenderOutput GlslBackend::render(const Scene& scene, const SampleSet& samples, c
   auto body = [&](gl::ChildOutput& out) {
     const auto t_setup = clock_type::now();
     auto ctx = makeContext(driver_, scene.width, scene.height);
+    out.context_ms = msSince(t_setup);
     const Api& g = ctx->api();
     out.renderer = ctx->renderer();
     out.version = ctx->version() + ", GLSL " + gl::getString(g, GL_SHADING_LANGUAGE_VERSION);
@@ -286,7 +296,10 @@ RenderOutput GlslBackend::render(const Scene& scene, const SampleSet& samples, c
     const Geometry geo = uploadGeometry(g, samples, false);
     std::optional<Geometry> black;  // uploaded only when a pass needs it
     std::vector<float> rgba(size_t(scene.width) * size_t(scene.height) * 4);
-    std::map<std::string, Program> programs;  // by GlslProgramSource::key
+    // By GlslProgramSource::key; kept with the context (a worker's outlives the job).
+    auto& programs = gl::contextAttachment<std::map<std::string, Program>>();
+    std::vector<const Program*> pass_program(passes.size());               // timing mode
+    std::vector<std::vector<GlslUniformValue>> pass_uniforms(passes.size());
     checkGl(g, backend, "state and geometry setup");
     out.setup_ms += msSince(t_setup);
 
@@ -298,12 +311,17 @@ RenderOutput GlslBackend::render(const Scene& scene, const SampleSet& samples, c
       auto it = programs.find(src.key);
       if (it == programs.end()) {
         const std::string key = src.key;
+        const auto tc = clock_type::now();
         it = programs.emplace(key, linkProgram(g, std::move(src), backend)).first;
+        out.compile_ms += msSince(tc);
+        ++out.programs_compiled;
       }
       const Program& prog = it->second;
       g.UseProgram(prog.id);
-      setUniforms(g, prog, glslUniformValues(prog.source, pass.state, scene.eyeFromObject, scene.clipFromEye,
-                                             pass.clamp));
+      pass_program[k] = &prog;
+      pass_uniforms[k] = glslUniformValues(prog.source, pass.state, scene.eyeFromObject, scene.clipFromEye,
+                                           pass.clamp);
+      setUniforms(g, prog, pass_uniforms[k]);
       const Geometry* geom = &geo;
       if (pass.zero_vertex_color) {
         if (!black) black = uploadGeometry(g, samples, true);
@@ -326,8 +344,39 @@ RenderOutput GlslBackend::render(const Scene& scene, const SampleSet& samples, c
       gl::extractSamples(rgba.data(), rgba.size(), scene.width, scene.height, samples, out.data + k * n * 4);
       out.readback_ms += msSince(t2);
     }
+
+    // Timing mode (Backend::setTiming): every pass again in this context, with the
+    // programs compiled above (uniforms set again, as a frame that changes state would).
+    std::vector<float> scratch(timing_repeats_ > 0 ? n * 4 : 0);
+    for (int r = 0; timing_repeats_ > 0 && r < timing_warmup_ + timing_repeats_; ++r) {
+      double draw = 0, read = 0;
+      for (size_t k = 0; k < passes.size(); ++k) {
+        const auto t1 = clock_type::now();
+        g.UseProgram(pass_program[k]->id);
+        setUniforms(g, *pass_program[k], pass_uniforms[k]);
+        g.BindVertexArray(passes[k].zero_vertex_color ? black->vao : geo.vao);
+        g.Clear(GL_COLOR_BUFFER_BIT);
+        g.DrawArrays(GL_TRIANGLES, 0, geo.count);
+        g.Finish();
+        draw += msSince(t1);
+        const auto t2 = clock_type::now();
+        g.ReadPixels(0, 0, scene.width, scene.height, GL_RGBA, GL_FLOAT, rgba.data());
+        gl::extractSamples(rgba.data(), rgba.size(), scene.width, scene.height, samples, scratch.data());
+        read += msSince(t2);
+      }
+      checkGl(g, backend, "timed frame " + std::to_string(r));
+      if (r >= timing_warmup_) {
+        out.frame_draw_ms.push_back(draw);
+        out.frame_readback_ms.push_back(read);
+      }
+    }
+    // A worker's context outlives this render: free its geometry (programs are kept).
+    for (const Geometry* geom : std::initializer_list<const Geometry*>{&geo, black ? &*black : nullptr})
+      if (geom) g.DeleteBuffers(1, &geom->vbo), g.DeleteVertexArrays(1, &geom->vao);
   };
-  gl::IsolatedResult r = gl::runIsolated(isolateOptions(backend, driver_, timeout_s_), passes.size() * n * 4, body);
+  gl::IsolatedResult r = gl::runEvaluatorBody(
+      isolateOptions(backend, driver_, timeout_s_), passes.size() * n * 4, body, scene, samples, passes,
+      [this](const Scene& s, const SampleSet& ss, const std::vector<Pass>& ps) { return render(s, ss, ps); });
   RenderOutput out;
   out.passes.resize(passes.size());
   for (size_t k = 0; k < passes.size(); ++k)
@@ -337,10 +386,16 @@ RenderOutput GlslBackend::render(const Scene& scene, const SampleSet& samples, c
   out.setup_ms = r.setup_ms;
   out.render_ms = r.render_ms;
   out.readback_ms = r.readback_ms;
+  out.frame_draw_ms = r.frame_draw_ms;
+  out.frame_readback_ms = r.frame_readback_ms;
+  out.context_ms = r.context_ms;
+  out.compile_ms = r.compile_ms;
+  out.programs_compiled = r.programs_compiled;
   return out;
 }
 
 MeshRenderOutput GlslBackend::renderMesh(const Scene& scene, const std::vector<Pass>& passes) {
+  if (options_.uber) throw BackendUnavailable(id(), "the uber-shader variant has no mesh mode");
   const size_t npx = size_t(scene.width) * size_t(scene.height);
   const std::string backend = id();
   GlslOptions options = options_;
@@ -348,6 +403,7 @@ MeshRenderOutput GlslBackend::renderMesh(const Scene& scene, const std::vector<P
   auto body = [&](gl::ChildOutput& out) {
     const auto t_setup = clock_type::now();
     auto ctx = makeContext(driver_, scene.width, scene.height);
+    out.context_ms = msSince(t_setup);
     const Api& g = ctx->api();
     out.renderer = ctx->renderer();
     out.version = ctx->version() + ", GLSL " + gl::getString(g, GL_SHADING_LANGUAGE_VERSION);
@@ -364,6 +420,8 @@ MeshRenderOutput GlslBackend::renderMesh(const Scene& scene, const std::vector<P
     const MeshGeometry geo = uploadMeshGeometry(g, scene.mesh, false);
     std::optional<MeshGeometry> black;  // uploaded only when a pass needs it
     std::map<std::string, Program> programs;  // by GlslProgramSource::key
+    std::vector<const Program*> pass_program(passes.size());               // timing mode
+    std::vector<std::vector<GlslUniformValue>> pass_uniforms(passes.size());
     checkGl(g, backend, "mesh mode state and geometry setup");
     out.setup_ms += msSince(t_setup);
 
@@ -375,12 +433,17 @@ MeshRenderOutput GlslBackend::renderMesh(const Scene& scene, const std::vector<P
       auto it = programs.find(src.key);
       if (it == programs.end()) {
         const std::string key = src.key;
+        const auto tc = clock_type::now();
         it = programs.emplace(key, linkProgram(g, std::move(src), backend)).first;
+        out.compile_ms += msSince(tc);
+        ++out.programs_compiled;
       }
       const Program& prog = it->second;
       g.UseProgram(prog.id);
-      setUniforms(g, prog, glslUniformValues(prog.source, pass.state, scene.eyeFromObject, scene.clipFromEye,
-                                             pass.clamp));
+      pass_program[k] = &prog;
+      pass_uniforms[k] = glslUniformValues(prog.source, pass.state, scene.eyeFromObject, scene.clipFromEye,
+                                           pass.clamp);
+      setUniforms(g, prog, pass_uniforms[k]);
       const MeshGeometry* geom = &geo;
       if (pass.zero_vertex_color) {
         if (!black) black = uploadMeshGeometry(g, scene.mesh, true);
@@ -403,11 +466,41 @@ MeshRenderOutput GlslBackend::renderMesh(const Scene& scene, const std::vector<P
       checkGl(g, backend, "glReadPixels of " + label);
       out.readback_ms += msSince(t2);
     }
+
+    // Timing mode (Backend::setTiming): every pass again in this context, as above.
+    std::vector<float> scratch(timing_repeats_ > 0 ? npx * 4 : 0);
+    for (int r = 0; timing_repeats_ > 0 && r < timing_warmup_ + timing_repeats_; ++r) {
+      double draw = 0, read = 0;
+      for (size_t k = 0; k < passes.size(); ++k) {
+        const auto t1 = clock_type::now();
+        g.UseProgram(pass_program[k]->id);
+        setUniforms(g, *pass_program[k], pass_uniforms[k]);
+        g.BindVertexArray(passes[k].zero_vertex_color ? black->vao : geo.vao);
+        g.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        g.DrawElements(GL_TRIANGLES, geo.count, GL_UNSIGNED_INT, nullptr);
+        g.Finish();
+        draw += msSince(t1);
+        const auto t2 = clock_type::now();
+        fb.readColor(scratch.data());
+        read += msSince(t2);
+      }
+      checkGl(g, backend, "timed mesh frame " + std::to_string(r));
+      if (r >= timing_warmup_) {
+        out.frame_draw_ms.push_back(draw);
+        out.frame_readback_ms.push_back(read);
+      }
+    }
   };
   gl::IsolatedResult r =
       gl::runIsolated(isolateOptions(backend, driver_, timeout_s_), passes.size() * npx * 4 + npx, body);
-  return gl::meshOutputFrom(r, passes.size(), scene.width, scene.height,
-                            options_.stage == GlslOptions::Stage::PerFragment);
+  MeshRenderOutput mo = gl::meshOutputFrom(r, passes.size(), scene.width, scene.height,
+                                           options_.stage == GlslOptions::Stage::PerFragment);
+  mo.frame_draw_ms = r.frame_draw_ms;
+  mo.frame_readback_ms = r.frame_readback_ms;
+  mo.context_ms = r.context_ms;
+  mo.compile_ms = r.compile_ms;
+  mo.programs_compiled = r.programs_compiled;
+  return mo;
 }
 
 std::vector<std::unique_ptr<Backend>> makeGlslBackends() {
@@ -420,6 +513,19 @@ std::vector<std::unique_ptr<Backend>> makeGlslBackends() {
 }
 
 #endif  // GLP_HAVE_EGL
+
+std::vector<std::unique_ptr<Backend>> makeUberGlslBackends() {
+  std::vector<std::unique_ptr<Backend>> v;
+#ifdef GLP_HAVE_EGL
+  for (GlslOptions::Stage stage : {GlslOptions::Stage::PerVertex, GlslOptions::Stage::PerFragment}) {
+    GlslOptions o;
+    o.stage = stage;
+    o.uber = true;
+    v.push_back(std::make_unique<GlslBackend>(o, "llvmpipe"));
+  }
+#endif
+  return v;
+}
 
 std::vector<std::unique_ptr<Backend>> makeRobustGlslBackends() {
   std::vector<std::unique_ptr<Backend>> v;

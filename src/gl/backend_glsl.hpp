@@ -62,6 +62,12 @@ std::vector<std::unique_ptr<Backend>> makeGlslBackends();
 /// `glparity stability` adds them to show what robustness repairs and costs.
 std::vector<std::unique_ptr<Backend>> makeRobustGlslBackends();
 
+/// The uber-shader variant (GlslOptions::uber) per vertex and per fragment on llvmpipe:
+/// "glsl-vertex-uber-llvmpipe", "glsl-fragment-uber-llvmpipe" (empty without EGL). Not
+/// part of makeAllBackends(): `glparity timing` measures them against the specialized
+/// programs.
+std::vector<std::unique_ptr<Backend>> makeUberGlslBackends();
+
 /// The state a pass's program is generated from: `pass_state` with every colour input
 /// that is non-zero in `scene_state` taken from the scene, so that the term passes of
 /// makePasses(scene_state), which only zero colours, all get the scene's program.

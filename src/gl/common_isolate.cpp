@@ -27,6 +27,10 @@ enum : int { kRunning = 0, kDone = 1, kUnavailable = 2, kError = 3 };
 struct Header {
   std::atomic<int> state;
   double setup_ms, render_ms, readback_ms;
+  double context_ms, compile_ms;
+  int programs_compiled;
+  size_t frames;  // timed frames in frame_draw_ms / frame_readback_ms
+  double frame_draw_ms[kMaxTimedFrames], frame_readback_ms[kMaxTimedFrames];
   char renderer[256];
   char version[256];
   char error[4096];
@@ -61,6 +65,12 @@ void copyText(char* dst, size_t cap, const std::string& s) {
     h->setup_ms = out.setup_ms;
     h->render_ms = out.render_ms;
     h->readback_ms = out.readback_ms;
+    h->context_ms = out.context_ms;
+    h->compile_ms = out.compile_ms;
+    h->programs_compiled = out.programs_compiled;
+    h->frames = std::min({out.frame_draw_ms.size(), out.frame_readback_ms.size(), kMaxTimedFrames});
+    std::copy_n(out.frame_draw_ms.begin(), h->frames, h->frame_draw_ms);
+    std::copy_n(out.frame_readback_ms.begin(), h->frames, h->frame_readback_ms);
     copyText(h->renderer, sizeof h->renderer, out.renderer);
     copyText(h->version, sizeof h->version, out.version);
   } catch (const BackendUnavailable& e) {
@@ -142,6 +152,11 @@ IsolatedResult runIsolated(const IsolateOptions& o, size_t float_count,
   res.setup_ms = h->setup_ms;
   res.render_ms = h->render_ms;
   res.readback_ms = h->readback_ms;
+  res.context_ms = h->context_ms;
+  res.compile_ms = h->compile_ms;
+  res.programs_compiled = h->programs_compiled;
+  res.frame_draw_ms.assign(h->frame_draw_ms, h->frame_draw_ms + h->frames);
+  res.frame_readback_ms.assign(h->frame_readback_ms, h->frame_readback_ms + h->frames);
   return res;
 }
 

@@ -30,13 +30,24 @@ struct ChildOutput {
   size_t count = 0;
   std::string renderer, version;  // truncated to 255 bytes on the way back
   double setup_ms = 0, render_ms = 0, readback_ms = 0;
+  // Timing mode (Backend::setTiming): per repeated frame (at most kMaxTimedFrames come
+  // back), context creation, shader compilation.
+  std::vector<double> frame_draw_ms, frame_readback_ms;
+  double context_ms = 0, compile_ms = 0;
+  int programs_compiled = 0;
 };
+
+/// Repeated frames a child reports back (the rest are dropped).
+inline constexpr size_t kMaxTimedFrames = 1000;
 
 /// What the parent gets back.
 struct IsolatedResult {
   std::vector<float> data;
   std::string renderer, version;
   double setup_ms = 0, render_ms = 0, readback_ms = 0;
+  std::vector<double> frame_draw_ms, frame_readback_ms;  // as in ChildOutput
+  double context_ms = 0, compile_ms = 0;
+  int programs_compiled = 0;
 };
 
 /// Forks, runs `body` in the child and waits. Rethrows in the parent, naming

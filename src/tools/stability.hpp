@@ -188,7 +188,8 @@ struct CaseResult {
   std::vector<double> sample_kappa, sample_bound, sample_bound_wc;
   std::vector<uint8_t> sample_undefined;
   std::vector<double> per_light_axis;
-  std::vector<int> per_light_index;
+  std::vector<int> per_light_index;  // term index of each light's focus term (-1: none)
+  std::vector<double> term_bound_max;  // per term: max over defined values of max(B, Bwc)
   std::vector<std::string> notes_text;
   std::vector<EvaluatorResult> evaluators;
   double analysis_ms = 0;
@@ -203,8 +204,26 @@ struct Options {
 };
 
 /// The analysis of one case that needs no evaluator: reference check, conditioning,
-/// bounds. Exposed for the tests.
-struct CaseAnalysis;
+/// bounds (exposed for the tests and for callers that judge outputs themselves).
+struct CaseAnalysis {
+  // Indices: [term][4*sample + channel] for values, [term][sample] for flags; terms in
+  // makePasses / activeTerms order (the Sum last).
+  std::vector<Pass> passes;
+  ref::SampleEvaluation<double> d;
+  ref::SampleEvaluation<long double> ld;
+  size_t n = 0;
+  // [term][4*sample + channel]
+  std::vector<std::vector<double>> bound, bound_wc, kappa, alt;
+  std::vector<std::vector<uint8_t>> undefined;  // [term][sample]
+  std::vector<std::vector<uint8_t>> step;       // [term][sample]: on a step (tolerance model)
+  std::vector<std::vector<uint8_t>> rule;       // [term][sample]: RuleBits that apply
+  std::vector<std::array<double, 4>> peak;      // [term][channel]
+  std::vector<uint8_t> flip;                    // [sample]: double and long double disagree on a step
+  int focus = -1;                               // term index the plots show
+  ReferenceCheck refcheck;
+  double analysis_ms = 0;
+};
+
 std::shared_ptr<CaseAnalysis> analyze(const Case& c, int trials = constants::kTrials);
 ReferenceCheck referenceCheck(const CaseAnalysis& a);
 
@@ -234,9 +253,10 @@ std::vector<RobustPair> compareRobust(const std::vector<CaseResult>& results);
 
 /// Measures the cost per frame of each pair on a benchmark scene (a sphere at
 /// `size` x `size`, a positional attenuated spot light and a directional light, local
-/// viewer): `frames` Sum passes in one render, best of `repeats` renders.
+/// viewer): the marginal time of `frames` more Sum passes in one render (a quarter as
+/// many on softpipe), plain and robust alternating, best of `repeats`.
 void measureRobustCost(std::vector<RobustPair>& pairs, const std::vector<Backend*>& backends, int size = 160,
-                       int frames = 8, int repeats = 2);
+                       int frames = 24, int repeats = 3);
 
 // ---- reporting ---------------------------------------------------------------------------
 

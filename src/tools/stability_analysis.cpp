@@ -172,23 +172,6 @@ int channelsOf(const TermId& t) { return t.kind == TermKind::Sum ? 4 : 3; }
 
 enum RuleBits : uint8_t { kRuleShininess0 = 1, kRuleSpotExponent0 = 2 };
 
-struct CaseAnalysis {
-  std::vector<Pass> passes;
-  ref::SampleEvaluation<double> d;
-  ref::SampleEvaluation<long double> ld;
-  size_t n = 0;
-  // [term][4*sample + channel]
-  std::vector<std::vector<double>> bound, bound_wc, kappa, alt;
-  std::vector<std::vector<uint8_t>> undefined;  // [term][sample]
-  std::vector<std::vector<uint8_t>> step;       // [term][sample]: on a step (tolerance model)
-  std::vector<std::vector<uint8_t>> rule;       // [term][sample]: RuleBits that apply
-  std::vector<std::array<double, 4>> peak;      // [term][channel]
-  std::vector<uint8_t> flip;                    // [sample]: double and long double disagree on a step
-  int focus = -1;                               // term index the plots show
-  ReferenceCheck refcheck;
-  double analysis_ms = 0;
-};
-
 std::shared_ptr<CaseAnalysis> analyze(const Case& c, int trials) {
   const auto t0 = std::chrono::steady_clock::now();
   auto a = std::make_shared<CaseAnalysis>();
@@ -625,9 +608,12 @@ CaseResult summarize(const Case& c, const CaseAnalysis& a) {
   cr.analysis_ms = a.analysis_ms;
   for (const TermId& t : a.d.terms) cr.terms.push_back(t.label());
   const size_t T = a.d.terms.size(), n = a.n;
+  cr.term_bound_max.assign(T, 0.0);
   for (size_t t = 0; t < T; ++t)
     for (size_t i = 0; i < n; ++i) {
       if (a.undefined[t][i]) continue;
+      for (int k = 0; k < channelsOf(a.d.terms[t]); ++k)
+        cr.term_bound_max[t] = std::max(cr.term_bound_max[t], std::max(a.bound[t][4 * i + size_t(k)], a.bound_wc[t][4 * i + size_t(k)]));
       for (int k = 0; k < channelsOf(a.d.terms[t]); ++k) {
         const size_t j = 4 * i + size_t(k);
         const double r = std::abs(a.d.values[t][j]);

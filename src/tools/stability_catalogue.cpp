@@ -640,6 +640,7 @@ Case spotDirectionZero() {
   }
   Case c = b.finish();
   c.notes_text.push_back("normalize(0) of the spot direction is unspecified: every term of the light is, too");
+  notReplayable(c, "the scene loader refuses a zero spot direction with a cone (GL leaves the result undefined)");
   return c;
 }
 
@@ -797,6 +798,7 @@ Case attenuationZero() {
   }
   Case c = b.finish();
   c.notes_text.push_back("1/(k0 + k1 d + k2 d^2) = 1/0: unspecified (GL 2.1 section 2.1.1), also for the light's ambient term");
+  notReplayable(c, "the scene loader refuses k0 = k1 = k2 = 0 on a positional light (GL leaves the result undefined)");
   return c;
 }
 

@@ -79,17 +79,17 @@ std::string formatText(const std::vector<CaseResult>& results, const std::vector
   if (!results.empty())
     for (size_t k = 0; k < ne; ++k) os << "  [" << (k + 1) << "] " << results.front().evaluators[k].id << "\n";
   os << "\n";
-  os << pad("case", 29) << pad("d vs ld", 9) << pad("kappa", 9) << pad("B/|ref|", 9) << "|";
+  os << pad("case", 31) << pad("d vs ld", 9) << pad("kappa", 9) << pad("B/|ref|", 9) << "|";
   for (size_t k = 0; k < ne; ++k) os << " " << pad(std::to_string(k + 1), 5);
   os << "\n";
-  os << std::string(29 + 27 + 1 + 6 * ne, '-') << "\n";
+  os << std::string(31 + 27 + 1 + 6 * ne, '-') << "\n";
   std::string group;
   for (const CaseResult& c : results) {
     if (c.group != group) {
       group = c.group;
       os << "[" << group << "]\n";
     }
-    os << pad(c.name, 29) << pad(g3(c.reference.max_rel_diff), 9) << pad(g3(c.kappa_max), 9)
+    os << pad(c.name, 31) << pad(g3(c.reference.max_rel_diff), 9) << pad(g3(c.kappa_max), 9)
        << pad(g3(c.bound_max_rel), 9) << "|";
     for (const EvaluatorResult& e : c.evaluators) {
       std::string v = shortVerdict(e.verdict);
@@ -119,7 +119,7 @@ std::string formatText(const std::vector<CaseResult>& results, const std::vector
     for (const EvaluatorResult& e : c.evaluators) {
       const bool undef_vals = e.counts[size_t(Verdict::Undefined)] > 0;
       if (e.verdict == Verdict::Ok && !undef_vals) continue;
-      os << "  " << pad(e.id, 30) << pad(verdictName(e.verdict), 16);
+      os << "  " << pad(e.id, 32) << " " << pad(verdictName(e.verdict), 16);
       if (e.verdict == Verdict::Skip || e.verdict == Verdict::NotApplicable || e.verdict == Verdict::Error) {
         os << e.reason.substr(0, 160) << "\n";
         continue;
@@ -456,13 +456,34 @@ std::vector<std::string> writePlots(const std::vector<CaseResult>& results, cons
   perSample("spot-exponent-128-cone-edge", "error_vs_cutoff_distance",
             "Spot exponent 128, cutoff 10: diffuse error against cos - cos(cutoff)", "cos - cos(cutoff) (symmetric log)", true);
   perSample("step-n-dot-vp", "error_vs_n_dot_vp", "Specular error against n.VP (the switch f_i)", "n.VP (symmetric log)", true);
-  // Per-light magnitude cases: one point per light.
-  {
-    const CaseResult* c = find("magnitude-light-direction");
-    if (c && !c->per_light_index.empty()) {
-      (void)c;  // the per-light errors are in the JSON (terms); the per-sample plot shows light 0 only
+  // Cases with one light per magnitude: one point per light (its focus term's largest error).
+  auto perLight = [&](const std::string& name, const std::string& pname, const std::string& title, const std::string& xl) {
+    const CaseResult* c = find(name);
+    if (!c || c->per_light_index.empty()) return;
+    Plot p{pname, title, xl, true, false, {}};
+    std::vector<size_t> order(c->per_light_axis.size());
+    for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return c->per_light_axis[a] < c->per_light_axis[b]; });
+    for (size_t k : order) {
+      const int t = c->per_light_index[k];
+      if (t < 0 || !(c->per_light_axis[k] > 0)) continue;
+      std::vector<std::string> row{fmt("%.9e", c->per_light_axis[k]), yval(c->term_bound_max[size_t(t)])};
+      for (const EvaluatorResult& e : c->evaluators) {
+        if (size_t(t) >= e.terms.size()) {
+          row.push_back("NaN");
+          continue;
+        }
+        const auto& term = e.terms[size_t(t)];
+        row.push_back(term.nan || term.inf ? "1e2" : yval(term.max_abs_error));
+      }
+      p.rows.push_back(row);
     }
-  }
+    plots.push_back(std::move(p));
+  };
+  perLight("magnitude-light-direction", "error_vs_light_direction_magnitude",
+           "Diffuse error against |P| of a directional light (one light per magnitude)", "|P.xyz|");
+  perLight("magnitude-light-position", "error_vs_light_position_distance",
+           "Diffuse error against the distance of a positional light (one light per distance)", "|P - V|");
 
   std::vector<std::string> written;
   for (const Plot& p : plots) {
@@ -525,6 +546,31 @@ std::vector<std::string> writePlots(const std::vector<CaseResult>& results, cons
 }
 
 // ---- scene files -------------------------------------------------------------------------------------
+
+namespace {
+
+/// A JSON object with one line per field; arrays of arrays or objects get one line per
+/// element; everything below that is written compactly.
+std::string compactPretty(const nlohmann::json& j) {
+  std::string out = "{\n";
+  size_t k = 0;
+  for (auto it = j.begin(); it != j.end(); ++it, ++k) {
+    out += "  " + nlohmann::json(it.key()).dump() + ": ";
+    const nlohmann::json& v = it.value();
+    const bool nested = v.is_array() && !v.empty() && (v[0].is_array() || v[0].is_object());
+    if (nested) {
+      out += "[\n";
+      for (size_t e = 0; e < v.size(); ++e) out += "    " + v[e].dump() + (e + 1 < v.size() ? ",\n" : "\n");
+      out += "  ]";
+    } else {
+      out += v.dump();
+    }
+    out += k + 1 < j.size() ? ",\n" : "\n";
+  }
+  return out + "}\n";
+}
+
+}  // namespace
 
 std::pair<std::string, std::string> sceneFiles(const Case& c, const std::string& mesh_path) {
   using nlohmann::json;
@@ -629,8 +675,9 @@ std::pair<std::string, std::string> sceneFiles(const Case& c, const std::string&
   mesh["cells"] = cells;
   mesh["normals"] = nrm;
   mesh["colors"] = col;
-  // Floats printed so that they read back to the same float.
-  return {j.dump(2) + "\n", mesh.dump() + "\n"};
+  // Numbers print as the shortest decimal that reads back as the same double (the float
+  // GL receives); one line per field, one line per light / mesh element.
+  return {compactPretty(j), compactPretty(mesh)};
 }
 
 }  // namespace glp::stability

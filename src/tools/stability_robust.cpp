@@ -84,24 +84,15 @@ void measureRobustCost(std::vector<RobustPair>& pairs, const std::vector<Backend
   st.eyeFromLight = sc.eyeFromObject;
   const SampleSet samples = rasterizeSamples(sc.mesh, sc.eyeFromObject, sc.clipFromEye, size, size);
   const Pass sum = makePasses(st).back();
-  const int lo = 2, hi = std::max(frames + lo, lo + 1);
   auto find = [&](const std::string& id) -> Backend* {
     for (Backend* x : backends)
       if (x->id() == id) return x;
     return nullptr;
   };
-  // Marginal cost: (t(hi frames) − t(lo frames)) / (hi − lo), which leaves out the
-  // context, the compile and the first draw's lazy work.
-  auto frameMs = [&](Backend* be) -> double {
-    double best = -1;
-    for (int r = 0; r < repeats; ++r) {
-      const RenderOutput o_lo = be->render(sc, samples, std::vector<Pass>(size_t(lo), sum));
-      const RenderOutput o_hi = be->render(sc, samples, std::vector<Pass>(size_t(hi), sum));
-      const double ms = std::max(0.0, (o_hi.render_ms - o_lo.render_ms) / (hi - lo));
-      best = best < 0 ? ms : std::min(best, ms);
-    }
-    return best;
-  };
+  // Marginal cost per frame: (t(hi frames) − t(lo frames)) / (hi − lo), which leaves out
+  // the context, the compile and the first draw's lazy work. Plain and robust are
+  // measured alternately, `repeats` times, and the smallest estimate of each is kept (the
+  // machine's other load only ever adds time).
   for (RobustPair& p : pairs) {
     Backend* pb = find(p.plain);
     Backend* rb = find(p.robust);
@@ -110,12 +101,26 @@ void measureRobustCost(std::vector<RobustPair>& pairs, const std::vector<Backend
       p.cost_note = "not measured: an evaluator of the pair is unavailable";
       continue;
     }
+    const bool slow = p.plain.find("softpipe") != std::string::npos;  // ~0.2 s per frame
+    const int lo = 2, hi = lo + (slow ? std::max(2, frames / 4) : frames);
+    auto estimate = [&](Backend* be) {
+      const RenderOutput o_lo = be->render(sc, samples, std::vector<Pass>(size_t(lo), sum));
+      const RenderOutput o_hi = be->render(sc, samples, std::vector<Pass>(size_t(hi), sum));
+      return std::max(0.0, (o_hi.render_ms - o_lo.render_ms) / (hi - lo));
+    };
     try {
-      p.plain_frame_ms = frameMs(pb);
-      p.robust_frame_ms = frameMs(rb);
+      double bp = -1, br = -1;
+      for (int r = 0; r < repeats; ++r) {
+        const double ep = estimate(pb), er = estimate(rb);
+        bp = bp < 0 ? ep : std::min(bp, ep);
+        br = br < 0 ? er : std::min(br, er);
+      }
+      p.plain_frame_ms = bp;
+      p.robust_frame_ms = br;
       p.cost_note = std::to_string(samples.size()) + " samples (" + std::to_string(3 * samples.size()) +
                     " vertices), one full-state pass per frame, marginal time per frame (" + std::to_string(hi) +
-                    " vs " + std::to_string(lo) + " frames), best of " + std::to_string(repeats);
+                    " vs " + std::to_string(lo) + " frames), best of " + std::to_string(repeats) +
+                    " alternating runs; CPU rasterizers on a shared machine: differences under ~20% are noise";
     } catch (const std::exception& e) {
       p.plain_frame_ms = p.robust_frame_ms = -1;
       p.cost_note = std::string("not measured: ") + e.what();

@@ -11,49 +11,19 @@
 #include "errors.hpp"
 #include "images.hpp"
 #include "teach_common.hpp"
+#include "teach_html_plot.hpp"
+#include "teach_html_tables.hpp"
 
 namespace glp::teach {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using namespace html;
 
 namespace {
 
 const std::set<std::string> kStandardKeys = {"status", "scene",  "tolerance_model", "error_scale", "cases",
                                              "backends", "results", "wall_ms",        "gl_evaluator_ms", "command"};
-
-bool isStability(const json& j) {
-  return j.is_object() && j.value("command", json()).is_string() && j["command"] == "stability" && j.contains("cases") &&
-         j["cases"].is_array();
-}
-
-std::string verdictSpan(const std::string& v, const std::string& title = "") {
-  const std::string cls = v == "ok" ? "pass" : (v == "ill-conditioned" || v == "undefined") ? "na"
-                          : (v == "skip" || v == "n/a") ? "skip" : "fail";
-  return "<span class=\"st " + cls + "\"" + (title.empty() ? "" : " title=\"" + htmlEscape(title) + "\"") + ">" +
-         htmlEscape(v) + "</span>";
-}
-
-std::string str(const json& j, const char* key, const std::string& dflt = "") {
-  if (!j.is_object() || !j.contains(key) || j[key].is_null()) return dflt;
-  if (j[key].is_string()) return j[key].get<std::string>();
-  return j[key].dump();
-}
-
-double number(const json& j, const char* key, double dflt = NAN) {
-  if (!j.is_object() || !j.contains(key) || !j[key].is_number()) return dflt;
-  return j[key].get<double>();
-}
-
-std::string cellNumber(const json& j, const char* key, int digits = 3) {
-  const double v = number(j, key);
-  return std::isnan(v) ? "–" : num(v, digits);
-}
-
-std::string statusSpan(const std::string& s) {
-  const std::string cls = s == "pass" ? "pass" : s == "fail" ? "fail" : s == "n/a" ? "na" : "skip";
-  return "<span class=\"st " + cls + "\">" + htmlEscape(s) + "</span>";
-}
 
 /// Largest error / tolerance over a result's channels (NaN when not compared).
 double worstRatio(const json& r) {
@@ -86,63 +56,6 @@ std::string findImageDir(const std::string& dir, const std::string& results_path
   const fs::path rel = fs::path(results_path).parent_path() / dir;
   if (!fs::path(dir).is_absolute() && fs::is_directory(rel, ec)) return rel.string();
   return "";
-}
-
-/// A generic table of an array of objects (the union of their keys as columns).
-std::string objectTable(const json& arr) {
-  std::vector<std::string> cols;
-  for (const json& row : arr)
-    if (row.is_object())
-      for (auto it = row.begin(); it != row.end(); ++it)
-        if (std::find(cols.begin(), cols.end(), it.key()) == cols.end()) cols.push_back(it.key());
-  std::ostringstream o;
-  o << "<table class=\"data\"><tr>";
-  for (const auto& c : cols) o << "<th>" << htmlEscape(c) << "</th>";
-  o << "</tr>\n";
-  for (const json& row : arr) {
-    o << "<tr>";
-    for (const auto& c : cols) {
-      std::string v = "–";
-      if (row.is_object() && row.contains(c)) {
-        const json& x = row[c];
-        v = x.is_string() ? x.get<std::string>() : x.is_number_float() ? num(x.get<double>(), 4) : x.dump();
-      }
-      o << "<td>" << (c == "status" ? statusSpan(v) : htmlEscape(v)) << "</td>";
-    }
-    o << "</tr>\n";
-  }
-  o << "</table>\n";
-  return o.str();
-}
-
-std::string extraSection(const std::string& key, const json& v) {
-  std::ostringstream o;
-  std::string title = key;
-  std::replace(title.begin(), title.end(), '_', ' ');
-  if (!title.empty()) title[0] = char(std::toupper(static_cast<unsigned char>(title[0])));
-  o << "<h2 id=\"" << htmlEscape(key) << "\">" << htmlEscape(title) << "</h2>\n";
-  if (key.find("stabil") != std::string::npos)
-    o << "<p class=\"explain\">A stable evaluator gives the same values every time it runs the same scene. "
-         "This table shows how much its results changed between repeated runs.</p>\n";
-  if (v.is_array() && std::all_of(v.begin(), v.end(), [](const json& r) { return r.is_object(); })) {
-    o << objectTable(v);
-  } else if (v.is_object()) {
-    bool nested = false;
-    for (auto it = v.begin(); it != v.end(); ++it)
-      if (it.value().is_array() && !it.value().empty() && it.value()[0].is_object()) {
-        o << "<h3>" << htmlEscape(it.key()) << "</h3>\n" << objectTable(it.value());
-        nested = true;
-      }
-    if (!nested) {
-      o << "<table class=\"data\">";
-      for (auto it = v.begin(); it != v.end(); ++it)
-        o << "<tr><th>" << htmlEscape(it.key()) << "</th><td>" << htmlEscape(it.value().is_string() ? it.value().get<std::string>() : it.value().dump()) << "</td></tr>";
-      o << "</table>\n";
-    }
-  } else {
-    o << "<pre>" << htmlEscape(v.dump(2)) << "</pre>\n";
-  }
-  return o.str();
 }
 
 const char* kStyle = R"(body{font-family:DejaVu Sans,Helvetica,Arial,sans-serif;margin:24px;color:#111;max-width:1800px}
@@ -184,21 +97,6 @@ std::string studentNotes(const json& root) {
 
 }  // namespace
 
-std::string htmlEscape(const std::string& s) {
-  std::string r;
-  r.reserve(s.size());
-  for (char c : s) {
-    switch (c) {
-      case '&': r += "&amp;"; break;
-      case '<': r += "&lt;"; break;
-      case '>': r += "&gt;"; break;
-      case '"': r += "&quot;"; break;
-      default: r += c;
-    }
-  }
-  return r;
-}
-
 json readResultsJson(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", "cannot read the results file");
@@ -222,18 +120,13 @@ json readResultsJson(const std::string& path) {
 }
 
 std::string errorTimeSvg(const json& root) {
-  struct Point {
-    double t, e;
-    std::string label, status;
-  };
-  std::vector<Point> pts;
   if (!root.contains("backends") || !root["backends"].is_array()) return "";
   const size_t ncases = root.contains("cases") && root["cases"].is_array() ? root["cases"].size() : 1;
+  std::vector<PlotPoint> pts;
   for (const json& b : root["backends"]) {
     const std::string st = str(b, "status");
     if (st != "pass" && st != "fail") continue;
     const double t = number(b, "setup_ms", 0) + number(b, "render_ms", 0) + number(b, "readback_ms", 0);
-    if (!(t > 0)) continue;
     double e = NAN;
     for (const json& r : root["results"])
       if (str(r, "scene") == str(b, "scene") && str(r, "backend") == str(b, "id")) {
@@ -241,130 +134,47 @@ std::string errorTimeSvg(const json& root) {
         if (!std::isnan(w)) e = std::isnan(e) ? w : std::max(e, w);
       }
     if (std::isnan(e)) continue;
-    pts.push_back({t, e, str(b, "id") + (ncases > 1 ? " · " + str(b, "scene") : ""), st});
+    PlotPoint p;
+    p.x = t;
+    p.y = e;
+    p.label = str(b, "id") + (ncases > 1 ? " · " + str(b, "scene") : "");
+    p.color = st == "pass" ? "#2a8a2a" : "#c02020";
+    p.tooltip = p.label + ": " + num(t, 4) + " ms, error/tolerance " + (std::isfinite(e) ? num(e, 3) : "NaN/Inf");
+    pts.push_back(p);
   }
-  if (pts.empty()) return "";
-  const double kFloor = 1e-3;
-  double tmin = INFINITY, tmax = 0, emax = 1;
-  for (const Point& p : pts) {
-    tmin = std::min(tmin, p.t);
-    tmax = std::max(tmax, p.t);
-    if (std::isfinite(p.e)) emax = std::max(emax, p.e);
-  }
-  const double lx0 = std::floor(std::log10(tmin)), lx1 = std::max(lx0 + 1, std::ceil(std::log10(tmax)));
-  const double ly0 = std::log10(kFloor), ly1 = std::max(1.0, std::ceil(std::log10(emax * 1.5)));
-  const int W = 860, H = 440, L = 70, R = 230, T = 20, B = 50;
-  auto X = [&](double t) { return L + (std::log10(t) - lx0) / (lx1 - lx0) * (W - L - R); };
-  auto Y = [&](double e) {
-    const double le = std::isfinite(e) ? std::log10(std::max(e, kFloor)) : ly1;
-    return T + (ly1 - le) / (ly1 - ly0) * (H - T - B);
-  };
-  std::ostringstream o;
-  o << "<svg width=\"" << W << "\" height=\"" << H
-    << "\" font-family=\"DejaVu Sans, sans-serif\" font-size=\"11\">\n";
-  o << "<rect x=\"" << L << "\" y=\"" << T << "\" width=\"" << W - L - R << "\" height=\"" << H - T - B
-    << "\" fill=\"#fafafa\" stroke=\"#999\"/>\n";
-  for (double d = lx0; d <= lx1 + 1e-9; d += 1) {
-    const double x = X(std::pow(10.0, d));
-    o << "<line x1=\"" << x << "\" y1=\"" << T << "\" x2=\"" << x << "\" y2=\"" << H - B << "\" stroke=\"#ddd\"/>"
-      << "<text x=\"" << x << "\" y=\"" << H - B + 16 << "\" text-anchor=\"middle\">" << num(std::pow(10.0, d), 3) << "</text>\n";
-  }
-  for (double d = ly0; d <= ly1 + 1e-9; d += 1) {
-    const double y = Y(std::pow(10.0, d));
-    o << "<line x1=\"" << L << "\" y1=\"" << y << "\" x2=\"" << W - R << "\" y2=\"" << y << "\" stroke=\"#ddd\"/>"
-      << "<text x=\"" << L - 6 << "\" y=\"" << y + 4 << "\" text-anchor=\"end\">" << (d == ly0 ? "≤ " : "")
-      << num(std::pow(10.0, d), 3) << "</text>\n";
-  }
-  o << "<line x1=\"" << L << "\" y1=\"" << Y(1) << "\" x2=\"" << W - R << "\" y2=\"" << Y(1)
-    << "\" stroke=\"#c00\" stroke-dasharray=\"5,3\"/><text x=\"" << W - R + 4 << "\" y=\"" << Y(1) + 4
-    << "\" fill=\"#c00\">tolerance</text>\n";
-  o << "<text x=\"" << (L + W - R) / 2 << "\" y=\"" << H - 12
-    << "\" text-anchor=\"middle\">evaluator run time: context, state and shaders + drawing + readback, all terms (ms, log)</text>\n";
-  o << "<text transform=\"translate(16," << (T + H - B) / 2
-    << ") rotate(-90)\" text-anchor=\"middle\">worst error / tolerance over the terms (log)</text>\n";
-  for (const Point& p : pts) {
-    const double x = X(p.t), y = Y(p.e);
-    o << "<circle cx=\"" << x << "\" cy=\"" << y << "\" r=\"5\" fill=\"" << (p.status == "pass" ? "#2a8a2a" : "#c02020")
-      << "\"><title>" << htmlEscape(p.label) << ": " << num(p.t, 4) << " ms, error/tolerance "
-      << (std::isfinite(p.e) ? num(p.e, 3) : "NaN/Inf") << "</title></circle>"
-      << "<text x=\"" << x + 8 << "\" y=\"" << y + 4 << "\">" << htmlEscape(p.label) << "</text>\n";
-  }
-  o << "</svg>\n";
-  return o.str();
-}
-
-std::string stabilityHtml(const json& st) {
-  std::ostringstream o;
-  o << "<h2 id=\"stability\">Stability</h2>\n<p class=\"explain\">These cases are stiff or extreme on purpose: a "
-       "huge exponent, a light almost at the horizon, a vertex far from the origin. For each case the reference is "
-       "first checked against itself (double against long double). Every input is then moved by one float ULP: how "
-       "much the result moves is the <b>condition number</b> κ, and from it follows the error a correct float "
-       "implementation may make (the bound). <b>ok</b>: within what a well-conditioned input allows. "
-       "<b>ill-conditioned</b>: larger, but within the bound the inputs' own rounding explains. <b>unstable</b>: "
-       "beyond the bound. <b>non-finite</b>: NaN or infinity where the answer is finite. <b>deviation</b>: a rule of "
-       "the specification is broken. <b>undefined</b>: GL leaves the result open, so it is shown, not judged.</p>\n";
-  std::vector<std::string> ids;
-  for (const json& c : st["cases"])
-    if (c.contains("evaluators") && c["evaluators"].is_array())
-      for (const json& e : c["evaluators"])
-        if (std::find(ids.begin(), ids.end(), str(e, "id")) == ids.end()) ids.push_back(str(e, "id"));
-  o << "<table class=\"data\"><tr><th>case</th><th>group</th><th>κ max</th><th>reference: double vs long double</th>";
-  for (const auto& id : ids) o << "<th>" << htmlEscape(id) << "</th>";
-  o << "</tr>\n";
-  for (const json& c : st["cases"]) {
-    const json rf = c.value("reference", json::object()), cd = c.value("conditioning", json::object());
-    o << "<tr><td title=\"" << htmlEscape(str(c, "description")) << "\">" << htmlEscape(str(c, "name")) << "</td><td>"
-      << htmlEscape(str(c, "group")) << "</td><td class=\"num\">" << cellNumber(cd, "kappa_max") << "</td><td class=\"num\">"
-      << cellNumber(rf, "max_rel_diff_double_vs_long_double") << "</td>";
-    for (const auto& id : ids) {
-      std::string cell = "–";
-      if (c.contains("evaluators"))
-        for (const json& e : c["evaluators"])
-          if (str(e, "id") == id)
-            cell = verdictSpan(str(e, "verdict"), str(e, "reason").empty()
-                                                      ? "max |error| " + cellNumber(e, "max_abs_error") + ", error/bound " +
-                                                            cellNumber(e, "max_error_over_bound")
-                                                      : str(e, "reason"));
-      o << "<td>" << cell << "</td>";
-    }
-    o << "</tr>\n";
-  }
-  o << "</table>\n";
-  if (st.contains("robust") && st["robust"].is_array() && !st["robust"].empty()) {
-    o << "<h3>Robust GLSL variants against the plain ones</h3>\n";
-    json rows = json::array();
-    for (const json& r : st["robust"]) {
-      json x;
-      for (const char* k : {"plain", "robust", "repaired", "regressed", "bad_in_both", "plain_frame_ms", "robust_frame_ms", "cost_note"})
-        if (r.contains(k)) x[k] = r[k].is_array() ? json(std::to_string(r[k].size()) + ": " + [&] {
-          std::string s;
-          for (const json& v : r[k]) s += (s.empty() ? "" : ", ") + (v.is_string() ? v.get<std::string>() : v.dump());
-          return s;
-        }()) : r[k];
-      rows.push_back(x);
-    }
-    o << objectTable(rows);
-  }
-  return o.str();
+  PlotAxes ax;
+  ax.x_label = "evaluator run time: context, state and shaders + drawing + readback, all terms (ms, log)";
+  ax.y_label = "worst error / tolerance over the terms (log)";
+  ax.y_floor = 1e-3;
+  ax.y_line = 1.0;
+  ax.y_line_label = "tolerance";
+  return logScatterSvg(pts, ax);
 }
 
 HtmlReport writeHtmlReport(const json& root_in, const std::string& results_path, const std::string& out_dir,
-                           const json* stability, const std::string& stability_path) {
+                           const ReportExtras& extras_in) {
   if (!root_in.is_object()) throw InputError(results_path, "/", "not a glparity report (expected a JSON object)");
-  // A stability document alone: its page has only the stability section.
-  const bool only_stability = isStability(root_in);
+  const json* stability = extras_in.stability;
+  const json* timing = extras_in.timing;
+  if (stability && !isStability(*stability))
+    throw InputError(extras_in.stability_path, "/command", "not the JSON of `glparity stability --json`");
+  if (timing && !isTiming(*timing))
+    throw InputError(extras_in.timing_path, "/cases", "not the JSON of `glparity timing --json`");
+  // A stability or timing document alone: its page has only that section.
+  const bool only_stability = isStability(root_in), only_timing = !only_stability && isTiming(root_in);
+  const bool run_page = !only_stability && !only_timing;
   if (only_stability) stability = &root_in;
+  if (only_timing) timing = &root_in;
   const json empty_run = {{"cases", json::array()}, {"results", json::array()}, {"backends", json::array()}};
-  const json& root = only_stability ? empty_run : root_in;
-  if (!only_stability)
+  const json& root = run_page ? root_in : empty_run;
+  if (run_page)
     for (const char* k : {"cases", "results", "backends"})
       if (!root.contains(k) || !root[k].is_array())
         throw InputError(results_path, std::string("/") + k,
-                         "missing: neither the JSON of `glparity run --json` nor of `glparity stability --json`");
-  if (stability && !isStability(*stability))
-    throw InputError(stability_path.empty() ? results_path : stability_path, "/command",
-                     "not the JSON of `glparity stability --json`");
+                         "missing: not the JSON of `glparity run --json`, `stability --json` or `timing --json`");
+  // A run's JSON may carry the other documents under their names.
   if (!stability && root.contains("stability") && isStability(root["stability"])) stability = &root["stability"];
+  if (!timing && root.contains("timing") && isTiming(root["timing"])) timing = &root["timing"];
   HtmlReport rep;
   const fs::path dir(out_dir);
   std::error_code ec;
@@ -377,7 +187,7 @@ HtmlReport writeHtmlReport(const json& root_in, const std::string& results_path,
   o << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>glparity report"
     << (scene.empty() ? "" : ": " + htmlEscape(scene)) << "</title>\n<style>" << kStyle << "</style></head><body>\n";
   o << "<h1>glparity: OpenGL lighting checked term by term "
-    << (only_stability ? std::string() : statusSpan(str(root, "status", "?"))) << "</h1>\n";
+    << (run_page ? statusSpan(str(root, "status", "?")) : std::string()) << "</h1>\n";
   o << "<p>Results file <code>" << htmlEscape(results_path) << "</code>";
   if (!std::isnan(number(root, "wall_ms"))) o << "; the run took " << num(number(root, "wall_ms") / 1000, 3) << " s";
   o << ".</p>\n<p>Sections: ";
@@ -390,8 +200,9 @@ HtmlReport writeHtmlReport(const json& root_in, const std::string& results_path,
   std::vector<std::string> extras;
   for (auto it = root.begin(); it != root.end(); ++it)
     if (!kStandardKeys.count(it.key()) && (it.value().is_array() || it.value().is_object()) &&
-        !(stability && &it.value() == stability))
+        !(stability && &it.value() == stability) && !(timing && &it.value() == timing))
       extras.push_back(it.key());
+  if (timing) o << "<a href=\"#timing-run\">error against run time (timing)</a> · ";
   if (stability) o << "<a href=\"#stability\">stability</a> · ";
   for (const auto& k : extras) o << "<a href=\"#" << htmlEscape(k) << "\">" << htmlEscape(k) << "</a> · ";
   o << "<a href=\"#howto\">how to read this page</a></p>\n";
@@ -506,6 +317,10 @@ HtmlReport writeHtmlReport(const json& root_in, const std::string& results_path,
          "Points below the dashed line pass. Errors of exactly zero sit on the bottom edge.</p>\n"
       << svg;
   }
+  if (timing) {
+    o << timingHtml(*timing);
+    rep.timing_plot = true;
+  }
   if (stability) {
     o << stabilityHtml(*stability);
     rep.stability_table = true;
@@ -514,7 +329,7 @@ HtmlReport writeHtmlReport(const json& root_in, const std::string& results_path,
     o << extraSection(k, root[k]);
     rep.extra_tables.push_back(k);
   }
-  o << "<div id=\"howto\">" << studentNotes(only_stability ? root_in : root) << "</div>\n";
+  o << "<div id=\"howto\">" << studentNotes(run_page ? root : root_in) << "</div>\n";
   o << "<p style=\"color:#888;font-size:11px\">Written by <code>glparity report</code>; the page needs no network.</p>\n";
   o << "</body></html>\n";
 

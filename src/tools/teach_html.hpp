@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 #include <nlohmann/json.hpp>
+#include "teach_html_tables.hpp"
 
 namespace glp::teach {
 
@@ -14,33 +15,37 @@ struct HtmlReport {
   std::string index_path;                   // DIR/index.html
   size_t images_copied = 0;                 // PNGs copied to DIR/images/
   std::vector<std::string> missing_images;  // image directories named by the JSON but not found
-  bool timing_plot = false;                 // the error-against-run-time plot was drawn
+  bool timing_plot = false;                 // an error-against-run-time plot was drawn
   bool stability_table = false;             // a `glparity stability` section was written
   std::vector<std::string> extra_tables;    // top-level keys shown as extra tables ("stability", ...)
 };
 
-/// Writes DIR/index.html (and DIR/images/...) for `results`, read from `results_path`:
-/// the JSON of `glparity run --json` (report.hpp's toJson) or of `glparity stability
-/// --json` ("command": "stability"). `stability`, when given (`--stability FILE`), adds
-/// the stability section to a run's page. A case's "images_dir" is looked up as given,
-/// then relative to the JSON file's directory. Throws InputError naming the file and
-/// the JSON place when a JSON is neither, or DIR cannot be written.
-HtmlReport writeHtmlReport(const nlohmann::json& results, const std::string& results_path,
-                           const std::string& out_dir, const nlohmann::json* stability = nullptr,
-                           const std::string& stability_path = "");
+/// The documents of the other commands a run's page can add (each may be null).
+struct ReportExtras {
+  const nlohmann::json* stability = nullptr;  // `glparity stability --json`
+  std::string stability_path;
+  const nlohmann::json* timing = nullptr;     // `glparity timing --json`
+  std::string timing_path;
+};
 
-/// The stability section (verdict matrix, per-case conditioning, robust pairs) of a
-/// `glparity stability --json` document, as HTML.
-std::string stabilityHtml(const nlohmann::json& stability);
+/// Writes DIR/index.html (and DIR/images/...) for `results`, read from `results_path`:
+/// the JSON of `glparity run --json` (report.hpp's toJson), of `glparity stability
+/// --json` ("command": "stability") or of `glparity timing --json` (a "machine" and
+/// per-case "variants"). `extras` adds the stability table and the timing section
+/// (error against run time) to a run's page; a run's own JSON may also carry them under
+/// "stability" and "timing". A case's "images_dir" is looked up as given, then relative
+/// to the JSON file's directory. Throws InputError naming the file and the JSON place
+/// when a JSON is none of these, or DIR cannot be written.
+HtmlReport writeHtmlReport(const nlohmann::json& results, const std::string& results_path,
+                           const std::string& out_dir, const ReportExtras& extras = {});
 
 /// Reads and parses RESULTS.json. Throws InputError (with line and column on a syntax error).
 nlohmann::json readResultsJson(const std::string& path);
 
-/// The inline SVG of worst error / tolerance (log) against evaluator run time (log),
-/// one point per case × evaluator that was compared; "" when no point has a time.
+/// The inline SVG of a run's worst error / tolerance (log) against each evaluator's
+/// one-shot run time (log, setup + render + readback), one point per case × evaluator
+/// that was compared; "" when no point has a time. (`glparity timing` measures
+/// per-frame medians; its section is timingHtml.)
 std::string errorTimeSvg(const nlohmann::json& results);
-
-/// `s` with & < > " escaped for HTML.
-std::string htmlEscape(const std::string& s);
 
 }  // namespace glp::teach

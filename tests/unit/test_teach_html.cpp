@@ -135,7 +135,10 @@ TEST_F(HtmlFiles, StabilityTableBesideARunAndAlone) {
   const nlohmann::json st = stabilityDoc();
   const fs::path results = dir_ / "r.json";
   std::ofstream(results) << j.dump();
-  const HtmlReport both = writeHtmlReport(j, results.string(), (dir_ / "both").string(), &st, "s.json");
+  ReportExtras ex;
+  ex.stability = &st;
+  ex.stability_path = "s.json";
+  const HtmlReport both = writeHtmlReport(j, results.string(), (dir_ / "both").string(), ex);
   EXPECT_TRUE(both.stability_table);
   const std::string html = readText(both.index_path);
   for (const char* needle : {"id=\"stability\"", "shininess-128", "step-n-dot-vp", "non-finite", "condition number",
@@ -146,7 +149,10 @@ TEST_F(HtmlFiles, StabilityTableBesideARunAndAlone) {
   EXPECT_EQ(alone.images_copied, 0u);
   EXPECT_NE(readText(alone.index_path).find("shininess-128"), std::string::npos);
   // A file given as --stability that is not one is refused.
-  EXPECT_THROW(writeHtmlReport(j, results.string(), (dir_ / "x").string(), &j, "r.json"), InputError);
+  ReportExtras wrong;
+  wrong.stability = &j;
+  wrong.stability_path = "r.json";
+  EXPECT_THROW(writeHtmlReport(j, results.string(), (dir_ / "x").string(), wrong), InputError);
   // The CLI takes it with --stability.
   std::ofstream(dir_ / "s.json") << st.dump();
   std::string out;
@@ -156,6 +162,45 @@ TEST_F(HtmlFiles, StabilityTableBesideARunAndAlone) {
             0)
       << out;
   EXPECT_NE(out.find("stability table"), std::string::npos) << out;
+}
+
+/// A `glparity timing --json` document in its published layout (one case, three variants).
+nlohmann::json timingDoc() {
+  using nlohmann::json;
+  auto variant = [](const char* id, const char* group, double frame_ms, json sum_err, bool pareto) {
+    return json{{"section", "scene"}, {"variant", id}, {"evaluator", id}, {"group", group}, {"status", "ok"},
+                {"parity", "pass"}, {"setup_ms", 50.0}, {"frame_ms", frame_ms}, {"samples_per_s", 1e6},
+                {"pareto", pareto}, {"terms", json::array({{{"term", "sum"}, {"max_abs", sum_err}, {"rms", 0.0}}})}};
+  };
+  json skipped = variant("ff-egl-softpipe", "fixed-function", 0, nullptr, false);
+  skipped["status"] = "skip";
+  skipped["reason"] = "no EGL here";
+  return {{"machine", {{"cpu", "test cpu"}, {"hardware_threads", 2}}},
+          {"cases", json::array({{{"scene", "default/blinn-23"}, {"width", 256}, {"height", 256}, {"samples", 19981},
+                                  {"variants", json::array({variant("reference-double", "reference", 20, 0.0, true),
+                                                            variant("ff-osmesa-llvmpipe", "fixed-function", 8, 3.6e-6, true),
+                                                            variant("glsl-vertex-softpipe", "glsl", 60, 1.6e-6, false),
+                                                            skipped})}}})}};
+}
+
+TEST_F(HtmlFiles, TimingSectionBesideARunAndAlone) {
+  const nlohmann::json tm = timingDoc();
+  const HtmlReport alone = writeHtmlReport(tm, "t.json", (dir_ / "alone").string());
+  EXPECT_TRUE(alone.timing_plot);
+  const std::string html = readText(alone.index_path);
+  for (const char* needle : {"id=\"timing-run\"", "<svg", "ff-osmesa-llvmpipe: 8 ms per frame", "Pareto", "no EGL here",
+                             "test cpu"})
+    EXPECT_NE(html.find(needle), std::string::npos) << needle;
+  nlohmann::json j = runJson(dir_ / "img");
+  ReportExtras ex;
+  ex.timing = &tm;
+  ex.timing_path = "t.json";
+  const HtmlReport both = writeHtmlReport(j, "r.json", (dir_ / "both").string(), ex);
+  EXPECT_NE(readText(both.index_path).find("id=\"timing-run\""), std::string::npos);
+  ReportExtras wrong;
+  wrong.timing = &j;
+  wrong.timing_path = "r.json";
+  EXPECT_THROW(writeHtmlReport(j, "r.json", (dir_ / "x").string(), wrong), InputError);
 }
 
 TEST(Html, ErrorTimePlotAndEscaping) {

@@ -1,0 +1,94 @@
+// glparity list [GLOB]: the case tree that `glparity sweep` runs (issue 5).
+#include <fnmatch.h>
+
+#include <cstdio>
+#include <iostream>
+#include <map>
+
+#include "cases.hpp"
+#include "cli.hpp"
+#include "errors.hpp"
+
+namespace glp::cli {
+namespace {
+
+struct ListArgs {
+  std::string glob;
+  bool tree = false;
+  size_t random = 0;
+  uint64_t seed = 1;
+  std::vector<std::string> corpus;
+  bool no_corpus = false, no_families = false;
+};
+
+/// A node of the dotted-name tree and how many cases lie below it.
+struct Node {
+  std::map<std::string, Node> children;
+  size_t cases = 0;
+  bool leaf = false;
+};
+
+void printTree(const Node& n, int depth, std::string& out) {
+  for (const auto& [name, child] : n.children) {
+    out += std::string(size_t(depth) * 2, ' ') + name;
+    if (!child.children.empty()) out += " (" + std::to_string(child.cases) + ")";
+    out += "\n";
+    printTree(child, depth + 1, out);
+  }
+}
+
+int listCommand(const ListArgs& a) {
+  cases::CatalogueOptions o;
+  o.corpus_dirs = a.corpus;
+  o.corpus = !a.no_corpus;
+  o.families = !a.no_families;
+  o.random = a.random;
+  o.seed = a.seed;
+  std::vector<cases::Case> all = cases::buildCatalogue(o);
+  std::vector<std::string> names;
+  for (const cases::Case& c : all)
+    if (a.glob.empty() || fnmatch(a.glob.c_str(), c.name.c_str(), 0) == 0) names.push_back(c.name);
+  if (names.empty()) throw InputError("glparity list", a.glob, "matches no case");
+  if (!a.tree) {
+    std::string out;
+    for (const std::string& n : names) out += n + "\n";
+    std::cout << out;
+    return kExitPass;
+  }
+  Node root;
+  // Tree order is the catalogue's (corpus, lighting, pairwise, random); a map sorts
+  // siblings by name, which keeps families together.
+  for (const std::string& n : names) {
+    Node* node = &root;
+    ++root.cases;
+    size_t start = 0;
+    for (;;) {
+      const size_t dot = n.find('.', start);
+      node = &node->children[n.substr(start, dot == std::string::npos ? std::string::npos : dot - start)];
+      ++node->cases;
+      if (dot == std::string::npos) break;
+      start = dot + 1;
+    }
+    node->leaf = true;
+  }
+  std::string out = std::to_string(root.cases) + " cases\n";
+  printTree(root, 0, out);
+  std::cout << out;
+  return kExitPass;
+}
+
+GLP_REGISTER_COMMAND("list", 50, [](CLI::App& app) -> std::function<int()> {
+  auto a = std::make_shared<ListArgs>();
+  CLI::App* sub = app.add_subcommand("list", "Print the case tree of `glparity sweep` (corpus, lighting, pairwise, random)");
+  sub->add_option("glob", a->glob, "Only names matching this glob (e.g. 'lighting.spot.*')");
+  sub->add_flag("--tree", a->tree, "Indented tree with the number of cases under each node");
+  sub->add_option("--random", a->random, "Also list N random states")->capture_default_str();
+  sub->add_option("--seed", a->seed, "Seed of the random states")->capture_default_str();
+  sub->add_option("--corpus", a->corpus, "Scene corpus directories (default: tests/scenes and scenes of the source tree)");
+  sub->add_flag("--no-corpus", a->no_corpus, "Leave the scene corpus out");
+  sub->add_flag("--no-families", a->no_families, "Leave the generated lighting.* and pairwise.* families out");
+  return [a] { return listCommand(*a); };
+});
+
+}  // namespace
+}  // namespace glp::cli

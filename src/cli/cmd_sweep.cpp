@@ -1,0 +1,269 @@
+// glparity sweep: many cases against the evaluators, sharded, with JUnit, CSV, a
+// summary per group, reproducers reduced to minimal states, and a baseline (issue 5).
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <random>
+#include <sstream>
+
+#include "backend_user_glsl.hpp"
+#include "cases.hpp"
+#include "cli.hpp"
+#include "errors.hpp"
+#include "sweep.hpp"
+#include "sweep_backends.hpp"
+#include "sweep_output.hpp"
+
+namespace glp::cli {
+namespace {
+
+struct SweepArgs {
+  std::vector<std::string> include, exclude, scenes, corpus, user_glsl;
+  std::string case_list, shard, backends, out_dir = "glparity-sweep", junit, csv, failures, baseline;
+  std::string reduce = "each";
+  size_t random = 0;
+  std::string seed;
+  unsigned jobs = 0;
+  double timeout_s = 60;
+  size_t max_reductions = 100, images = 20;
+  bool allow_deviations = false, no_workers = false, no_corpus = false, no_families = false, quiet = false;
+};
+
+std::string readFile(const std::string& path, const std::string& what) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw InputError(path, "", "cannot read the " + what);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+size_t parseCount(const std::string& text, const std::string& what) {
+  size_t pos = 0;
+  unsigned long long v = 0;
+  try {
+    v = std::stoull(text, &pos);
+  } catch (const std::exception&) {
+    pos = 0;
+  }
+  if (pos == 0 || pos != text.size()) throw InputError(what, text, "expected a non-negative integer");
+  return size_t(v);
+}
+
+/// --shard I/N, else GTEST_SHARD_INDEX / GTEST_TOTAL_SHARDS (touching
+/// GTEST_SHARD_STATUS_FILE, as a gtest binary does to say it shards), else 0/1.
+std::pair<size_t, size_t> shardOf(const std::string& arg) {
+  if (!arg.empty()) {
+    const size_t slash = arg.find('/');
+    if (slash == std::string::npos) throw InputError("--shard", arg, "expected I/N (I from 0 to N-1)");
+    return {parseCount(arg.substr(0, slash), "--shard"), parseCount(arg.substr(slash + 1), "--shard")};
+  }
+  const char* total = std::getenv("GTEST_TOTAL_SHARDS");
+  const char* index = std::getenv("GTEST_SHARD_INDEX");
+  if (const char* status = std::getenv("GTEST_SHARD_STATUS_FILE")) {
+    std::ofstream touch(status, std::ios::app);
+    if (!touch) throw InputError(status, "", "cannot create GTEST_SHARD_STATUS_FILE");
+  }
+  if (total && index) return {parseCount(index, "GTEST_SHARD_INDEX"), parseCount(total, "GTEST_TOTAL_SHARDS")};
+  return {0, 1};
+}
+
+std::vector<std::string> splitAll(const std::vector<std::string>& items) {
+  std::vector<std::string> out;
+  for (const std::string& i : items)
+    for (const std::string& s : splitList(i)) out.push_back(s);
+  return out;
+}
+
+int sweepCommand(const SweepArgs& a) {
+  using namespace glp::sweep;
+  // Everything that can be refused is refused before any output is written.
+  if (a.reduce != "each" && a.reduce != "signature" && a.reduce != "none")
+    throw InputError("--reduce", a.reduce, "expected each, signature or none");
+  cases::CatalogueOptions co;
+  co.corpus_dirs = a.corpus;
+  co.corpus = !a.no_corpus;
+  co.families = !a.no_families;
+  co.random = a.random;
+  if (a.random > 0) {
+    if (a.seed.empty()) {
+      std::random_device rd;
+      co.seed = (uint64_t(rd()) << 32 | rd()) % 1000000000;
+    } else {
+      co.seed = parseCount(a.seed, "--seed");
+    }
+  }
+  std::vector<cases::Case> all = cases::buildCatalogue(co);
+  for (cases::Case& c : cases::sceneFileCases(a.scenes)) all.push_back(std::move(c));
+  std::vector<std::string> include = splitAll(a.include);
+  // Scene files given by name always run (unless excluded).
+  if (!a.scenes.empty() && (!include.empty() || !a.case_list.empty())) include.push_back("file.*");
+  std::vector<cases::Case> selected = cases::selectCases(std::move(all), include, splitAll(a.exclude), a.case_list);
+  const auto [shard_index, shard_count] = shardOf(a.shard);
+  const size_t selected_count = selected.size();
+  std::vector<cases::Case> mine = cases::shardCases(selected, shard_index, shard_count);
+
+  std::vector<FailureEntry> baseline;
+  if (!a.baseline.empty()) baseline = parseFailures(readFile(a.baseline, "baseline failures file"), a.baseline);
+
+  EvaluatorSelection sel = selectSweepEvaluators(a.backends, a.user_glsl);
+  std::vector<Backend*> evaluators;
+  std::vector<std::pair<std::string, std::string>> missing;
+  for (size_t k = 0; k < sel.backends.size(); ++k) {
+    Backend* b = sel.backends[k].get();
+    if (auto why = b->unavailableReason()) {
+      if (sel.requested[k]) missing.emplace_back(b->id(), *why);
+    } else if (auto* user = dynamic_cast<UserGlslBackend*>(b)) {
+      user->checkCompiles();  // a shader that does not compile is bad input (exit 2)
+    }
+    evaluators.push_back(b);
+  }
+
+  SweepOptions opt;
+  opt.out_dir = a.out_dir;
+  opt.jobs = a.jobs;
+  opt.timeout_s = a.timeout_s;
+  opt.persistent_workers = !a.no_workers;
+  opt.reduce = a.reduce;
+  opt.max_reductions = a.max_reductions;
+  opt.max_image_cases = a.images;
+  for (const FailureEntry& e : baseline) opt.baseline.insert({e.case_name, e.evaluator});
+  const bool progress = stdoutIsTerminal() && !a.quiet;
+  if (progress)
+    opt.progress = [](const Progress& p) {
+      const double rate = p.elapsed_s > 0 ? 60.0 * double(p.done) / p.elapsed_s : 0;
+      std::fprintf(stderr, "\r[%s %zu/%zu] %.0f/min, %zu failing, %s\x1b[K", p.phase.c_str(), p.done, p.total, rate,
+                   p.failed, p.last.c_str());
+    };
+
+  std::string head = "glparity sweep: " + std::to_string(mine.size()) + " cases";
+  if (shard_count > 1)
+    head += " (shard " + std::to_string(shard_index) + "/" + std::to_string(shard_count) + " of " +
+            std::to_string(selected_count) + ")";
+  if (a.random > 0) head += ", random states: --random " + std::to_string(a.random) + " --seed " + std::to_string(co.seed);
+  head += "\nevaluators:";
+  for (Backend* b : evaluators) head += " " + b->id();
+  if (!a.quiet) std::cout << head << "\n" << std::flush;
+
+  SweepResult res = runSweep(mine, evaluators, opt);
+  if (progress) std::fprintf(stderr, "\r\x1b[K");
+
+  const std::string failures_path = a.failures.empty() ? a.out_dir + "/failures.txt" : a.failures;
+  for (const OutputFile& f : res.files) writeFileAtomic(f.path, f.content);
+  writeFileAtomic(failures_path, failuresText(res));
+  if (!a.junit.empty()) writeFileAtomic(a.junit, junitXml(res));
+  if (!a.csv.empty()) writeFileAtomic(a.csv, csvText(res));
+
+  const BaselineComparison cmp = compareWithBaseline(res, baseline, a.allow_deviations);
+  size_t deviations = 0;
+  std::map<std::string, size_t> by_deviation;
+  for (const CaseOutcome& c : res.cases)
+    for (const EvaluatorResult& e : c.evaluators)
+      if (e.outcome == Outcome::Deviation) ++deviations, ++by_deviation[e.deviation];
+  if (!a.quiet) {
+    std::ostringstream o;
+    o << summaryTable(res);
+    if (!by_deviation.empty()) {
+      o << "\nknown deviations (" << (a.allow_deviations ? "allowed by --allow-known-deviations" : "they fail the sweep; "
+                                                                                                   "--allow-known-deviations allows them")
+        << "):";
+      for (const auto& [name, n] : by_deviation) o << " " << name << " x" << n;
+      o << "\n";
+    }
+    auto listPairs = [&](const char* title, const std::vector<std::pair<std::string, std::string>>& v, bool detail) {
+      if (v.empty()) return;
+      o << "\n" << title << " (" << v.size() << "):\n";
+      size_t shown = 0;
+      for (const auto& [cn, ev] : v) {
+        if (++shown > 25) {
+          o << "  ... and " << v.size() - 25 << " more (see " << failures_path << ")\n";
+          break;
+        }
+        o << "  " << cn << " [" << ev << "]";
+        if (detail)
+          for (const CaseOutcome& c : res.cases)
+            if (c.name == cn)
+              for (const EvaluatorResult& e : c.evaluators)
+                if (e.evaluator == ev) {
+                  o << " " << outcomeName(e.outcome) << ": " << e.reason << "\n";
+                  if (!c.reproducer.empty()) o << "    reproducer: " << c.reproducer << "\n";
+                  if (!e.reduced.empty()) o << "    reduced:    " << e.reduced << "\n";
+                  if (!e.reduced_note.empty()) o << "    " << e.reduced_note << "\n";
+                }
+        if (!detail) o << "\n";
+      }
+    };
+    listPairs(a.baseline.empty() ? "failures" : "new failures (not in the baseline)", cmp.new_failures, true);
+    if (!a.baseline.empty()) {
+      listPairs("fixed (failing in the baseline, passing now)", cmp.fixed, false);
+      if (!cmp.still_failing.empty())
+        o << "\nstill failing as in the baseline: " << cmp.still_failing.size() << "\n";
+    }
+    o << "\nfailures file: " << failures_path << " (give it to --baseline next time)\n";
+    if (!a.junit.empty()) o << "junit: " << a.junit << "\n";
+    if (!a.csv.empty()) o << "csv: " << a.csv << "\n";
+    if (!res.files.empty()) o << "reproducers: " << a.out_dir << "/repro/ (" << res.files.size() << " files)\n";
+    char line[320];
+    const double minutes = res.wall_ms / 60000;
+    std::snprintf(line, sizeof line,
+                  "time: %.1f s for %zu cases (%.0f states/min), %.1f s with reproducers and reductions; "
+                  "%zu GL worker processes served %zu renders\n",
+                  res.wall_ms / 1000, res.cases.size(), minutes > 0 ? double(res.cases.size()) / minutes : 0.0,
+                  res.total_ms / 1000, res.workers_started, res.worker_jobs);
+    o << line;
+    std::cout << o.str();
+  }
+  (void)deviations;
+  if (!missing.empty()) {
+    for (auto& [id, why] : missing) std::cerr << "glparity: requested evaluator " << id << " is unavailable: " << why << "\n";
+    return kExitUnavailable;
+  }
+  return cmp.new_failures.empty() ? kExitPass : kExitFail;
+}
+
+GLP_REGISTER_COMMAND("sweep", 20, [](CLI::App& app) -> std::function<int()> {
+  auto a = std::make_shared<SweepArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "sweep", "Run many cases (see `glparity list`) against the evaluators: summary, JUnit, CSV, reduced reproducers, baselines");
+  sub->add_option("--include", a->include, "Cases whose names match these globs (repeatable or comma-separated; default all)");
+  sub->add_option("--exclude", a->exclude, "Leave out cases matching these globs");
+  sub->add_option("--cases", a->case_list, "A case-list file: one name or glob per line, '#' comments");
+  sub->add_option("--scene", a->scenes, "Also run these scene files (cases file.<stem>[.<variant>])");
+  sub->add_option("--random", a->random, "Add N random states over the whole valid state space (random.s<seed>.*)");
+  sub->add_option("--seed", a->seed, "Seed of the random states (printed; default: a new one each run)");
+  sub->add_option("--shard", a->shard,
+                  "Run shard I of N (I/N, I from 0): the cases at positions I, I+N, ...; default from "
+                  "GTEST_SHARD_INDEX / GTEST_TOTAL_SHARDS");
+  sub->add_option("--backends", a->backends,
+                  std::string("Evaluators: ids or globs as for `run`, user-glsl:<name>, ff-egl-device:<name>; default ") +
+                      sweep::kDefaultSweepBackends + " (or only the --user-glsl ones)");
+  sub->add_option("--user-glsl", a->user_glsl,
+                  "A user's GLSL vertex shader ([NAME=]FILE), checked as evaluator user-glsl:<name> (README \"User GLSL\")");
+  sub->add_option("--out", a->out_dir, "Directory for reproducers (repro/), images (images/) and failures.txt")
+      ->capture_default_str();
+  sub->add_option("--junit", a->junit, "Write JUnit XML here (one testcase per case x evaluator)");
+  sub->add_option("--csv", a->csv, "Write every case's figures and timings here");
+  sub->add_option("--failures", a->failures, "Write the failures file here (default OUT/failures.txt)");
+  sub->add_option("--baseline", a->baseline,
+                  "A failures file of an earlier sweep: only new failures fail (exit 1), fixed ones are reported");
+  sub->add_flag("--allow-known-deviations", a->allow_deviations,
+                "Known, named deviations (README \"Known deviations\") are reported but do not fail the sweep");
+  sub->add_option("--jobs", a->jobs, "Cases in parallel (default: the number of CPUs)");
+  sub->add_option("--timeout", a->timeout_s, "Seconds one render may take before it counts as a timeout")
+      ->capture_default_str();
+  sub->add_flag("--no-workers", a->no_workers, "One fresh child process per render instead of persistent GL workers");
+  sub->add_option("--reduce", a->reduce,
+                  "each: reduce every failing case x evaluator (a known deviation once per evaluator); signature: once "
+                  "per evaluator, outcome, term kind and deviation; none")
+      ->capture_default_str();
+  sub->add_option("--max-reductions", a->max_reductions, "At most this many reductions")->capture_default_str();
+  sub->add_option("--images", a->images, "Write heat maps for at most this many failing cases")->capture_default_str();
+  sub->add_option("--corpus", a->corpus, "Scene corpus directories (default: tests/scenes and scenes)");
+  sub->add_flag("--no-corpus", a->no_corpus, "Leave the scene corpus out");
+  sub->add_flag("--no-families", a->no_families, "Leave the generated lighting.* and pairwise.* families out");
+  sub->add_flag("-q,--quiet", a->quiet, "Print nothing but errors");
+  return [a] { return sweepCommand(*a); };
+});
+
+}  // namespace
+}  // namespace glp::cli

@@ -1,0 +1,145 @@
+// glparity timing [SCENE...]: every evaluator and variant, error against run time (issue 4).
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "cli.hpp"
+#include "errors.hpp"
+#include "timing.hpp"
+
+namespace glp::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct TimingArgs {
+  std::vector<std::string> scenes;
+  std::string csv, json, plot = "glparity-timing.png";
+  bool no_plot = false, quiet = false;
+  std::string sizes = "64,128,256,512,1024", levels = "2,4,8,16,32,64";
+  timing::TimingOptions o;
+};
+
+std::vector<int> intList(const std::string& s, const std::string& option) {
+  std::vector<int> v;
+  if (s == "none") return v;
+  for (const std::string& item : splitList(s)) {
+    size_t used = 0;
+    int x = 0;
+    try {
+      x = std::stoi(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != item.size()) throw InputError(option, item, "expected a comma-separated list of integers (or none)");
+    v.push_back(x);
+  }
+  return v;
+}
+
+/// FILE for a single case, else FILE's stem + "-" + the case (slashes as dashes) + ext.
+std::string perCase(const std::string& file, const std::string& scene, size_t cases, const std::string& suffix = "") {
+  const fs::path p(file);
+  std::string name = scene;
+  for (char& ch : name)
+    if (ch == '/' || ch == ' ') ch = '-';
+  const std::string stem = p.stem().string() + (cases > 1 ? "-" + name : "") + suffix;
+  return (p.parent_path() / (stem + p.extension().string())).string();
+}
+
+/// Plots through a temporary name, renamed into place.
+void plot(const std::string& script, const std::string& tmp, const std::string& png) {
+  timing::runGnuplot(script);
+  std::error_code ec;
+  fs::rename(tmp, png, ec);
+  if (ec) throw InputError(png, "", "cannot rename the plot into place: " + ec.message());
+}
+
+int timingCommand(TimingArgs& a) {
+  std::vector<std::string> paths = a.scenes;
+  if (paths.empty()) paths.push_back(defaultScenePath());
+  const std::vector<Scene> scenes = loadScenes(paths);
+  a.o.sizes = intList(a.sizes, "--sizes");
+  a.o.levels = intList(a.levels, "--levels");
+  if (!a.no_plot && fs::path(a.plot).extension() != ".png")
+    throw InputError("--plot", a.plot, "the plot is written as PNG: give a file ending in .png");
+
+  const bool progress = stdoutIsTerminal() && !a.quiet;
+  const timing::TimingReport report = timing::runTiming(scenes, a.o, [&](const std::string& line) {
+    if (progress) std::fprintf(stderr, "\r%s ...\x1b[K", line.c_str());
+  });
+  if (progress) std::fprintf(stderr, "\r\x1b[K");
+
+  if (!a.csv.empty()) writeFileAtomic(a.csv, timing::timingCsv(report));
+  if (!a.json.empty()) writeFileAtomic(a.json, timing::timingJson(report).dump(2) + "\n");
+  std::vector<std::string> written;
+  std::string no_plot_reason;
+  if (!a.no_plot) {
+    if (auto why = timing::gnuplotUnavailable()) {
+      no_plot_reason = *why;
+    } else {
+      for (const timing::CaseTiming& c : report.cases) {
+        const std::string png = perCase(a.plot, c.scene, report.cases.size());
+        if (fs::path(png).has_parent_path()) fs::create_directories(fs::path(png).parent_path());
+        const std::string tmp = png + ".tmp." + std::to_string(::getpid()) + ".png";
+        plot(timing::errorTimePlotScript(c, report.machine, tmp), tmp, png);
+        written.push_back(png);
+        const std::string sizes_png = perCase(a.plot, c.scene, report.cases.size(), "-sizes");
+        const std::string sizes_tmp = sizes_png + ".tmp." + std::to_string(::getpid()) + ".png";
+        const std::string script = timing::sizePlotScript(c, report.machine, sizes_tmp);
+        if (!script.empty()) {
+          plot(script, sizes_tmp, sizes_png);
+          written.push_back(sizes_png);
+        }
+      }
+    }
+  }
+  if (!a.quiet) {
+    std::cout << timing::formatTimingText(report);
+    if (!a.csv.empty()) std::cout << "csv: " << a.csv << "\n";
+    if (!a.json.empty()) std::cout << "json: " << a.json << "\n";
+    for (const std::string& p : written) std::cout << "plot: " << p << "\n";
+  }
+  if (!no_plot_reason.empty()) {
+    std::cout.flush();
+    std::cerr << "glparity: no plot written: " << no_plot_reason
+              << " (the table" << (a.csv.empty() ? "" : ", CSV") << (a.json.empty() ? "" : ", JSON")
+              << " are written; install gnuplot for the plot)\n";
+  }
+  return kExitPass;
+}
+
+GLP_REGISTER_COMMAND("timing", 40, [](CLI::App& app) -> std::function<int()> {
+  auto a = std::make_shared<TimingArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "timing", "Every evaluator and variant on a scene: error against the double reference and run time "
+                "(median per frame, setup apart), as a table, CSV, JSON and an error/time plot");
+  sub->add_option("scenes", a->scenes, "Scene files (default: scenes/default.json)");
+  sub->add_option("--csv", a->csv, "Write one CSV row per case x variant x term");
+  sub->add_option("--json", a->json, "Write the machine-readable report");
+  sub->add_option("--plot", a->plot,
+                  "PNG of error against per-frame time (gnuplot; one file per case: FILE-<case>.png when "
+                  "there are several; the image-size sweep goes to FILE[-<case>]-sizes.png)")
+      ->capture_default_str();
+  sub->add_flag("--no-plot", a->no_plot, "Write no plot");
+  sub->add_option("--repeats", a->o.repeats, "Timed frames per variant (the median is reported)")->capture_default_str();
+  sub->add_option("--warmup", a->o.warmup, "Frames discarded before the timed ones")->capture_default_str();
+  sub->add_option("--threads", a->o.threads, "Reference evaluator threads (0 = every core)")->capture_default_str();
+  sub->add_option("--backends", a->o.backends,
+                  "Variants to measure: ids or globs, comma-separated (reference-float, reference-double, "
+                  "reference-double-1thread, reference-long-double, and the GL ids of `glparity backends` plus "
+                  "glsl-vertex-uber-llvmpipe, glsl-fragment-uber-llvmpipe); default all");
+  sub->add_option("--sizes", a->sizes, "Image-size sweep: square sizes, comma-separated, or none")->capture_default_str();
+  sub->add_option("--size-backends", a->o.size_backends, "Variants in the image-size sweep (default: all measured)");
+  sub->add_option("--levels", a->levels, "Mesh-mode sweep: sphere tessellation levels, or none")->capture_default_str();
+  sub->add_option("--mesh-backends", a->o.mesh_backends, "Evaluators in the mesh-mode sweep")->capture_default_str();
+  sub->add_option("--sweep-case", a->o.sweep_case,
+                  "The case the sweeps run on (default: the first case every evaluator can express)");
+  sub->add_flag("-q,--quiet", a->quiet, "Print nothing but errors");
+  return [a] { return timingCommand(*a); };
+});
+
+}  // namespace
+}  // namespace glp::cli
