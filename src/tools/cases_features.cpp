@@ -92,14 +92,17 @@ json generatedScene(const std::vector<int>& lv, int image) {
   json mesh = {{"type", "sphere"}, {"level", 6}, {"colors", "normal"}};
   if (L["geometry"] == "hemisphere") mesh["cut_above_z"] = 0.3;
   if (L["geometry"] == "plane_back") mesh = {{"type", "plane"}, {"level", 6}, {"colors", "position"}};
-  if (L["normals.length"] == "long") mesh["normal_length"] = 2.5;
-  if (L["normals.length"] == "short") mesh["normal_length"] = 0.4;
+  // Long normals stay short enough that (n.h)^128 cannot overflow float under any
+  // transform level (1.4 / 0.8 = 1.75, 1.75^128 = 1e31): an overflowed power times a
+  // colour that a term pass zeroes would be 0 * inf = NaN in every float evaluator.
+  if (L["normals.length"] == "long") mesh["normal_length"] = 1.4;
+  if (L["normals.length"] == "short") mesh["normal_length"] = 0.5;
   s["mesh"] = mesh;
   s["image"] = {{"width", image}, {"height", image}};
   const bool back_view = L["geometry"] == "plane_back";
   if (back_view) s["camera"] = {{"eye", {0, 0, -4}}, {"target", {0, 0, 0}}};
   if (L["transform"] == "uniform_scale") s["transform"] = {{"scale", 0.8}};
-  if (L["transform"] == "nonuniform") s["transform"] = {{"scale", {1.0, 0.6, 1.3}}, {"rotate_deg", {1, 1, 0, 35}}};
+  if (L["transform"] == "nonuniform") s["transform"] = {{"scale", {1.0, 0.8, 1.25}}, {"rotate_deg", {1, 1, 0, 35}}};
 
   // Lights.
   const std::string count = L["lights.count"];

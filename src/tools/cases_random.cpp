@@ -179,6 +179,19 @@ json randomScene(Rng& r, int image) {
   }
   s["normalize"] = r.chance(0.5);
   s["rescale_normal"] = r.chance(0.5);
+  // Without GL_NORMALIZE a long eye-space normal makes (n.h)^s overflow float: its
+  // lit colour is then inf, and a term pass that zeroes the colour multiplying it gets
+  // 0 * inf = NaN in every float evaluator (the double reference stays finite). Such
+  // states are normalized instead: the bound is the normal length over the smallest
+  // scale (the normal matrix is the inverse transpose).
+  double min_scale = 1;
+  if (s.contains("transform") && s["transform"].contains("scale")) {
+    const json& sc = s["transform"]["scale"];
+    min_scale = sc.is_number() ? sc.get<double>() : std::min({sc[0].get<double>(), sc[1].get<double>(), sc[2].get<double>()});
+  }
+  const double longest = mesh.value("normal_length", 1.0) / min_scale;
+  const double shininess = std::max(front.value("shininess", 0.0), s["back_material"].value("shininess", 0.0));
+  if (longest > 1 && shininess * std::log2(longest) > 100) s["normalize"] = true;
   if (r.chance(0.15)) s["clamp_color"] = false;
   return s;
 }
