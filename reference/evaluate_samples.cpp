@@ -568,11 +568,12 @@ template <class T>
   for (size_t i = begin; i < end; i += B) kernelBlock(in, d, i, std::min(B, end - i));
 }
 
-// The double and float kernels twice: AVX2 (4 doubles, 8 floats per instruction) and
-// the x86-64 baseline, chosen when the program loads. AVX2 implies no FMA, so no
-// multiply-add is fused and the results are the baseline's, bit for bit.
+// The double and float kernels three times: AVX-512 (8 doubles, 16 floats per
+// instruction), AVX2 (4 doubles, 8 floats) and the x86-64 baseline (SSE2), chosen when
+// the program loads. Neither target implies FMA, so no multiply-add is fused and the
+// results are the baseline's, bit for bit.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define GLP_KERNEL_CLONES __attribute__((target_clones("avx2", "default")))
+#define GLP_KERNEL_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
 #else
 #define GLP_KERNEL_CLONES
 #endif
@@ -590,6 +591,7 @@ void kernelRange(const KernelInput<long double>& in, size_t begin, size_t end) {
 const char* evaluateKernelIsa() {
 #if defined(__x86_64__) && defined(__GNUC__)
   __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx512f")) return "avx512f";
   return __builtin_cpu_supports("avx2") ? "avx2" : "sse2";
 #else
   return "generic";

@@ -125,6 +125,8 @@ BackendSelection selectWithRobust(const std::string& spec) {
   }
   sel.explicit_request = true;
   std::set<std::string> have;
+  std::vector<std::string> robust_ids;
+  for (const auto& b : robust) robust_ids.push_back(b->id());
   std::vector<bool> robust_taken(robust.size(), false);
   for (const std::string& item : items) {
     if (auto planted = plantedGlsl(item)) {
@@ -133,11 +135,11 @@ BackendSelection selectWithRobust(const std::string& spec) {
     }
     bool robust_match = false;
     for (size_t k = 0; k < robust.size(); ++k)
-      if (matches(item, robust[k]->id())) {
+      if (matches(item, robust_ids[k])) {
         robust_match = true;
         if (!robust_taken[k]) {
           robust_taken[k] = true;
-          have.insert(robust[k]->id());
+          have.insert(robust_ids[k]);
           sel.backends.push_back(std::move(robust[k]));
         }
       }

@@ -151,6 +151,19 @@ std::vector<Case> buildCatalogue(const CatalogueOptions& o) {
                                   {"spot_exponent", e}}});
       out.push_back(Case{"lighting.spot.cutoff_edge.exp" + std::to_string(e), s, ""});
     }
+    // A plane seen from behind, lit from the far side, shininess 0: n.VP > 0 >= n.h at
+    // every sample, where 0^0 = 1 matters (GL-LIGHTING.md §6, the first bug class).
+    {
+      std::vector<int> lv = baseline;
+      for (size_t k = 0; k < fs.size(); ++k)
+        for (size_t l = 0; l < fs[k].levels.size(); ++l)
+          if ((fs[k].name == "geometry" && fs[k].levels[l].name == "plane_back") ||
+              (fs[k].name == "shininess" && fs[k].levels[l].name == "s0"))
+            lv[k] = int(l);
+      json s = generatedScene(lv, o.image);
+      for (json& light : s["lights"]) light["position"][2] = -light["position"][2].get<double>();  // to the far side
+      out.push_back(Case{"lighting.shininess.s0_backlit", s, ""});
+    }
     std::vector<int> counts;
     for (const Feature& ft : fs) counts.push_back(int(ft.levels.size()));
     const std::vector<std::vector<int>> rows = pairwiseRows(counts);

@@ -81,7 +81,8 @@ const std::vector<Feature>& features();
 
 /// The levels of the case lighting.<feature>.<level>: the baseline (levels[0]) but for
 /// that feature, and for the companion that makes it matter where it would do nothing
-/// at the baseline (a spot exponent needs a cone: spot.cutoff c45; a colour-material
+/// at the baseline (a spot exponent needs a cone: spot.cutoff c45, and a spot direction
+/// an exponent too: e20; a colour-material
 /// face needs a mode; GL_RESCALE_NORMAL needs long normals and a scale; two-sided
 /// lighting needs visible back faces: the hemisphere).
 std::vector<int> oneFeatureLevels(size_t feature, size_t level);

@@ -70,6 +70,7 @@ std::vector<int> oneFeatureLevels(size_t feature, size_t level) {
   // Features that do nothing at the baseline get the companion that makes them matter.
   const std::string& f = fs.at(feature).name;
   if (f == "spot.exponent" || f == "spot.direction") set("spot.cutoff", "c45");
+  if (f == "spot.direction") set("spot.exponent", "e20");
   if (f == "color_material.face") set("color_material.mode", "diffuse");
   if (f == "normals.mode") set("normals.length", "long"), set("transform", "uniform_scale");
   if (f == "two_side") set("geometry", "hemisphere");

@@ -253,10 +253,11 @@ std::vector<RobustPair> compareRobust(const std::vector<CaseResult>& results);
 
 /// Measures the cost per frame of each pair on a benchmark scene (a sphere at
 /// `size` x `size`, a positional attenuated spot light and a directional light, local
-/// viewer): the marginal time of `frames` more Sum passes in one render (a quarter as
-/// many on softpipe), plain and robust alternating, best of `repeats`.
+/// viewer) with the backends' timing mode: the median of `frames` timed frames (a
+/// quarter as many on softpipe) of the full-state pass, plain and robust alternating,
+/// best of `repeats`.
 void measureRobustCost(std::vector<RobustPair>& pairs, const std::vector<Backend*>& backends, int size = 160,
-                       int frames = 24, int repeats = 3);
+                       int frames = 15, int repeats = 3);
 
 // ---- reporting ---------------------------------------------------------------------------
 

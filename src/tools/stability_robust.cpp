@@ -1,6 +1,7 @@
 // Robust vs plain GLSL: which cases the robust variant repairs, and its cost per frame.
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "errors.hpp"
@@ -89,10 +90,10 @@ void measureRobustCost(std::vector<RobustPair>& pairs, const std::vector<Backend
       if (x->id() == id) return x;
     return nullptr;
   };
-  // Marginal cost per frame: (t(hi frames) − t(lo frames)) / (hi − lo), which leaves out
-  // the context, the compile and the first draw's lazy work. Plain and robust are
-  // measured alternately, `repeats` times, and the smallest estimate of each is kept (the
-  // machine's other load only ever adds time).
+  // The backends' timing mode (Backend::setTiming): the Sum pass drawn again `frames`
+  // times in the same context after a warm-up, each frame timed (state, clear, draw,
+  // finish). The cost is the median frame; plain and robust are measured alternately,
+  // `repeats` times, keeping the smallest median (the machine's other load only adds).
   for (RobustPair& p : pairs) {
     Backend* pb = find(p.plain);
     Backend* rb = find(p.robust);
@@ -102,25 +103,35 @@ void measureRobustCost(std::vector<RobustPair>& pairs, const std::vector<Backend
       continue;
     }
     const bool slow = p.plain.find("softpipe") != std::string::npos;  // ~0.2 s per frame
-    const int lo = 2, hi = lo + (slow ? std::max(2, frames / 4) : frames);
-    auto estimate = [&](Backend* be) {
-      const RenderOutput o_lo = be->render(sc, samples, std::vector<Pass>(size_t(lo), sum));
-      const RenderOutput o_hi = be->render(sc, samples, std::vector<Pass>(size_t(hi), sum));
-      return std::max(0.0, (o_hi.render_ms - o_lo.render_ms) / (hi - lo));
+    const int n_frames = slow ? std::max(3, frames / 4) : frames;
+    auto median = [&](Backend* be) {
+      be->setTiming(2, n_frames);
+      RenderOutput o;
+      try {
+        o = be->render(sc, samples, {sum});
+      } catch (...) {
+        be->setTiming(0, 0);
+        throw;
+      }
+      be->setTiming(0, 0);
+      std::vector<double> f = o.frame_draw_ms;
+      if (f.empty()) throw std::runtime_error(be->id() + " returned no frame times (no timing mode)");
+      std::sort(f.begin(), f.end());
+      return f[f.size() / 2];
     };
     try {
       double bp = -1, br = -1;
       for (int r = 0; r < repeats; ++r) {
-        const double ep = estimate(pb), er = estimate(rb);
+        const double ep = median(pb), er = median(rb);
         bp = bp < 0 ? ep : std::min(bp, ep);
         br = br < 0 ? er : std::min(br, er);
       }
       p.plain_frame_ms = bp;
       p.robust_frame_ms = br;
       p.cost_note = std::to_string(samples.size()) + " samples (" + std::to_string(3 * samples.size()) +
-                    " vertices), one full-state pass per frame, marginal time per frame (" + std::to_string(hi) +
-                    " vs " + std::to_string(lo) + " frames), best of " + std::to_string(repeats) +
-                    " alternating runs; CPU rasterizers on a shared machine: differences under ~20% are noise";
+                    " vertices), one full-state pass per frame; median of " + std::to_string(n_frames) +
+                    " frames after 2 warm-up frames in one context, best of " + std::to_string(repeats) +
+                    " alternating runs (CPU rasterizers on a shared machine: small differences are noise)";
     } catch (const std::exception& e) {
       p.plain_frame_ms = p.robust_frame_ms = -1;
       p.cost_note = std::string("not measured: ") + e.what();

@@ -10,6 +10,7 @@
 // light model ambient and the light modelview, round the remaining vectors.
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -139,8 +140,10 @@ std::vector<Candidate> candidates(const State& st) {
     }
   }
   // Materials.
+  // The back material matters only with two-sided lighting (else it goes to "= front").
+  const bool two_side = s0.contains("light_model") && s0["light_model"].value("two_side", false);
   for (const char* m : {"front_material", "back_material"}) {
-    if (!s0.contains(m)) continue;
+    if (!s0.contains(m) || (!two_side && std::string(m) == "back_material")) continue;
     auto setMat = [&](const char* field, const json& v) {
       key = std::string(m) + "/" + field + "=" + v.dump();
       json s = s0;
@@ -284,7 +287,9 @@ Reduction reduceFailure(const json& scene_json, const std::string& path, Backend
     red.failure = "did not fail again on re-running; the full state is kept";
   } else {
     // Passes over every simplification; one rejected in this pass is not tried again
-    // until the next pass (after the state changed, it may go through).
+    // until the next pass (after the state changed, it may go through). A state is
+    // never visited twice, so no two simplifications can undo each other forever.
+    std::set<std::string> visited{cur.scene.dump()};
     bool changed = true;
     while (changed && red.evaluations < max_evaluations) {
       changed = false;
@@ -293,13 +298,14 @@ Reduction reduceFailure(const json& scene_json, const std::string& path, Backend
       while (progress && red.evaluations < max_evaluations) {
         progress = false;
         for (const Candidate& c : candidates(cur)) {
-          if (rejected.count(c.key)) continue;
+          if (rejected.count(c.key) || !visited.insert(c.state.scene.dump()).second) continue;
           if (red.evaluations >= max_evaluations) break;
           ++red.evaluations;
           if (auto f = stillFails(c.state, path, evaluator, target)) {
             cur = c.state;
             now = f;
             ++red.steps;
+            if (std::getenv("GLP_DEBUG_REDUCE")) std::fprintf(stderr, "kept: %s\n", c.key.c_str());
             changed = progress = true;
             break;  // the candidates of the simpler state next
           }
