@@ -25,14 +25,11 @@ namespace {
 template <class T> SampleEvaluation<T> allocateOutput(const LightingState& state, const Plan<T>& plan, size_t n) {
   SampleEvaluation<T> out;
   out.terms = activeTerms(state);
-  // resize() zero-fills in place; assign(k, prototype) would copy a zeroed prototype.
-  out.values.resize(out.terms.size());
-  for (auto& v : out.values) v.resize(4 * n);
+  out.values.assign(out.terms.size(), std::vector<T>(4 * n, T(0)));
   for (const auto& L : plan.lights) out.lights.push_back(L.index);
-  for (auto* diag : {&out.n_dot_vp, &out.n_dot_h, &out.spot_cos}) {
-    diag->resize(plan.lights.size());
-    for (auto& v : *diag) v.resize(n);
-  }
+  out.n_dot_vp.assign(plan.lights.size(), std::vector<T>(n));
+  out.n_dot_h.assign(plan.lights.size(), std::vector<T>(n));
+  out.spot_cos.assign(plan.lights.size(), std::vector<T>(n));
   return out;
 }
 
@@ -568,12 +565,11 @@ template <class T>
   for (size_t i = begin; i < end; i += B) kernelBlock(in, d, i, std::min(B, end - i));
 }
 
-// The double and float kernels three times: AVX-512 (8 doubles, 16 floats per
-// instruction), AVX2 (4 doubles, 8 floats) and the x86-64 baseline (SSE2), chosen when
-// the program loads. Neither target implies FMA, so no multiply-add is fused and the
-// results are the baseline's, bit for bit.
+// The double and float kernels twice: AVX2 (4 doubles, 8 floats per instruction) and
+// the x86-64 baseline, chosen when the program loads. AVX2 implies no FMA, so no
+// multiply-add is fused and the results are the baseline's, bit for bit.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define GLP_KERNEL_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#define GLP_KERNEL_CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define GLP_KERNEL_CLONES
 #endif
@@ -591,7 +587,6 @@ void kernelRange(const KernelInput<long double>& in, size_t begin, size_t end) {
 const char* evaluateKernelIsa() {
 #if defined(__x86_64__) && defined(__GNUC__)
   __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx512f")) return "avx512f";
   return __builtin_cpu_supports("avx2") ? "avx2" : "sse2";
 #else
   return "generic";

@@ -3,8 +3,8 @@
 // evaluateSamples() runs a blocked structure-of-arrays kernel: blocks of
 // kEvaluateBlock samples, each step of reference/lighting_impl.hpp's evaluate() done
 // for the whole block in one loop over plain arrays, so the compiler vectorizes it
-// (SSE2 everywhere, AVX2 or AVX-512 where the CPU has them: the double and float kernels
-// are compiled three times and picked at load time). Every operation is the one evaluate()
+// (SSE2 everywhere, AVX2 where the CPU has it: the double and float kernels are
+// compiled twice and picked at load time). Every operation is the one evaluate()
 // performs, in the same order and precision, and no multiply-add is fused, so the
 // results are bit-identical to calling evaluate() per sample (tests/unit/test_timing.cpp
 // checks it on the whole scene corpus and on random and special inputs). Only pow
@@ -28,7 +28,7 @@ extern template SampleEvaluation<float> evaluateSamplesPerSample<float>(const Li
 extern template SampleEvaluation<double> evaluateSamplesPerSample<double>(const LightingState&, const dmat4&, const SampleSet&);
 extern template SampleEvaluation<long double> evaluateSamplesPerSample<long double>(const LightingState&, const dmat4&, const SampleSet&);
 
-/// Which instruction set the double kernel runs with on this CPU: "avx512f", "avx2" or "sse2".
+/// Which instruction set the double kernel runs with on this CPU: "avx2" or "sse2".
 const char* evaluateKernelIsa();
 
 }  // namespace glp::ref
