@@ -66,10 +66,12 @@ SampleSet rasterizeSamplesAt(const Mesh& mesh, const glm::dmat4& eyeFromObject,
     const double xmax = std::max({win[0].x, win[1].x, win[2].x});
     const double ymin = std::min({win[0].y, win[1].y, win[2].y});
     const double ymax = std::max({win[0].y, win[1].y, win[2].y});
-    const int x0 = std::max(0, static_cast<int>(std::floor(xmin - offset_x)));
-    const int x1 = std::min(width - 1, static_cast<int>(std::ceil(xmax - offset_x)));
-    const int y0 = std::max(0, static_cast<int>(std::floor(ymin - offset_y)));
-    const int y1 = std::min(height - 1, static_cast<int>(std::ceil(ymax - offset_y)));
+    // Clamp in double before converting: huge window coordinates must not overflow int.
+    auto ci = [](double v, int lo, int hi) { return v <= lo ? lo : v >= hi ? hi : static_cast<int>(v); };
+    const int x0 = ci(std::floor(xmin - offset_x), 0, width);
+    const int x1 = ci(std::ceil(xmax - offset_x), -1, width - 1);
+    const int y0 = ci(std::floor(ymin - offset_y), 0, height);
+    const int y1 = ci(std::ceil(ymax - offset_y), -1, height - 1);
     for (int y = y0; y <= y1; ++y) {
       for (int x = x0; x <= x1; ++x) {
         const double sx = x + offset_x, sy = y + offset_y;
