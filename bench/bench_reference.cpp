@@ -1,10 +1,28 @@
 // glparity benchmarks (issue 4). See bench/CMakeLists.txt.
+//
+//   BM_Reference<T>/case/threads   the reference evaluator on the default scene's cases
+//                                  (wall time; threads 0 = every core): items_per_second
+//                                  is samples per second
+//   BM_ReferenceCpu<double>        the same, against the process CPU time of all threads:
+//                                  samples per CPU-second (what free cores would give)
+//   BM_ReferencePerSample<double>  evaluate() called per sample on one thread (the
+//                                  definition the vectorized kernel matches bit for bit)
+//   BM_FixedFunction/<id>          fixed function on llvmpipe, per frame (every pass drawn
+//                                  and read back; median-free: each iteration is one frame
+//                                  timed inside the GL child, after a warm-up)
+//   BM_RatioFixedFunctionOverReference   both measured in one run, interleaved: the
+//                                  counters give the medians and their ratio
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
+#include <deque>
+#include <memory>
 #include <string>
 #include <vector>
 
-#include "evaluate_samples.hpp"
+#include "backend_fixed.hpp"
+#include "evaluate_samples_detail.hpp"
 #include "scene.hpp"
 
 namespace {
@@ -12,10 +30,13 @@ namespace {
 struct DefaultScene {
   std::vector<glp::Scene> cases;
   std::vector<glp::SampleSet> samples;
+  std::vector<std::vector<glp::Pass>> passes;
   DefaultScene() {
     cases = glp::loadSceneFile(std::string(GLP_SOURCE_DIR) + "/scenes/default.json");
-    for (const auto& s : cases)
+    for (const auto& s : cases) {
       samples.push_back(glp::rasterizeSamples(s.mesh, s.eyeFromObject, s.clipFromEye, s.width, s.height));
+      passes.push_back(glp::makePasses(s.state));
+    }
   }
 };
 const DefaultScene& scene() {
@@ -32,7 +53,7 @@ template <class T> void BM_Reference(benchmark::State& st) {
     benchmark::DoNotOptimize(ev.values.data());
   }
   st.SetItemsProcessed(int64_t(st.iterations()) * int64_t(d.samples[c].size()));
-  st.SetLabel(d.cases[c].name);
+  st.SetLabel(d.cases[c].name + ", " + glp::ref::evaluateKernelIsa());
 }
 
 void caseArgs(benchmark::internal::Benchmark* b) {
@@ -45,6 +66,103 @@ void caseArgs(benchmark::internal::Benchmark* b) {
 BENCHMARK_TEMPLATE(BM_Reference, double)->Apply(caseArgs);
 BENCHMARK_TEMPLATE(BM_Reference, float)->Apply(caseArgs);
 BENCHMARK_TEMPLATE(BM_Reference, long double)->Apply(caseArgs);
+
+template <class T> void BM_ReferenceCpu(benchmark::State& st) { BM_Reference<T>(st); }
+BENCHMARK_TEMPLATE(BM_ReferenceCpu, double)
+    ->ArgNames({"case", "threads"})
+    ->Args({2, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime();
+
+void BM_ReferencePerSample(benchmark::State& st) {
+  const auto& d = scene();
+  const size_t c = size_t(st.range(0));
+  for (auto _ : st) {
+    auto ev = glp::ref::evaluateSamplesPerSample<double>(d.cases[c].state, d.cases[c].eyeFromObject, d.samples[c]);
+    benchmark::DoNotOptimize(ev.values.data());
+  }
+  st.SetItemsProcessed(int64_t(st.iterations()) * int64_t(d.samples[c].size()));
+  st.SetLabel(d.cases[c].name);
+}
+BENCHMARK(BM_ReferencePerSample)->ArgName("case")->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+/// The fixed-function llvmpipe backends, or none when they cannot run here.
+std::vector<std::unique_ptr<glp::Backend>> llvmpipeFixedFunction() {
+  std::vector<std::unique_ptr<glp::Backend>> v;
+  for (auto& b : glp::makeFixedFunctionBackends())
+    if (b->id().find("llvmpipe") != std::string::npos && !b->unavailableReason()) v.push_back(std::move(b));
+  return v;
+}
+
+/// Per-frame times of `b` on case `c`, timed inside its child (warm-up 2).
+std::vector<double> frames(glp::Backend& b, size_t c, int n) {
+  const auto& d = scene();
+  b.setTiming(2, n);
+  const glp::RenderOutput out = b.render(d.cases[c], d.samples[c], d.passes[c]);
+  std::vector<double> t;
+  for (size_t i = 0; i < out.frame_draw_ms.size(); ++i) t.push_back(out.frame_draw_ms[i] + out.frame_readback_ms[i]);
+  return t;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+void BM_FixedFunction(benchmark::State& st) {
+  auto backends = llvmpipeFixedFunction();
+  const size_t which = size_t(st.range(0));
+  if (which >= backends.size()) {
+    st.SkipWithError("no fixed-function llvmpipe evaluator can run here");
+    for (auto _ : st) {
+    }
+    return;
+  }
+  const size_t c = 2;
+  std::deque<double> pool;
+  for (auto _ : st) {
+    if (pool.empty())
+      for (double t : frames(*backends[which], c, 20)) pool.push_back(t);
+    st.SetIterationTime(pool.front() * 1e-3);
+    pool.pop_front();
+  }
+  st.SetItemsProcessed(int64_t(st.iterations()) * int64_t(scene().samples[c].size()));
+  st.SetLabel(backends[which]->id() + ", " + scene().cases[c].name);
+}
+BENCHMARK(BM_FixedFunction)->ArgName("evaluator")->Arg(0)->Arg(1)->Iterations(20)->UseManualTime()->Unit(benchmark::kMillisecond);
+
+/// One run: the reference (double, every core) and fixed function on llvmpipe, on the
+/// same samples, alternated so both see the same machine load.
+void BM_RatioFixedFunctionOverReference(benchmark::State& st) {
+  auto backends = llvmpipeFixedFunction();
+  if (backends.empty()) {
+    st.SkipWithError("no fixed-function llvmpipe evaluator can run here");
+    for (auto _ : st) {
+    }
+    return;
+  }
+  const auto& d = scene();
+  const size_t c = 2;
+  std::vector<double> ref_ms, ff_ms;
+  for (auto _ : st) {
+    for (int round = 0; round < 3; ++round) {
+      for (double t : frames(*backends[0], c, 7)) ff_ms.push_back(t);
+      for (int k = 0; k < 7; ++k) {
+        const auto a = std::chrono::steady_clock::now();
+        auto ev = glp::ref::evaluateSamples<double>(d.cases[c].state, d.cases[c].eyeFromObject, d.samples[c]);
+        benchmark::DoNotOptimize(ev.values.data());
+        ref_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a).count());
+      }
+    }
+  }
+  const double r = median(ref_ms), f = median(ff_ms);
+  st.counters["reference_ms"] = r;
+  st.counters["ff_llvmpipe_ms"] = f;
+  st.counters["ratio"] = r > 0 ? f / r : 0;
+  st.counters["reference_samples_per_s"] = r > 0 ? double(d.samples[c].size()) / (r * 1e-3) : 0;
+  st.SetLabel(backends[0]->id() + " / reference-double, " + d.cases[c].name);
+}
+BENCHMARK(BM_RatioFixedFunctionOverReference)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

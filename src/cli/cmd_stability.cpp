@@ -29,7 +29,7 @@ struct StabilityArgs {
   std::string write_scenes;
   unsigned jobs = 2;
   bool no_cost = false;
-  bool workers = false;
+  bool no_workers = false;
   bool list = false;
   bool quiet = false;
 };
@@ -86,11 +86,10 @@ std::unique_ptr<Backend> plantedGlsl(const std::string& item) {
 #endif
 }
 
-/// The default set: one evaluator per distinct implementation, so that the whole
-/// catalogue runs in about a minute on two cores (OSMesa and EGL reach the same Mesa
-/// fixed-function code; the GLSL stages compile the same math): reference-float, Mesa
-/// fixed function on llvmpipe and on softpipe, the project's GLSL (per vertex, llvmpipe)
-/// plain and robust. `--backends all` runs every evaluator.
+/// `--backends representative`: one evaluator per distinct implementation (OSMesa and EGL
+/// reach the same Mesa fixed-function code; the GLSL stages compile the same math):
+/// reference-float, Mesa fixed function on llvmpipe and on softpipe, the project's GLSL
+/// (per vertex, llvmpipe) plain and robust; about a minute with --no-workers.
 const char* const kDefaultSet[][2] = {{"reference-float", ""},
                                       {"ff-osmesa-llvmpipe", "ff-egl-llvmpipe"},
                                       {"ff-egl-softpipe", "ff-osmesa-softpipe"},
@@ -103,12 +102,12 @@ BackendSelection selectWithRobust(const std::string& spec) {
   std::vector<std::unique_ptr<Backend>> robust = makeRobustGlslBackends();
   const std::vector<std::string> items = split(spec);
   BackendSelection sel;
-  if (items.size() == 1 && items[0] == "all") {
+  if (items.empty() || (items.size() == 1 && items[0] == "all")) {
     sel = selectBackends("");
     for (auto& b : robust) sel.backends.push_back(std::move(b));
     return sel;
   }
-  if (items.empty()) {
+  if (items.size() == 1 && items[0] == "representative") {
     BackendSelection all = selectBackends("");
     for (auto& b : robust) all.backends.push_back(std::move(b));
     for (const auto& choice : kDefaultSet)
@@ -194,12 +193,16 @@ int stabilityCommand(const StabilityArgs& a) {
   std::vector<Backend*> backends;
   for (auto& b : sel.backends) backends.push_back(b.get());
 
-  // Opt-in: persistent workers keep each evaluator's context and compiled programs across
-  // the cases (common_worker.hpp), so the catalogue's many small renders cost draws, not
-  // context creations. Off by default: every case renders in a fresh isolated child.
-  gl::setPersistentWorkers(a.workers);
+  // Persistent workers keep each evaluator's context and compiled programs across the
+  // cases (common_worker.hpp), so the catalogue's ~500 small renders cost draws, not
+  // context creations: every evaluator in well under a minute on two cores, with the
+  // same verdicts as fresh children (measured). --no-workers renders each case in a fresh
+  // isolated child instead, `--jobs` at a time.
+  gl::setPersistentWorkers(!a.no_workers);
   stability::Options opt;
-  opt.jobs = std::max(1u, a.jobs);
+  // One caller at a time with workers: measured here, two threads submitting to the
+  // workers at once fail (bad_function_call, crashes), one thread does not.
+  opt.jobs = a.no_workers ? std::max(1u, a.jobs) : 1u;
   const bool progress = stdoutIsTerminal() && !a.quiet;
   if (progress)
     opt.progress = [](const std::string& s) { std::fprintf(stderr, "\r%s\x1b[K", s.c_str()); };
@@ -207,6 +210,7 @@ int stabilityCommand(const StabilityArgs& a) {
   std::vector<stability::RobustPair> robust = stability::compareRobust(results);
   if (!a.no_cost && !robust.empty()) {
     if (progress) std::fprintf(stderr, "\rmeasuring the robust variant's cost per frame ...\x1b[K");
+    gl::setPersistentWorkers(false);  // the timing mode runs in fresh children
     stability::measureRobustCost(robust, backends);
   }
   if (progress) std::fprintf(stderr, "\r\x1b[K");
@@ -257,15 +261,17 @@ GLP_REGISTER_COMMAND("stability", 30, [](CLI::App& app) -> std::function<int()> 
       ->capture_default_str();
   sub->add_flag("--no-images", a->no_images, "Write no plots or tables");
   sub->add_option("--backends", a->backends,
-                  "Comma-separated evaluator ids or globs (as in `run`, plus glsl-*-robust-* and +bug-unguarded-pow), or all; "
-                  "default: reference-float, Mesa fixed function on llvmpipe and softpipe, glsl-vertex-llvmpipe plain and "
-                  "robust. Naming one makes its absence exit code 3");
+                  "Comma-separated evaluator ids or globs (as in `run`, plus glsl-*-robust-* and +bug-unguarded-pow); "
+                  "default all (every evaluator of the build and the robust GLSL variants); 'representative' = "
+                  "reference-float, Mesa fixed function on llvmpipe and softpipe, glsl-vertex-llvmpipe plain and robust. "
+                  "Naming evaluators makes an unavailable one exit code 3");
   sub->add_option("--cases", a->cases, "Only these cases (comma-separated names or globs; see --list)");
-  sub->add_option("--jobs", a->jobs, "Renders and analyses at once")->capture_default_str();
+  sub->add_option("--jobs", a->jobs, "Renders and analyses at once with --no-workers (workers take one at a time)")
+      ->capture_default_str();
   sub->add_flag("--no-cost", a->no_cost, "Skip measuring the robust variant's cost per frame");
-  sub->add_flag("--workers", a->workers,
-                "Render through persistent per-evaluator workers (context and programs kept across cases) instead of "
-                "a fresh isolated child per case");
+  sub->add_flag("--no-workers", a->no_workers,
+                "Render each case in a fresh isolated child (--jobs at a time; about five times slower) instead of "
+                "persistent per-evaluator workers that keep their context and programs");
   sub->add_option("--write-scenes", a->write_scenes,
                   "Write the replayable cases as scene files (and meshes/) into this directory, then stop");
   sub->add_flag("--list", a->list, "List the cases and stop");

@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <random>
 #include <sstream>
 
@@ -96,8 +97,8 @@ int sweepCommand(const SweepArgs& a) {
   std::vector<cases::Case> all = cases::buildCatalogue(co);
   for (cases::Case& c : cases::sceneFileCases(a.scenes)) all.push_back(std::move(c));
   std::vector<std::string> include = splitAll(a.include);
-  // Scene files given by name always run (unless excluded).
-  if (!a.scenes.empty() && (!include.empty() || !a.case_list.empty())) include.push_back("file.*");
+  // Scene files given by name always run (unless excluded); alone, only they run.
+  if (!a.scenes.empty()) include.push_back("file.*");
   std::vector<cases::Case> selected = cases::selectCases(std::move(all), include, splitAll(a.exclude), a.case_list);
   const auto [shard_index, shard_count] = shardOf(a.shard);
   const size_t selected_count = selected.size();
@@ -114,7 +115,7 @@ int sweepCommand(const SweepArgs& a) {
     if (auto why = b->unavailableReason()) {
       if (sel.requested[k]) missing.emplace_back(b->id(), *why);
     } else if (auto* user = dynamic_cast<UserGlslBackend*>(b)) {
-      user->checkCompiles();  // a shader that does not compile is bad input (exit 2)
+      user->checkCompiles(a.timeout_s);  // a shader that does not compile is bad input (exit 2)
     }
     evaluators.push_back(b);
   }
@@ -155,11 +156,10 @@ int sweepCommand(const SweepArgs& a) {
   if (!a.csv.empty()) writeFileAtomic(a.csv, csvText(res));
 
   const BaselineComparison cmp = compareWithBaseline(res, baseline, a.allow_deviations);
-  size_t deviations = 0;
   std::map<std::string, size_t> by_deviation;
   for (const CaseOutcome& c : res.cases)
     for (const EvaluatorResult& e : c.evaluators)
-      if (e.outcome == Outcome::Deviation) ++deviations, ++by_deviation[e.deviation];
+      if (e.outcome == Outcome::Deviation) ++by_deviation[e.deviation];
   if (!a.quiet) {
     std::ostringstream o;
     o << summaryTable(res);
@@ -213,7 +213,6 @@ int sweepCommand(const SweepArgs& a) {
     o << line;
     std::cout << o.str();
   }
-  (void)deviations;
   if (!missing.empty()) {
     for (auto& [id, why] : missing) std::cerr << "glparity: requested evaluator " << id << " is unavailable: " << why << "\n";
     return kExitUnavailable;
@@ -228,7 +227,7 @@ GLP_REGISTER_COMMAND("sweep", 20, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--include", a->include, "Cases whose names match these globs (repeatable or comma-separated; default all)");
   sub->add_option("--exclude", a->exclude, "Leave out cases matching these globs");
   sub->add_option("--cases", a->case_list, "A case-list file: one name or glob per line, '#' comments");
-  sub->add_option("--scene", a->scenes, "Also run these scene files (cases file.<stem>[.<variant>])");
+  sub->add_option("--scene", a->scenes, "Run these scene files too (cases file.<stem>[.<variant>]); without --include or --cases, only them");
   sub->add_option("--random", a->random, "Add N random states over the whole valid state space (random.s<seed>.*)");
   sub->add_option("--seed", a->seed, "Seed of the random states (printed; default: a new one each run)");
   sub->add_option("--shard", a->shard,

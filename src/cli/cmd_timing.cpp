@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 
@@ -17,7 +18,7 @@ namespace fs = std::filesystem;
 struct TimingArgs {
   std::vector<std::string> scenes;
   std::string csv, json, plot = "glparity-timing.png";
-  bool no_plot = false, quiet = false;
+  bool no_plot = false, quiet = false, cold = false;
   std::string sizes = "64,128,256,512,1024", levels = "2,4,8,16,32,64";
   timing::TimingOptions o;
 };
@@ -66,6 +67,8 @@ int timingCommand(TimingArgs& a) {
   if (!a.no_plot && fs::path(a.plot).extension() != ".png")
     throw InputError("--plot", a.plot, "the plot is written as PNG: give a file ending in .png");
 
+  // The GL children inherit the environment: with it set, Mesa compiles every program cold.
+  if (a.cold) setenv("MESA_SHADER_CACHE_DISABLE", "true", 1);
   const bool progress = stdoutIsTerminal() && !a.quiet;
   const timing::TimingReport report = timing::runTiming(scenes, a.o, [&](const std::string& line) {
     if (progress) std::fprintf(stderr, "\r%s ...\x1b[K", line.c_str());
@@ -137,6 +140,8 @@ GLP_REGISTER_COMMAND("timing", 40, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--mesh-backends", a->o.mesh_backends, "Evaluators in the mesh-mode sweep")->capture_default_str();
   sub->add_option("--sweep-case", a->o.sweep_case,
                   "The case the sweeps run on (default: the first case every evaluator can express)");
+  sub->add_flag("--no-shader-cache", a->cold,
+                "Disable Mesa's on-disk shader cache (MESA_SHADER_CACHE_DISABLE) so that every compile is cold");
   sub->add_flag("-q,--quiet", a->quiet, "Print nothing but errors");
   return [a] { return timingCommand(*a); };
 });

@@ -160,7 +160,7 @@ void UserGlslBackend::beforeDraw(const gl::Api& g, const Scene& scene, const Pas
     throw std::runtime_error("GL error after binding the user program: " + gl::errorName(e));
 }
 
-void UserGlslBackend::checkCompiles() {
+void UserGlslBackend::checkCompiles(double timeout_s) {
   if (auto why = unavailableReason()) throw BackendUnavailable(id(), *why);
   // A one-light scene draws every pass through beforeDraw once.
   const std::vector<Scene> scenes = parseScene(
@@ -168,12 +168,13 @@ void UserGlslBackend::checkCompiles() {
       "user-glsl-compile-check.json");
   const Scene& scene = scenes.at(0);
   const SampleSet samples = rasterizeSamples(scene.mesh, scene.eyeFromObject, scene.clipFromEye, scene.width, scene.height);
+  setTimeout(timeout_s);
   try {
     render(scene, samples, makePasses(scene.state));
   } catch (const BackendError& e) {
     const std::string what = e.what();
     if (what.find(kCompileFailure) != std::string::npos) throw InputError(path_, "", what);
-    throw;
+    // A crash or a hang at draw time: the sweep records it on every case.
   }
 }
 

@@ -46,10 +46,11 @@ class UserGlslBackend : public FixedFunctionBackend {
   std::string id() const override;
   std::string description() const override;
 
-  /// Compiles and links the shader once (in a child, on a one-light scene). Throws
-  /// InputError naming the file with the compiler's log when it does not compile or
-  /// link, BackendUnavailable when no context can be made.
-  void checkCompiles();
+  /// Compiles and links the shader once (in a child, drawing a one-light scene, within
+  /// `timeout_s`). Throws InputError naming the file with the compiler's log when it
+  /// does not compile or link, BackendUnavailable when no context can be made. Any other
+  /// failure (the draw crashed or hung) is left to the cases to report.
+  void checkCompiles(double timeout_s);
 
  protected:
   void beforeDraw(const gl::Api& g, const Scene& scene, const Pass& pass) const override;

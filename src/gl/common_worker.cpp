@@ -217,7 +217,11 @@ KeptContext& keptContext() {
   return *k;
 }
 
-[[noreturn]] void workerMain(const IsolateOptions& o, const Replay& replay, int fd, pid_t parent) {
+// Takes its arguments by value: they are copied before anything else runs in the
+// child. The caller's copies live on another thread's stack, and glibc hands the stacks
+// of threads that do not exist in a forked child to the next pthread_create there (the
+// driver's threads), which would overwrite them.
+[[noreturn]] void workerMain(const IsolateOptions o, const Replay replay, int fd, pid_t parent) {
   childSetup(o, fd);
   if (getppid() != parent) _exit(0);  // the parent died before PR_SET_PDEATHSIG took effect
   g_in_worker = true;

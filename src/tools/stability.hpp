@@ -255,7 +255,8 @@ std::vector<RobustPair> compareRobust(const std::vector<CaseResult>& results);
 /// `size` x `size`, a positional attenuated spot light and a directional light, local
 /// viewer) with the backends' timing mode: the median of `frames` timed frames (a
 /// quarter as many on softpipe) of the full-state pass, plain and robust alternating,
-/// best of `repeats`.
+/// best of `repeats` (one on softpipe). Needs the timing mode, which persistent workers
+/// do not serve: call it with gl::setPersistentWorkers(false).
 void measureRobustCost(std::vector<RobustPair>& pairs, const std::vector<Backend*>& backends, int size = 160,
                        int frames = 15, int repeats = 3);
 

@@ -119,9 +119,10 @@ void measureRobustCost(std::vector<RobustPair>& pairs, const std::vector<Backend
       std::sort(f.begin(), f.end());
       return f[f.size() / 2];
     };
+    const int reps = slow ? 1 : repeats;
     try {
       double bp = -1, br = -1;
-      for (int r = 0; r < repeats; ++r) {
+      for (int r = 0; r < reps; ++r) {
         const double ep = median(pb), er = median(rb);
         bp = bp < 0 ? ep : std::min(bp, ep);
         br = br < 0 ? er : std::min(br, er);
@@ -130,7 +131,7 @@ void measureRobustCost(std::vector<RobustPair>& pairs, const std::vector<Backend
       p.robust_frame_ms = br;
       p.cost_note = std::to_string(samples.size()) + " samples (" + std::to_string(3 * samples.size()) +
                     " vertices), one full-state pass per frame; median of " + std::to_string(n_frames) +
-                    " frames after 2 warm-up frames in one context, best of " + std::to_string(repeats) +
+                    " frames after 2 warm-up frames in one context, best of " + std::to_string(reps) +
                     " alternating runs (CPU rasterizers on a shared machine: small differences are noise)";
     } catch (const std::exception& e) {
       p.plain_frame_ms = p.robust_frame_ms = -1;

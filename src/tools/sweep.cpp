@@ -250,11 +250,14 @@ SweepResult runSweep(const std::vector<cases::Case>& all, const std::vector<Back
   std::set<size_t> imaged;
   for (const Failing& f : failing) {
     if (imaged.size() >= o.max_image_cases || imaged.count(f.c) || !repro.count(f.c)) continue;
-    imaged.insert(f.c);
     CaseOutcome& co = res.cases[f.c];
-    std::vector<Backend*> which;
-    for (const Failing& g : failing)
-      if (g.c == f.c) which.push_back(evaluators[g.e]);
+    std::vector<Backend*> which;  // the evaluators with values to show (not crashed or hung)
+    for (const Failing& g : failing) {
+      const Outcome out = res.cases[g.c].evaluators[g.e].outcome;
+      if (g.c == f.c && (out == Outcome::Fail || out == Outcome::Deviation)) which.push_back(evaluators[g.e]);
+    }
+    if (which.empty()) continue;
+    imaged.insert(f.c);
     const Scene scene = cases::materialize(all[f.c]);
     CheckOptions opt;
     opt.out_dir = (fs::path(o.out_dir) / "images").string();

@@ -138,6 +138,7 @@ struct Reduction {
   std::string summary;       // what is left of the state, one line
   size_t evaluations = 0;    // candidates tried
   size_t steps = 0;          // simplifications kept
+  std::vector<std::string> kept;  // which, in order ("drop light 3", "light_model/two_side=false", ...)
 };
 
 /// Greedy reduction (delta debugging over the state): removes lights, resets features

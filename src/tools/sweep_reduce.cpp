@@ -10,7 +10,6 @@
 // light model ambient and the light modelview, round the remaining vectors.
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -305,7 +304,7 @@ Reduction reduceFailure(const json& scene_json, const std::string& path, Backend
             cur = c.state;
             now = f;
             ++red.steps;
-            if (std::getenv("GLP_DEBUG_REDUCE")) std::fprintf(stderr, "kept: %s\n", c.key.c_str());
+            red.kept.push_back(c.key);
             changed = progress = true;
             break;  // the candidates of the simpler state next
           }

@@ -137,6 +137,9 @@ struct Machine {
   std::string kernel_isa;     // the reference kernel's instruction set (avx2 / sse2)
   double load_start = -1, load_end = -1;  // 1-minute load average before and after
   std::string gl_renderer, gl_version;    // of the first GL variant that ran
+  /// Mesa's on-disk shader cache: "on" (compiles of programs seen in earlier runs are
+  /// cheaper) or "off" (MESA_SHADER_CACHE_DISABLE set: every compile is cold).
+  std::string shader_cache;
 };
 
 struct TimingReport {

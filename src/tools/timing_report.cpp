@@ -60,7 +60,7 @@ std::string machineLine(const Machine& m) {
   std::ostringstream o;
   o << "machine: " << (m.cpu.empty() ? "unknown CPU" : m.cpu) << ", " << m.hardware_threads << " hardware threads, "
     << m.kernel << ", reference kernel " << m.kernel_isa;
-  if (!m.gl_renderer.empty()) o << ", GL " << m.gl_renderer;
+  if (!m.gl_renderer.empty()) o << ", GL " << m.gl_renderer << ", Mesa shader cache " << m.shader_cache;
   o << "; load average " << fmt("%.2f", m.load_start) << " at the start, " << fmt("%.2f", m.load_end) << " at the end\n";
   return o.str();
 }
@@ -280,7 +280,8 @@ nlohmann::json timingJson(const TimingReport& r) {
   const Machine& m = r.machine;
   j["machine"] = {{"cpu", m.cpu}, {"hardware_threads", m.hardware_threads}, {"kernel", m.kernel},
                   {"reference_kernel_isa", m.kernel_isa}, {"load_average_start", m.load_start},
-                  {"load_average_end", m.load_end}, {"gl_renderer", m.gl_renderer}};
+                  {"load_average_end", m.load_end}, {"gl_renderer", m.gl_renderer},
+                  {"mesa_shader_cache", m.shader_cache}};
   const TimingOptions& o = r.options;
   j["options"] = {{"warmup", o.warmup}, {"repeats", o.repeats}, {"threads", o.threads},
                   {"backends", o.backends}, {"sizes", o.sizes}, {"size_backends", o.size_backends},

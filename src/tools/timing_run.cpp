@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -399,6 +400,8 @@ Machine describeMachine() {
   if (uname(&u) == 0) m.kernel = std::string(u.sysname) + " " + u.release;
   m.kernel_isa = ref::evaluateKernelIsa();
   m.load_start = m.load_end = loadAverage();
+  const char* off = std::getenv("MESA_SHADER_CACHE_DISABLE");
+  m.shader_cache = off && std::string(off) != "false" && std::string(off) != "0" ? "off" : "on";
   return m;
 }
 

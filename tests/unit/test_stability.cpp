@@ -117,8 +117,10 @@ TEST(StabilityCatalogue, SamplesSitExactlyOnTheHazards) {
     const Case& c = byName("shininess-0");
     const auto& a = analysisOf(c.name);
     bool found = false;
+    // Long double (scalar code): the double kernels may fuse a·c − a·c into an FMA and
+    // leave its rounding error (~1e-17) where the exact value is 0.
     for (size_t i = 0; i < c.samples.size(); ++i)
-      if (a.d.n_dot_h[0][i] == 0 && a.d.n_dot_vp[0][i] > 0) found = true;
+      if (a.ld.n_dot_h[0][i] == 0 && a.ld.n_dot_vp[0][i] > 0) found = true;
     EXPECT_TRUE(found) << "no sample with n.h = 0 exactly and n.VP > 0 (0^0)";
   }
   {
