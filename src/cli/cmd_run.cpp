@@ -7,6 +7,7 @@
 #include "check.hpp"
 #include "cli.hpp"
 #include "errors.hpp"
+#include "gl_errors.hpp"
 #include "mesh_compare.hpp"
 #include "report.hpp"
 
@@ -21,9 +22,43 @@ struct RunArgs {
   std::string backends;
   std::string mode = "samples";
   bool quiet = false;
+  bool gl_errors = false;
 };
 
+/// run --gl-errors: the GL error parity catalogue instead of the lighting check.
+int glErrorsCommand(const RunArgs& a) {
+  if (!a.scenes.empty())
+    throw InputError("--gl-errors", a.scenes.front(),
+                     "--gl-errors sends its own catalogue of refused values and takes no scene file");
+  if (a.mode != "samples") throw InputError("--gl-errors", "--mode", "--gl-errors has no mesh mode");
+  BackendSelection sel = selectBackends(a.backends.empty() ? "ff-*" : a.backends);
+  std::vector<std::pair<std::string, std::string>> missing;
+  if (sel.explicit_request && !a.backends.empty()) missing = unavailable(sel);
+  std::vector<Backend*> backends;
+  bool any_ff = false;
+  for (auto& b : sel.backends) {
+    backends.push_back(b.get());
+    any_ff = any_ff || dynamic_cast<FixedFunctionBackend*>(b.get()) != nullptr;
+  }
+  if (!any_ff)
+    throw InputError("--backends", a.backends,
+                     "--gl-errors checks legacy GL state calls and needs a fixed-function evaluator (ff-*)");
+  const GlErrorReport rep = checkGlErrors(backends);
+  if (!a.json_file.empty()) writeFileAtomic(a.json_file, toJson(rep).dump(2) + "\n");
+  if (!a.quiet) {
+    std::cout << formatText(rep);
+    if (!a.json_file.empty()) std::cout << "json: " << a.json_file << "\n";
+  }
+  if (!missing.empty()) {
+    for (auto& [id, why] : missing)
+      std::cerr << "glparity: requested evaluator " << id << " is unavailable: " << why << "\n";
+    return kExitUnavailable;
+  }
+  return rep.pass() ? kExitPass : kExitFail;
+}
+
 int runCommand(const RunArgs& a) {
+  if (a.gl_errors) return glErrorsCommand(a);
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
   // Everything that can be refused is refused before any output is written.
@@ -107,6 +142,10 @@ GLP_REGISTER_COMMAND("run", 10, [](CLI::App& app) -> std::function<int()> {
       ->check(CLI::IsMember({"samples", "mesh", "both"}))
       ->capture_default_str();
   sub->add_flag("-q,--quiet", a->quiet, "Print nothing but errors");
+  sub->add_flag("--gl-errors", a->gl_errors,
+                "GL error parity: send the values GL refuses (and the valid boundary values) to the fixed-function "
+                "evaluators (default ff-*) and check each raises the error GL 2.1 names and leaves the state "
+                "unchanged, and that the scene reader refuses the same values");
   return [a] { return runCommand(*a); };
 });
 

@@ -340,6 +340,73 @@ RenderOutput FixedFunctionBackend::render(const Scene& scene, const SampleSet& s
   return out;
 }
 
+namespace {
+
+void makeCall(const Api& g, const GlCall& c) {
+  switch (c.fn) {
+    case GlCall::Fn::Lightf: g.Lightf(GLenum(c.a), GLenum(c.b), float(c.value)); break;
+    case GlCall::Fn::Materialf: g.Materialf(GLenum(c.a), GLenum(c.b), float(c.value)); break;
+    case GlCall::Fn::LightModeli: g.LightModeli(GLenum(c.a), GLint(c.value)); break;
+    case GlCall::Fn::ColorMaterial: g.ColorMaterial(GLenum(c.a), GLenum(c.b)); break;
+  }
+}
+
+double query(const Api& g, const GlQuery& q) {
+  GLfloat f[4] = {0, 0, 0, 0};
+  GLint i[4] = {0, 0, 0, 0};
+  switch (q.fn) {
+    case GlQuery::Fn::GetLightfv: g.GetLightfv(GLenum(q.a), GLenum(q.b), f); return f[0];
+    case GlQuery::Fn::GetMaterialfv: g.GetMaterialfv(GLenum(q.a), GLenum(q.b), f); return f[0];
+    case GlQuery::Fn::GetIntegerv: g.GetIntegerv(GLenum(q.a), i); return i[0];
+  }
+  return 0;
+}
+
+}  // namespace
+
+std::vector<GlCallObservation> FixedFunctionBackend::probeCalls(const std::vector<GlCallProbe>& probes,
+                                                                 std::string* renderer) {
+  constexpr size_t kFloats = 5;  // setup error, error, further errors, before, after
+  const Platform p = platform_;
+  const std::string driver = driver_;
+  auto body = [&](gl::ChildOutput& out) {
+    // A fresh context: the probes must not inherit state from a render.
+    auto ctx = createContext(p, driver, device_, 4, 4);
+    const Api& g = ctx->api();
+    out.renderer = ctx->renderer();
+    out.version = ctx->version();
+    checkGl(g, "context creation");
+    for (size_t k = 0; k < probes.size(); ++k) {
+      float* o = out.data + k * kFloats;
+      makeCall(g, probes[k].setup);
+      o[0] = float(g.GetError());
+      o[3] = float(query(g, probes[k].query));
+      makeCall(g, probes[k].call);
+      const GLenum e = g.GetError();
+      o[1] = float(e);
+      int more = 0;
+      while (more < 16 && g.GetError() != GL_NO_ERROR) ++more;
+      o[2] = float(more);
+      o[4] = float(query(g, probes[k].query));
+      while (g.GetError() != GL_NO_ERROR) {
+      }
+    }
+  };
+  gl::IsolatedResult r = gl::runIsolated(
+      isolateOptions(id(), driver_, timeout_s_, p == Platform::Egl, !device_.empty()), probes.size() * kFloats, body);
+  std::vector<GlCallObservation> obs(probes.size());
+  for (size_t k = 0; k < probes.size(); ++k) {
+    const float* o = r.data.data() + k * kFloats;
+    obs[k].setup_error = unsigned(o[0]);
+    obs[k].error = unsigned(o[1]);
+    obs[k].further_errors = unsigned(o[2]);
+    obs[k].before = o[3];
+    obs[k].after = o[4];
+  }
+  if (renderer) *renderer = r.renderer;
+  return obs;
+}
+
 MeshRenderOutput FixedFunctionBackend::renderMesh(const Scene& scene, const std::vector<Pass>& passes) {
   const size_t npx = size_t(scene.width) * size_t(scene.height);
   const Platform p = platform_;

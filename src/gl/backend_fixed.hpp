@@ -15,6 +15,34 @@ namespace gl {
 struct Api;
 }
 
+/// One legacy GL call with raw enums, for the GL error parity check (`run --gl-errors`).
+struct GlCall {
+  enum class Fn { Lightf, Materialf, LightModeli, ColorMaterial };
+  Fn fn = Fn::Lightf;
+  unsigned a = 0, b = 0;  // Lightf: light, pname; Materialf: face, pname; LightModeli: pname;
+                          // ColorMaterial: face, mode
+  double value = 0;       // Lightf, Materialf: the value; LightModeli: the parameter (an int)
+};
+/// The state query that shows what a GlCall changed: glGetLightfv(a, b), glGetMaterialfv(a, b)
+/// or glGetIntegerv(a); the first component.
+struct GlQuery {
+  enum class Fn { GetLightfv, GetMaterialfv, GetIntegerv };
+  Fn fn = Fn::GetIntegerv;
+  unsigned a = 0, b = 0;
+};
+/// `setup` puts a known valid value in place, then `call` is made and `query` read before
+/// and after it.
+struct GlCallProbe {
+  GlCall setup, call;
+  GlQuery query;
+};
+struct GlCallObservation {
+  unsigned setup_error = 0;    // glGetError after `setup` (GL_NO_ERROR expected)
+  unsigned error = 0;          // the first glGetError after `call`
+  unsigned further_errors = 0; // how many more errors were queued after it
+  double before = 0, after = 0;
+};
+
 class FixedFunctionBackend : public Backend {
  public:
   enum class Platform { Osmesa, Egl };
@@ -43,6 +71,11 @@ class FixedFunctionBackend : public Backend {
   /// smooth shaded (Gouraud), depth-tested, into an RGBA32F + DEPTH32F framebuffer
   /// object, one pass each, in one isolated child. Throws as render() does.
   MeshRenderOutput renderMesh(const Scene& scene, const std::vector<Pass>& passes) override;
+
+  /// Makes each probe's calls in a fresh compatibility context of this backend, in one
+  /// isolated child, and reports what GL said. Throws as render() does.
+  /// `renderer`, when given, receives GL_RENDERER.
+  std::vector<GlCallObservation> probeCalls(const std::vector<GlCallProbe>& probes, std::string* renderer = nullptr);
 
   /// Wall-clock limit for one render's child process (default 300 s).
   void setTimeout(double seconds) { timeout_s_ = seconds; }
