@@ -190,10 +190,12 @@ TEST(Timing, ParetoFront) {
   EXPECT_EQ(timing::paretoFront({1, 1}, {2, 2}), (std::vector<size_t>{0, 1}));  // ties both kept
 }
 
-// DISABLED (open bug, see the issue 4 note): on the final integration run this test
-// failed with "glslUniformValues: no value for u_rescale" although allValues() sets
-// it; not diagnosed in time. gtest reports it as disabled, not as passing.
-TEST(UberShader, DISABLED_OneProgramForEveryStateWithEveryUniformValued) {
+/// One uber program for every state of the corpus, and every uniform it declares has a
+/// value for every pass. (This once failed with "no value for u_rescale" in one build
+/// directory only: its glsl_uniforms.cpp.o had been compiled from the file as it was
+/// just before the uber-shader switches were saved, mid-compile, so the object was newer
+/// than the source and make never rebuilt it. The source was always right.)
+TEST(UberShader, OneProgramForEveryStateWithEveryUniformValued) {
   std::string key;
   for (const std::string& f : corpusFiles()) {
     for (const Scene& s : loadSceneFile(f)) {
@@ -219,8 +221,7 @@ TEST(UberShader, DISABLED_OneProgramForEveryStateWithEveryUniformValued) {
 
 /// The uber-shader passes the corpus within the derived tolerance wherever the
 /// specialized program of the same stage does (same status per term).
-// DISABLED with the test above: the same open uber-shader bug (issue 4 note).
-TEST(UberShader, DISABLED_AgreesWithTheReferenceLikeTheSpecializedProgram) {
+TEST(UberShader, AgreesWithTheReferenceLikeTheSpecializedProgram) {
   auto uber = makeUberGlslBackends();
   if (uber.empty()) GTEST_SKIP() << "built without EGL";
   if (auto why = uber[0]->unavailableReason()) GLP_SKIP_WITHOUT_GL(*why);
