@@ -1,0 +1,84 @@
+// Environment faults end to end (issue 7): with no usable EGL, the EGL evaluators are
+// skipped with the reason (exit 0 when nobody asked for them), and naming one is exit 3
+// with a message naming it; the other evaluators still run.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "gl_skip.hpp"
+#include "selection.hpp"
+
+namespace glp {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct CliResult {
+  int code = -1;
+  std::string out;
+};
+
+CliResult glparity(const std::string& env, const std::string& args) {
+  CliResult r;
+  FILE* p = popen((env + " '" + std::string(GLP_CLI_PATH) + "' " + args + " 2>&1").c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int st = pclose(p);
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+// glvnd finds no EGL vendor library: EGL is there but can make no display.
+const char* kNoEgl = "__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent/egl_vendor.json";
+
+TEST(CliFaults, NoEglSkipsTheEglEvaluatorsWithTheReasonAndTheRestRuns) {
+  auto osmesa = selectBackends("ff-osmesa-llvmpipe");
+  if (auto why = osmesa.backends.at(0)->unavailableReason()) GLP_SKIP_WITHOUT_GL("OSMesa: " << *why);
+  const fs::path dir = fs::temp_directory_path() / ("glparity-faults-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path js = dir / "r.json";
+  const std::string scene = std::string(GLP_TEST_DIR) + "/scenes/directional.json";
+  const CliResult r = glparity(kNoEgl, "run '" + scene + "' --no-images -q --json '" + js.string() + "'");
+  EXPECT_EQ(r.code, 0) << r.out;
+  std::ifstream in(js);
+  ASSERT_TRUE(in.good()) << r.out;
+  const json j = json::parse(in);
+  int egl = 0, osmesa_ran = 0;
+  for (const json& b : j.at("backends")) {
+    const std::string id = b.at("id");
+    if (id.find("egl") != std::string::npos || id.rfind("glsl", 0) == 0) {
+      ++egl;
+      EXPECT_EQ(b.at("status"), "skip") << id;
+      EXPECT_FALSE(b.at("reason").get<std::string>().empty()) << id;
+    }
+    if (id.rfind("ff-osmesa", 0) == 0) {
+      EXPECT_EQ(b.at("status"), "pass") << id;
+      ++osmesa_ran;
+    }
+  }
+  EXPECT_GE(egl, 6);
+  EXPECT_EQ(osmesa_ran, 2);
+  fs::remove_all(dir);
+}
+
+TEST(CliFaults, NamingAnEglEvaluatorWithoutEglIsExitThree) {
+  const std::string scene = std::string(GLP_TEST_DIR) + "/scenes/directional.json";
+  const CliResult r = glparity(kNoEgl, "run '" + scene + "' --no-images -q --backends glsl-vertex-llvmpipe");
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("requested evaluator glsl-vertex-llvmpipe is unavailable"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("EGL"), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace glp
