@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "glsl_generator.hpp"
+#include "lighting.hpp"
 #include "terms.hpp"
 
 namespace glp {
@@ -89,9 +90,8 @@ Values allValues(const LightingState& s, const dmat4& eyeFromObject, const dmat4
     const std::string u = "u_light" + std::to_string(i) + "_";
     v[u + "position"] = {Type::Vec4, f4(lightPositionEye(L, s.eyeFromLight))};
     v[u + "spot_direction"] = {Type::Vec3, f3(spotDirectionEye(L, s.eyeFromLight))};
-    const double kPi = 3.14159265358979323846;
-    // cos in double of the float cutoff, then float (the reference takes cos in double).
-    v[u + "cos_cutoff"] = {Type::Float, {float(std::cos(double(float(L.spot_cutoff)) * kPi / 180.0))}};
+    // cos of the float cutoff in double (exact at 0, 60, 90: ref::cosDegrees), then float.
+    v[u + "cos_cutoff"] = {Type::Float, {float(ref::cosDegrees<double>(double(float(L.spot_cutoff))))}};
     v[u + "spot_exponent"] = {Type::Float, {float(L.spot_exponent)}};
     v[u + "k"] = {Type::Vec3, {float(L.constant_attenuation), float(L.linear_attenuation),
                                float(L.quadratic_attenuation)}};

@@ -69,6 +69,25 @@ template <class T> T attenuationFactor(bool positional, T k0, T k1, T k2, T d) {
   return T(1) / (k0 + k1 * d + k2 * d * d);
 }
 
+/// cos(cutoff) for a spot cutoff in degrees, as GL 2.1 §2.14.1 means it: the cosine of
+/// the value given. cos(x·π/180) carries the rounding of π/180 into the result, which
+/// matters exactly where it must not: cos(90°) comes out 6.1e-17 in double and −4.4e-8 in
+/// float, moving a vertex on the 90° cone edge (−VP·ŝ = 0) outside or inside. So:
+///   * the values that are rational come out exact: by Niven's theorem the cosine of a
+///     rational number of degrees in [0°, 90°] is rational only at 0°, 60° and 90°
+///     (1, 1/2, 0); 180° (no cone) gives −1;
+///   * above 45° it is sin((90 − x)·π/180): 90 − x is exact (Sterbenz), so the result keeps
+///     its full relative precision as it approaches 0.
+template <class T> T cosDegrees(double degrees) {
+  const T pi = T(3.14159265358979323846264338327950288L);
+  if (degrees == 0) return T(1);
+  if (degrees == 60) return T(0.5);
+  if (degrees == 90) return T(0);
+  if (degrees == 180) return T(-1);
+  if (degrees > 45 && degrees < 135) return std::sin((T(90) - T(degrees)) * pi / T(180));
+  return std::cos(T(degrees) * pi / T(180));
+}
+
 /// spot_i: (−VP ⊙ ŝ_d)^e inside the cone (−VP·ŝ_d ≥ cos cutoff), 0 outside, 1 for
 /// cutoff 180. Applies to directional lights too. 0^0 = 1 (§2.1.1).
 template <class T> T spotFactor(T minus_vp_dot_sd, T cos_cutoff, T exponent, bool cutoff180) {

@@ -72,7 +72,7 @@ template <class T> Plan<T> makePlan(const LightingState& s, const dmat4& eyeFrom
     lp.spot_dir_eye = normalizeVec(mat3<T>(eyeFromLight) *
                                    vec3<T>(T(L.spot_direction.x), T(L.spot_direction.y), T(L.spot_direction.z)));
     lp.cutoff180 = L.spot_cutoff == 180.0;
-    lp.cos_cutoff = std::cos(T(L.spot_cutoff) * T(3.14159265358979323846264338327950288L) / T(180));
+    lp.cos_cutoff = cosDegrees<T>(L.spot_cutoff);
     lp.positional = lp.position_eye.w != T(0);
     lp.k0 = T(L.constant_attenuation);
     lp.k1 = T(L.linear_attenuation);

@@ -8,3 +8,18 @@ target_compile_definitions(glparity_tests PRIVATE
   GLP_CLI_PATH="$<TARGET_FILE:glparity>")
 add_dependencies(glparity_tests glparity)
 gtest_discover_tests(glparity_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# Stand-alone reproducers of Mesa deviations (tests/repro/*.c, plain C against OSMesa,
+# no glparity code). One that checks itself exits 0 while its deviation reproduces, so
+# ctest notices when Mesa fixes it (then unpin it in known_deviations.json); 2 = no
+# context (skipped).
+if(GLP_WITH_OSMESA)
+  enable_language(C)
+  foreach(repro mesa-ff-shininess0-lit-exponent)
+    string(REPLACE "-" "_" target repro_${repro})
+    add_executable(${target} repro/${repro}.c)
+    target_link_libraries(${target} PRIVATE OSMesa::OSMesa m)
+    add_test(NAME Repro.${repro} COMMAND ${target})
+    set_tests_properties(Repro.${repro} PROPERTIES SKIP_RETURN_CODE 2 TIMEOUT 120)
+  endforeach()
+endif()

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <functional>
 
+#include "tolerance.hpp"
+
 namespace glp {
 
 namespace {
@@ -18,6 +20,7 @@ struct SampleContext {
   size_t sample;
   int channel;
   double value, reference;
+  double tolerance;  // what a correct float implementation is allowed at this value
 };
 
 struct Rule {
@@ -48,6 +51,82 @@ bool powZeroZeroAt(const SampleContext& c) {
   return false;
 }
 
+/// Mesa's ffvertex_prog.c gives light i a computed attenuation (spot and/or distance)
+/// when its cutoff is not 180, or when it is positional with (k0, k1, k2) != (1, 0, 0)
+/// (the state key's light_attenuated); only then does the shininess-0 program run LIT.
+bool mesaAttenuated(const Light& L) {
+  const bool distance = L.position.w != 0 &&
+                        !(L.constant_attenuation == 1 && L.linear_attenuation == 0 && L.quadratic_attenuation == 0);
+  return L.spot_cutoff != 180 || distance;
+}
+
+/// What Mesa's fixed function produces with shininess 0 for an attenuated or spot light:
+/// build_lighting() writes n·VP into all four components of `dots` (DP3 without a write
+/// mask) and LIT then takes dots.w = n·VP as the exponent, so the specular factor is
+/// (n·VP)^(n·VP) instead of 0^0 = x^0 = 1. Returns the modelled value of the sample's term
+/// and channel (the reference's value for terms the deviation leaves alone) and, in *slack,
+/// the extra error the model itself carries: pow's polynomial (kPowPolyRel) and the
+/// sensitivity of x^x, (1 + |ln x|) per unit of n·VP, to a few ULPs in n·VP.
+double mesaLitExponentModel(const SampleContext& c, double* slack) {
+  using tolerance_constants::kPowPolyRel;
+  constexpr double u = 0x1p-24;
+  constexpr double kDotUlps = 8;  // n·VP of float-normalized vectors: a few roundings
+  const Scene& s = c.scene;
+  const TermId& t = c.ev.terms[c.term];
+  *slack = 0;
+  auto factor = [&](size_t k, double* sl) {
+    const double x = c.ev.n_dot_vp[k][c.sample];
+    if (!(x > 0)) return 1.0;  // no specular at all: LIT's select gives 0 either way
+    const double f = std::pow(x, x);
+    *sl = f * (kPowPolyRel + kDotUlps * u * (1 + std::abs(std::log(x))));
+    return f;
+  };
+  auto affected = [&](int light) { return mesaAttenuated(s.state.lights[size_t(light)]); };
+  if (t.kind == TermKind::Specular) {
+    for (size_t k = 0; k < c.ev.lights.size(); ++k)
+      if (c.ev.lights[k] == t.light && affected(t.light)) {
+        double sl = 0;
+        const double f = factor(k, &sl);
+        *slack = std::abs(c.reference) * sl;
+        return c.reference * f;
+      }
+    return c.reference;
+  }
+  if (t.kind != TermKind::Sum || c.channel == 3) return c.reference;  // alpha is the diffuse alpha
+  // The Sum: clamp(clamp(primary) + clamp(secondary)) (or unclamped), with each affected
+  // light's specular term scaled by its factor.
+  double primary = 0, secondary = 0;
+  for (size_t u_ = 0; u_ + 1 < c.ev.terms.size(); ++u_) {
+    const TermId& o = c.ev.terms[u_];
+    double v = c.ev.values[u_][4 * c.sample + size_t(c.channel)];
+    if (o.kind == TermKind::Specular) {
+      for (size_t k = 0; k < c.ev.lights.size(); ++k)
+        if (c.ev.lights[k] == o.light && affected(o.light)) {
+          double sl = 0;
+          const double f = factor(k, &sl);
+          *slack += std::abs(v) * sl;
+          v *= f;
+        }
+      (s.state.model.separate_specular ? secondary : primary) += v;
+    } else {
+      primary += v;
+    }
+  }
+  if (!s.state.clamp_color) return primary + secondary;
+  auto cl = [](double x) { return std::min(1.0, std::max(0.0, x)); };
+  return cl(cl(primary) + cl(secondary));
+}
+
+bool mesaLitExponentAt(const SampleContext& c) {
+  const bool front = c.samples.front_facing[c.sample] != 0;
+  if (shininessAt(c.scene, front) != 0 || c.scene.state.front.shininess != 0) return false;
+  double slack = 0;
+  const double model = mesaLitExponentModel(c, &slack);
+  // The deviation must be what moved the value: the model differs from the reference
+  // by more than the tolerance, and the value agrees with the model.
+  return std::abs(model - c.reference) > c.tolerance && std::abs(c.value - model) <= c.tolerance + slack;
+}
+
 const std::vector<Rule>& rules() {
   static const std::vector<Rule> r = {
       {{"mesa-color-material-back-only",
@@ -71,6 +150,19 @@ const std::vector<Rule>& rules() {
          // The produced value lacks the 0^0 = 1 contribution: it is below the reference.
          return powZeroZeroAt(c) && c.value < c.reference;
        }},
+      {{"mesa-ff-shininess0-lit-exponent",
+        "Mesa's fixed-function vertex program with shininess 0 and an attenuated or spot light "
+        "writes n.VP into every component of its LIT operand, so LIT's exponent is n.VP: the "
+        "specular factor is (n.VP)^(n.VP) (0.69 at n.VP = 1/e) instead of x^0 = 1; directional "
+        "and unattenuated lights take a special-cased path and are right (measured on Mesa 22.3 "
+        "llvmpipe and softpipe)"},
+       [](const Scene& s, const std::string& b) {
+         if (b.rfind("ff-", 0) != 0 || s.state.front.shininess != 0) return false;
+         for (const Light& L : s.state.lights)
+           if (L.enabled && mesaAttenuated(L)) return true;
+         return false;
+       },
+       mesaLitExponentAt},
   };
   return r;
 }
@@ -86,6 +178,28 @@ const std::vector<KnownDeviation>& knownDeviations() {
   return v;
 }
 
+std::string deviationDescription(const std::string& name) {
+  for (const Rule& r : rules())
+    if (r.info.name == name) return r.info.description;
+  return "";
+}
+
+std::string explainDeviation(const Scene& scene, const SampleSet& samples, const ref::SampleEvaluation<double>& ev,
+                             size_t term, const std::vector<FailingValue>& failing, const std::string& backend_id) {
+  if (failing.empty() || term >= ev.terms.size()) return "";
+  for (const Rule& rule : rules()) {
+    if (!rule.applies(scene, backend_id)) continue;
+    bool all = true;
+    for (const FailingValue& f : failing)
+      if (!rule.explains(SampleContext{scene, samples, ev, term, f.sample, f.channel, f.value, f.reference, f.tolerance})) {
+        all = false;
+        break;
+      }
+    if (all) return rule.info.name;
+  }
+  return "";
+}
+
 void classifyDeviations(const Scene& scene, const SampleSet& samples,
                         const ref::SampleEvaluation<double>& ev, const CaseTolerance& tol,
                         const RenderOutput& out, const std::string& backend_id,
@@ -97,26 +211,22 @@ void classifyDeviations(const Scene& scene, const SampleSet& samples,
     size_t t = 0;
     while (t < ev.terms.size() && !(ev.terms[t] == r.term)) ++t;
     if (t == ev.terms.size() || out.passes[t].size() != 4 * n) continue;
-    for (const Rule& rule : rules()) {
-      if (!rule.applies(scene, backend_id)) continue;
-      size_t failing = 0, explained = 0;
-      for (size_t s = 0; s < n; ++s) {
-        if (t < tol.ambiguous.size() && s < tol.ambiguous[t].size() && tol.ambiguous[t][s]) continue;
-        for (int ch = 0; ch < r.channel_count; ++ch) {
-          const double ref = ev.values[t][4 * s + ch];
-          const double val = out.passes[t][4 * s + ch];
-          if (!std::isfinite(ref)) continue;
-          if (std::fabs(val - ref) <= r.channels[ch].tolerance) continue;
-          ++failing;
-          if (rule.explains(SampleContext{scene, samples, ev, t, s, ch, val, ref})) ++explained;
-        }
+    std::vector<FailingValue> failing;
+    for (size_t s_ = 0; s_ < n; ++s_) {
+      if (t < tol.ambiguous.size() && s_ < tol.ambiguous[t].size() && tol.ambiguous[t][s_]) continue;
+      for (int ch = 0; ch < r.channel_count; ++ch) {
+        const double ref = ev.values[t][4 * s_ + ch];
+        const double val = out.passes[t][4 * s_ + ch];
+        if (!std::isfinite(ref)) continue;
+        if (std::fabs(val - ref) <= r.channels[ch].tolerance) continue;
+        failing.push_back({s_, ch, val, ref, r.channels[ch].tolerance});
       }
-      if (failing > 0 && explained == failing) {
-        r.deviation = rule.info.name;
-        r.reason = "known deviation " + rule.info.name + " explains all " + std::to_string(failing) +
-                   " failing sample-channels: " + rule.info.description;
-        break;
-      }
+    }
+    const std::string name = explainDeviation(scene, samples, ev, t, failing, backend_id);
+    if (!name.empty()) {
+      r.deviation = name;
+      r.reason = "known deviation " + name + " explains all " + std::to_string(failing.size()) +
+                 " failing sample-channels: " + deviationDescription(name);
     }
   }
 }

@@ -19,6 +19,24 @@ struct KnownDeviation {
 /// Every deviation this build can recognise.
 const std::vector<KnownDeviation>& knownDeviations();
 
+/// One value of a term that lies outside what a correct implementation may produce.
+struct FailingValue {
+  size_t sample = 0;
+  int channel = 0;
+  double value = 0, reference = 0;
+  double tolerance = 0;  // what a correct float implementation is allowed here
+};
+
+/// The name of the known deviation whose rule explains EVERY value in `failing` (all of
+/// term `term`, an index into ev.terms, produced by `backend_id`), or "" when none does
+/// or `failing` is empty. Used by the core check and by `glparity stability`.
+std::string explainDeviation(const Scene& scene, const SampleSet& samples,
+                             const ref::SampleEvaluation<double>& ev, size_t term,
+                             const std::vector<FailingValue>& failing, const std::string& backend_id);
+
+/// The description of a known deviation by name ("" if unknown).
+std::string deviationDescription(const std::string& name);
+
 /// Sets TermComparison::deviation (and appends to its reason) for each failing
 /// result of `backend_id` whose failing samples a known deviation explains.
 void classifyDeviations(const Scene& scene, const SampleSet& samples,

@@ -11,7 +11,8 @@ namespace {
 
 const GlslBug kAllBugs[] = {GlslBug::SpecularWithoutFacingTest, GlslBug::AttenuationOffAmbient,
                             GlslBug::SpotIgnoredOnDirectional,  GlslBug::BackFaceFrontNormal,
-                            GlslBug::RescaleAsNormalize,        GlslBug::HalfVectorWrongViewer};
+                            GlslBug::RescaleAsNormalize,        GlslBug::HalfVectorWrongViewer,
+                            GlslBug::UnguardedPow};
 
 std::string trim(const std::string& s) {
   size_t a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t");

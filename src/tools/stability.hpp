@@ -155,6 +155,9 @@ struct EvaluatorResult {
   double max_abs_error = 0;    // over defined finite values
   double max_error_over_bound = 0;  // max |err| / max(B, Bwc)
   std::vector<std::string> deviations;  // rules broken
+  /// The known, named deviations (src/report/deviations.cpp, as `run` names them) that
+  /// explain every deviating or unstable value of a term, e.g. "llvmpipe-pow-0-0".
+  std::vector<std::string> deviation_names;
   double setup_ms = 0, render_ms = 0;
   /// Per sample: the worst verdict over terms and channels, and the focus term's error
   /// (max over channels; NaN when non-finite).

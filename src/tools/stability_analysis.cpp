@@ -11,7 +11,9 @@
 #include <set>
 #include <thread>
 
+#include "deviations.hpp"
 #include "errors.hpp"
+#include "lighting.hpp"
 #include "stability.hpp"
 #include "stability_f24.hpp"
 #include "tolerance.hpp"
@@ -237,8 +239,8 @@ std::shared_ptr<CaseAnalysis> analyze(const Case& c, int trials) {
   a->flip.assign(n, 0);
   for (size_t l = 0; l < a->d.lights.size(); ++l) {
     const Light& L = st.lights[size_t(a->d.lights[l])];
-    const double ccd = std::cos(L.spot_cutoff * double(3.14159265358979323846264338327950288L) / 180.0);
-    const long double ccl = std::cos((long double)L.spot_cutoff * 3.14159265358979323846264338327950288L / 180.0L);
+    const double ccd = ref::cosDegrees<double>(L.spot_cutoff);
+    const long double ccl = ref::cosDegrees<long double>(L.spot_cutoff);
     for (size_t i = 0; i < n; ++i) {
       const bool fd = a->d.n_dot_vp[l][i] > 0, fl = a->ld.n_dot_vp[l][i] > 0;
       bool flip = fd != fl;
@@ -363,7 +365,7 @@ std::shared_ptr<CaseAnalysis> analyze(const Case& c, int trials) {
       if (id.light < 0 || plan_index[size_t(id.light)] < 0) continue;
       const size_t l = size_t(plan_index[size_t(id.light)]);
       const Light& L = st.lights[size_t(id.light)];
-      const double cc = std::cos(L.spot_cutoff * double(3.14159265358979323846264338327950288L) / 180.0);
+      const double cc = ref::cosDegrees<double>(L.spot_cutoff);
       for (size_t i = 0; i < n; ++i) {
         if (a->step[t][i] || a->flip[i]) continue;
         const bool back = st.model.two_side && !S.front_facing[i];
@@ -542,6 +544,29 @@ EvaluatorResult judge(const Case& c, const CaseAnalysis& a, const RenderOutput& 
         devs.insert("colours clamped to [0,1] before lighting (GL 2.1: colours are unrestricted, clamped after lighting)");
       }
     }
+    // Pass 3: a known, named deviation (the core check's rules) that explains every
+    // deviating and unstable value of the term names them, and its unstable values
+    // become deviations.
+    {
+      std::vector<FailingValue> failing;
+      for (size_t i = 0; i < n; ++i)
+        for (int k = 0; k < channelsOf(tid); ++k) {
+          const size_t j = 4 * i + size_t(k);
+          const Value& val = vals[j];
+          if (!val.defined || !(val.v == Verdict::Deviation || val.v == Verdict::Unstable)) continue;
+          failing.push_back({i, k, double(out.passes[t][j]), a.d.values[t][j], std::max(a.bound[t][j], a.bound_wc[t][j])});
+        }
+      const std::string name = explainDeviation(c.scene, c.samples, a.d, t, failing, id);
+      if (!name.empty()) {
+        for (size_t i = 0; i < n; ++i)
+          for (int k = 0; k < channelsOf(tid); ++k) {
+            Value& val = vals[4 * i + size_t(k)];
+            if (val.defined && val.v == Verdict::Unstable) val.v = Verdict::Deviation;
+          }
+        if (std::find(r.deviation_names.begin(), r.deviation_names.end(), name) == r.deviation_names.end())
+          r.deviation_names.push_back(name);
+      }
+    }
     // Aggregate.
     for (size_t i = 0; i < n; ++i) {
       for (int k = 0; k < channelsOf(tid); ++k) {
@@ -569,7 +594,6 @@ EvaluatorResult judge(const Case& c, const CaseAnalysis& a, const RenderOutput& 
   for (size_t i = 0; i < n; ++i) r.sample_verdict[i] = sample_defined[i] ? sample_worst[i] : Verdict::Undefined;
   r.verdict = any_defined ? overall : Verdict::Undefined;
   r.deviations.assign(devs.begin(), devs.end());
-  (void)c;
   return r;
 }
 

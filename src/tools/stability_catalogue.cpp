@@ -18,6 +18,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "lighting.hpp"
 #include "stability.hpp"
 
 namespace glp::stability {
@@ -227,7 +228,7 @@ Case Builder::finish() {
     const auto ev = ref::evaluateSamples<double>(sc.state, sc.eyeFromObject, s, 1);
     const int l = ev.lights.empty() ? -1 : 0;
     const Light& L = sc.state.lights[size_t(ev.lights.empty() ? 0 : ev.lights[0])];
-    const double cos_cut = std::cos(L.spot_cutoff * double(3.14159265358979323846264338327950288L) / 180.0);
+    const double cos_cut = ref::cosDegrees<double>(L.spot_cutoff);
     for (size_t i = 0; i < s.size(); ++i) {
       if (!std::isnan(c_.notes[i].axis) || l < 0) continue;
       switch (from_) {
@@ -443,8 +444,10 @@ Case spotCutoff90() {
     b.add(p);
   }
   Case c = b.finish();
-  c.notes_text.push_back("on the edge (-VP.s = 0) the spec's >= cos(90) = 0 puts the vertex inside with 0^0 = 1; "
-                         "the double reference's cos(90 deg) is 6.1e-17, so it puts it outside (either side is legal)");
+  c.notes_text.push_back("on the edge (-VP.s = 0) the spec's >= cos(90) = 0 puts the vertex inside with 0^0 = 1, and the "
+                         "reference takes cos(90 deg) = 0 exactly (ref::cosDegrees); an implementation computing "
+                         "cos(90 * pi/180) gets -4.4e-8 in float (inside) or 6.1e-17 in double (outside), and Mesa's "
+                         "strict test puts it outside: the sample is on a step, either side is legal");
   return c;
 }
 
@@ -484,7 +487,7 @@ Case spotConeEdge() {
   L.spot_exponent = 1;
   b.axis("cos - cos(cutoff)", AxisFrom::SpotMinusCutoff, true);
   b.focus(TermKind::Diffuse, 0);
-  const double cc = std::cos(60.0 * double(3.14159265358979323846264338327950288L) / 180.0);
+  const double cc = ref::cosDegrees<double>(60.0);  // 1/2 exactly
   for (int k = 0; k < 14; ++k) {
     auto [px, py] = b.nextPixel();
     const double x = b.ex(px);

@@ -86,6 +86,7 @@ inline glp::stability::detail::F24 pow(glp::stability::detail::F24 x, glp::stabi
   return glp::stability::detail::raw(std::pow(x.v, y.v));
 }
 inline glp::stability::detail::F24 cos(glp::stability::detail::F24 x) { return glp::stability::detail::raw(std::cos(x.v)); }
+inline glp::stability::detail::F24 sin(glp::stability::detail::F24 x) { return glp::stability::detail::raw(std::sin(x.v)); }
 inline glp::stability::detail::F24 abs(glp::stability::detail::F24 x) { return glp::stability::detail::raw(std::abs(x.v)); }
 inline bool isfinite(glp::stability::detail::F24 x) { return std::isfinite(x.v); }
 }  // namespace std

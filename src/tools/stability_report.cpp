@@ -131,6 +131,7 @@ std::string formatText(const std::vector<CaseResult>& results, const std::vector
            << " finite";
       os << "\n";
       for (const std::string& d : e.deviations) os << "      deviation: " << d << "\n";
+      for (const std::string& d : e.deviation_names) os << "      known deviation: " << d << "\n";
       std::string worst_terms;
       for (const auto& t : e.terms)
         if (t.verdict != Verdict::Ok && t.verdict != Verdict::Undefined)
@@ -241,6 +242,7 @@ nlohmann::json toJson(const std::vector<CaseResult>& results, const std::vector<
         counts[verdictName(v)] = e.counts[size_t(v)];
       je["counts"] = counts;
       je["deviations"] = e.deviations;
+      je["deviation_names"] = e.deviation_names;
       je["setup_ms"] = e.setup_ms;
       je["render_ms"] = e.render_ms;
       json terms = json::array();

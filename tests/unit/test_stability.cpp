@@ -194,11 +194,11 @@ TEST(StabilityReference, DoubleAgreesWithLongDoubleWhereDefined) {
     const auto& a = analysisOf(c.name);
     const ReferenceCheck rc = referenceCheck(a);
     EXPECT_LE(rc.max_rel_diff, constants::kReferenceAgreement) << c.name << " at " << rc.worst;
-    // Double and long double agree on which side of every step each sample lies, except
-    // at the vertex exactly on the 90-degree cone edge: neither computes cos(90 deg) = 0
-    // (double 6.1e-17 puts it outside, long double -5e-20 inside, as the spec's >= does).
-    EXPECT_EQ(rc.step_flips, c.name == "spot-cutoff-90" ? 1u : 0u)
-        << c.name << ": double and long double fall on different sides of a step";
+    // Double and long double agree on which side of every step each sample lies, also
+    // at the vertex exactly on the 90-degree cone edge: both take cos(90 deg) = 0 exactly
+    // (ref::cosDegrees), where cos(x * pi/180) gives 6.1e-17 in double (outside) and
+    // -5e-20 in long double (inside).
+    EXPECT_EQ(rc.step_flips, 0u) << c.name << ": double and long double fall on different sides of a step";
     // Also where the double's own formula is known to lose digits (reference-limited
     // samples), its error stays far below what a float evaluator is allowed.
     EXPECT_LE(rc.max_diff_over_bound, 1e-3) << c.name;
@@ -504,6 +504,8 @@ TEST_F(StabilityGl, LlvmpipePowZeroZeroIsADeviationAndTheGuardRepairsIt) {
   EXPECT_EQ(u->verdict, Verdict::Deviation) << verdictName(u->verdict);
   ASSERT_FALSE(u->deviations.empty());
   EXPECT_NE(u->deviations[0].find("0^0 = 1"), std::string::npos);
+  // Named as the core check names it.
+  EXPECT_EQ(u->deviation_names, std::vector<std::string>{"llvmpipe-pow-0-0"});
   // The robust variant's guard: pow(0, 0) never reaches llvmpipe.
   const EvaluatorResult* r = result("shininess-0", "glsl-vertex-robust-llvmpipe");
   ASSERT_TRUE(r);
@@ -519,6 +521,7 @@ TEST_F(StabilityGl, MesaFixedFunctionShininessZeroWithAttenuationIsADeviation) {
   const EvaluatorResult* f = result("shininess-0-attenuated", ff_->id());
   ASSERT_TRUE(f);
   EXPECT_EQ(f->verdict, Verdict::Deviation) << verdictName(f->verdict);
+  EXPECT_EQ(f->deviation_names, std::vector<std::string>{"mesa-ff-shininess0-lit-exponent"});
   const EvaluatorResult* d = result("shininess-0", ff_->id());
   ASSERT_TRUE(d);
   EXPECT_EQ(d->verdict, Verdict::Ok) << "a directional light takes the special-cased path";
@@ -635,6 +638,38 @@ TEST(StabilityCli, WholeCatalogueWithTheDefaultEvaluators) {
   EXPECT_EQ(rp["plain"], "glsl-vertex-llvmpipe");
   EXPECT_TRUE(rp["regressed"].empty()) << rp.dump();
   EXPECT_GE(rp["repaired"].size(), 4u) << rp.dump();
+  fs::remove_all(dir);
+}
+
+// The planted unguarded pow is selectable like every planted bug (`glparity backends`
+// lists it), and `stability` reports it as the named llvmpipe deviation while the
+// shipped GLSL is ok on the same case.
+TEST(StabilityCli, PlantedUnguardedPowIsTheNamedLlvmpipeDeviation) {
+  {
+    GlslOptions o;
+    GlslBackend probe(o, "llvmpipe");
+    if (auto why = probe.unavailableReason()) GLP_SKIP_WITHOUT_GL("glsl on llvmpipe unavailable: " << *why);
+  }
+  int st = -1;
+  const std::string listing = runCli("backends", &st);
+  EXPECT_NE(listing.find("unguarded-pow"), std::string::npos) << listing;
+  const fs::path dir = tempDir("unguarded");
+  const std::string out = runCli("stability --backends glsl-vertex-llvmpipe+bug-unguarded-pow,glsl-vertex-llvmpipe "
+                                 "--cases shininess-0 --no-images --no-cost --json '" + (dir / "s.json").string() + "'",
+                                 &st);
+  EXPECT_EQ(st, 0) << out;
+  std::ifstream f(dir / "s.json");
+  ASSERT_TRUE(f) << out;
+  const nlohmann::json j = nlohmann::json::parse(f);
+  EXPECT_EQ(j["verdicts"]["shininess-0"]["glsl-vertex-llvmpipe+bug-unguarded-pow"], "deviation") << out;
+  EXPECT_EQ(j["verdicts"]["shininess-0"]["glsl-vertex-llvmpipe"], "ok") << out;
+  bool named = false;
+  for (const auto& c : j["cases"])
+    for (const auto& e : c["evaluators"])
+      if (e["id"] == "glsl-vertex-llvmpipe+bug-unguarded-pow")
+        for (const auto& n : e["deviation_names"]) named = named || n == "llvmpipe-pow-0-0";
+  EXPECT_TRUE(named) << out;
+  EXPECT_NE(out.find("known deviation: llvmpipe-pow-0-0"), std::string::npos) << out;
   fs::remove_all(dir);
 }
 
