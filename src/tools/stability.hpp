@@ -28,7 +28,10 @@
 //                   configuration): the evaluator's value is reported, not judged
 //   non-finite      NaN/Inf where float(ref) is finite
 //   deviation       a spec rule is broken (x^0 = 1 and 0^0 = 1 with shininess or spot
-//                   exponent 0; colours clamped only after lighting)
+//                   exponent 0; colours clamped only after lighting); where one of the
+//                   core check's known deviations (deviations.hpp) explains every
+//                   deviating and unstable value of a term, it is named
+//                   (EvaluatorResult::deviation_names, e.g. llvmpipe-pow-0-0)
 //   unstable        |err| > max(B, Bwc)
 //   ill-conditioned Bwc < |err| <= B (or at a sample the tolerance model marks as
 //                   lying on a step, any |err| up to B plus the term's peak)
