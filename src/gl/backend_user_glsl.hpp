@@ -45,6 +45,9 @@ class UserGlslBackend : public FixedFunctionBackend {
 
   std::string id() const override;
   std::string description() const override;
+  /// The name (id "user-glsl:<name>") and the file, as --user-glsl NAME=FILE gives them.
+  const std::string& name() const { return name_; }
+  const std::string& path() const { return path_; }
 
   /// Compiles and links the shader once (in a child, drawing a one-light scene, within
   /// `timeout_s`). Throws InputError naming the file with the compiler's log when it

@@ -10,6 +10,7 @@
 
 #include "backend_fixed.hpp"
 #include "backend_glsl.hpp"
+#include "backend_user_glsl.hpp"
 #include "check.hpp"
 #include "common_worker.hpp"
 #include "errors.hpp"
@@ -106,7 +107,24 @@ std::string signatureOf(const EvaluatorResult& r) {
   return s;
 }
 
+/// `s` as one shell word.
+std::string shellWord(const std::string& s) {
+  if (!s.empty() && s.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_./:=+,-") ==
+                        std::string::npos)
+    return s;
+  std::string o = "'";
+  for (char c : s) o += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return o + "'";
+}
+
 }  // namespace
+
+std::string replayCommand(const std::string& scene_file, const Backend& evaluator) {
+  if (const auto* user = dynamic_cast<const UserGlslBackend*>(&evaluator))
+    return "glparity sweep --scene " + shellWord(scene_file) + " --user-glsl " +
+           shellWord(user->name() + "=" + user->path()) + " --reduce none";
+  return "glparity run " + shellWord(scene_file) + " --backends " + shellWord(evaluator.id());
+}
 
 std::string outcomeName(Outcome o) {
   switch (o) {
@@ -245,6 +263,9 @@ SweepResult runSweep(const std::vector<cases::Case>& all, const std::vector<Back
     res.files.push_back({co.reproducer, j.dump(2) + "\n"});
     repro[f.c] = std::move(j);
   }
+  for (const Failing& f : failing)
+    if (!res.cases[f.c].reproducer.empty())
+      res.cases[f.c].evaluators[f.e].replay = replayCommand(res.cases[f.c].reproducer, *evaluators[f.e]);
 
   // Images (heat maps of the failing terms) for the first few failing cases.
   std::set<size_t> imaged;
@@ -310,9 +331,10 @@ SweepResult runSweep(const std::vector<cases::Case>& all, const std::vector<Back
     const ReductionTarget target = reductionTarget(r);
     Reduction red = reduceFailure(repro.at(jb.c), co.name + ".json", *evaluators[jb.e], target, o.max_evaluations);
     const std::string base = (repro_dir / (fileSafe(co.name) + "." + fileSafe(r.evaluator) + ".min")).string();
+    const std::string replay = replayCommand(base + ".json", *evaluators[jb.e]);
     red.scene["description"] = "glparity sweep: case " + co.name + " reduced for " + r.evaluator + ": " + red.failure +
-                               ". State: " + red.summary + ". `glparity run " + base + ".json` replays it, " +
-                               "`glparity state " + base + ".json` prints its GL calls.";
+                               ". State: " + red.summary + ". `" + replay + "` replays it, " + "`glparity state " +
+                               shellWord(base + ".json") + "` prints its GL calls.";
     std::string state_c;
     try {
       const std::vector<Scene> scenes = parseScene(red.scene.dump(), base + ".json");
@@ -322,6 +344,7 @@ SweepResult runSweep(const std::vector<cases::Case>& all, const std::vector<Back
     }
     std::lock_guard<std::mutex> lk(files_mutex);
     r.reduced = base + ".json";
+    r.replay = replay;
     r.reduced_note = "reduced in " + std::to_string(red.evaluations) + " tries (" + std::to_string(red.steps) +
                      " simplifications): " + red.failure + "; state: " + red.summary;
     res.files.push_back({base + ".json", red.scene.dump(2) + "\n"});

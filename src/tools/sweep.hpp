@@ -54,6 +54,7 @@ struct EvaluatorResult {
   // After the run, for failing results:
   std::string reduced;                // path of the reduced reproducer ("" = none)
   std::string reduced_note;           // what it still fails, or why it was not reduced
+  std::string replay;                 // the command that replays the failure (the reduced reproducer when there is one)
 };
 
 struct CaseOutcome {
@@ -147,6 +148,11 @@ struct Reduction {
 /// with `path` for messages. Stops after `max_evaluations` candidates.
 Reduction reduceFailure(const nlohmann::json& scene_json, const std::string& path, Backend& evaluator,
                         const ReductionTarget& target, size_t max_evaluations);
+
+/// The command line that checks `scene_file` on `evaluator` alone: `glparity run FILE
+/// --backends ID`, or for a user's GLSL `glparity sweep --scene FILE --user-glsl NAME=PATH
+/// --reduce none` (the user's shader is not one of `run`'s evaluators).
+std::string replayCommand(const std::string& scene_file, const Backend& evaluator);
 
 /// One line of what a state holds: "1 light (light0 positional, spot 15 deg exp 128),
 /// two-sided, colour material back/diffuse, shininess 0".

@@ -58,6 +58,7 @@ std::string details(const CaseOutcome& c, const EvaluatorResult& r) {
   if (!r.renderer.empty()) o << "renderer: " << r.renderer << "\n";
   if (!c.reproducer.empty()) o << "reproducer: " << c.reproducer << " (glparity run " << c.reproducer << ")\n";
   if (!r.reduced.empty()) o << "reduced: " << r.reduced << "\n";
+  if (!r.replay.empty()) o << "replay: " << r.replay << "\n";
   if (!r.reduced_note.empty()) o << r.reduced_note << "\n";
   return o.str();
 }
@@ -150,8 +151,11 @@ std::string junitXml(const SweepResult& r) {
         case Outcome::Fail:
         case Outcome::Deviation: {
           ++s.failures;
-          const std::string message =
+          std::string message =
               e.outcome == Outcome::Deviation ? "known deviation " + e.deviation + ": " + e.reason : e.reason;
+          // The term's diff image (heat map), when one was written, in the message itself.
+          if (!e.failures.empty() && !e.failures.front().error_image.empty())
+            message += "; heat map " + e.failures.front().error_image;
           s.body << ">\n      <failure type=\"" << outcomeName(e.outcome) << "\" message=\"" << xmlEscape(message)
                  << "\">" << xmlEscape(details(c, e)) << "</failure>\n";
           break;

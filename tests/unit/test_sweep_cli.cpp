@@ -1,6 +1,9 @@
 // `glparity list`, `glparity sweep` and `glparity devices` end to end: the case tree,
 // shards, JUnit and CSV, exit codes, known deviations and baselines.
+#include <cstdio>
 #include <set>
+
+#include <nlohmann/json.hpp>
 
 #include "gl_skip.hpp"
 #include "test_sweep_util.hpp"
@@ -154,6 +157,49 @@ TEST_F(SweepCliGl, KnownDeviationsFailUnlessAllowedAndAreNamed) {
                "' --csv '" + path("d.csv") + "'");
   EXPECT_EQ(figures(readText(path("d.csv"))), figures(readText(path("c.csv"))))
       << "the reproducer fails exactly as the case did";
+}
+
+TEST_F(SweepCliGl, TheReducedReproducerReplaysWithGlparityRunAndGlparityState) {
+  CliRun r = glparity("sweep --include corpus.color_material_back_only --backends ff-osmesa-llvmpipe --out '" +
+                      path("o") + "'");
+  ASSERT_EQ(r.code, 1) << r.out;
+  const std::string reduced = path("o/repro/corpus.color_material_back_only.ff-osmesa-llvmpipe.min.json");
+  ASSERT_TRUE(fs::exists(reduced)) << r.out;
+  const std::string description = nlohmann::json::parse(readText(reduced)).at("description").get<std::string>();
+  // "... reduced for ff-osmesa-llvmpipe: TERM: max |err| M > ..., worst pixel (X, Y) C = ..."
+  const std::string lead = "reduced for ff-osmesa-llvmpipe: ";
+  const size_t at = description.find(lead);
+  ASSERT_NE(at, std::string::npos) << description;
+  const size_t t0 = at + lead.size();
+  const std::string term = description.substr(t0, description.find(':', t0) - t0);
+  const size_t w = description.find("worst pixel (", t0);
+  ASSERT_NE(w, std::string::npos) << description;
+  int x = -1, y = -1;
+  char channel = '?';
+  ASSERT_EQ(std::sscanf(description.c_str() + w, "worst pixel (%d, %d) %c", &x, &y, &channel), 3) << description;
+  // The command the description gives, as it is: the same term fails at the same worst pixel.
+  const size_t q0 = description.find("`glparity run "), q1 = description.find("` replays it");
+  ASSERT_TRUE(q0 != std::string::npos && q1 != std::string::npos && q0 < q1) << description;
+  r = glparity(description.substr(q0 + 10, q1 - q0 - 10) + " --no-images --json '" + path("run.json") + "'");
+  EXPECT_EQ(r.code, 1) << r.out;
+  const nlohmann::json run = nlohmann::json::parse(readText(path("run.json")));
+  bool found = false;
+  for (const auto& t : run.at("results"))
+    if (t.at("label") == term && t.at("backend") == "ff-osmesa-llvmpipe") {
+      found = true;
+      EXPECT_EQ(t.at("status"), "fail");
+      EXPECT_EQ(t.at("deviation"), "mesa-color-material-back-only");
+      EXPECT_EQ(t.at("worst").at("x"), x);
+      EXPECT_EQ(t.at("worst").at("y"), y);
+      EXPECT_EQ(t.at("worst").at("channel"), std::string(1, channel));
+    }
+  EXPECT_TRUE(found) << term;
+  // `glparity state` prints the GL calls of the reduced state: two-sided back colour material.
+  r = glparity("state '" + reduced + "'");
+  EXPECT_EQ(r.code, 0) << r.out;
+  for (const char* call : {"glEnable(GL_LIGHTING);", "glColorMaterial(GL_BACK, GL_DIFFUSE);",
+                           "glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);"})
+    EXPECT_NE(r.out.find(call), std::string::npos) << call << "\n" << r.out;
 }
 
 TEST_F(SweepCliGl, ABaselineMakesOnlyTheNewFailureFailAndReportsTheFixedOne) {

@@ -53,8 +53,18 @@ TEST_P(PlantedUserGlsl, IsCaughtReducedToTheFailingTermAndExitsOne) {
   EXPECT_NE(r.out.find(p.cases + std::string(" [") + id + "] fail: " + p.term), std::string::npos) << r.out;
   EXPECT_NE(readText(path("out/failures.txt")).find(p.cases + std::string("\t") + id + "\tfail\t" + p.term),
             std::string::npos);
-  EXPECT_NE(readText(path("j.xml")).find("<failure type=\"fail\" message=\"" + std::string(p.term) + ":"),
-            std::string::npos);
+  const std::string junit = readText(path("j.xml"));
+  const size_t at = junit.find("<failure type=\"fail\" message=\"" + std::string(p.term) + ":");
+  ASSERT_NE(at, std::string::npos) << junit;
+  // The message: the term, the worst pixel and the path of the term's diff image.
+  const size_t from = junit.find("message=\"", at) + 9;
+  const std::string message = junit.substr(from, junit.find('"', from) - from);
+  EXPECT_NE(message.find(", worst pixel ("), std::string::npos) << message;
+  const size_t heat = message.find("; heat map ");
+  ASSERT_NE(heat, std::string::npos) << message;
+  const std::string heat_map = message.substr(heat + 11);
+  EXPECT_NE(heat_map.find(std::string(p.term) + ".error.png"), std::string::npos) << heat_map;
+  EXPECT_TRUE(fs::is_regular_file(heat_map)) << heat_map;
 
   // The reduced reproducer: still the same term, one light, GL calls beside it.
   const std::string reduced = path("out/repro/" + std::string(p.cases) + ".user-glsl_" + p.shader + ".min.json");
@@ -69,11 +79,23 @@ TEST_P(PlantedUserGlsl, IsCaughtReducedToTheFailingTermAndExitsOne) {
   EXPECT_NE(readText(path("out/repro/" + std::string(p.cases) + ".user-glsl_" + p.shader + ".min.c")).find("GL_LIGHTING"),
             std::string::npos);
 
-  // It replays: the bug still fails it, the correct shader under the same name passes it.
-  r = glparity("sweep --scene '" + reduced + "' --user-glsl '" + userGlsl(p.shader) + "' --reduce none --out '" +
-               path("replay") + "'");
-  EXPECT_EQ(r.code, 1) << r.out;
-  EXPECT_NE(r.out.find("fail: " + std::string(p.term)), std::string::npos) << r.out;
+  // `glparity state` on it prints the GL calls that set it.
+  r = glparity("state '" + reduced + "'");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("glEnable(GL_LIGHTING);"), std::string::npos) << r.out;
+  if (p.lights > 0) {
+    EXPECT_NE(r.out.find("glLightfv(GL_LIGHT"), std::string::npos) << r.out;
+  }
+
+  // It replays with the command its description gives: the bug still fails the same term.
+  const std::string description = j.at("description").get<std::string>();
+  const size_t q0 = description.find("`glparity "), q1 = description.find("` replays it");
+  ASSERT_TRUE(q0 != std::string::npos && q1 != std::string::npos && q0 < q1) << description;
+  const std::string replay = description.substr(q0 + 10, q1 - q0 - 10);
+  r = glparity(replay + " --out '" + path("replay") + "'");
+  EXPECT_EQ(r.code, 1) << replay << "\n" << r.out;
+  EXPECT_NE(r.out.find(std::string(" [") + id + "] fail: " + p.term + ":"), std::string::npos) << r.out;
+  // ... the correct shader under the same name passes it.
   r = glparity("sweep --scene '" + reduced + "' --user-glsl '" + std::string(p.shader) + "=" + userGlsl("correct") +
                "' --reduce none --out '" + path("fixed") + "'");
   EXPECT_EQ(r.code, 0) << r.out;
