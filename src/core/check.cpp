@@ -43,11 +43,11 @@ CaseResult checkScene(const Scene& scene, const std::vector<Backend*>& backends,
       bs.available = true;
       bs.reason = *why;
       results = notCompared(d.reference, tol, bs.id, Status::NotApplicable, *why);
-    } else if (auto why = b->unavailableReason()) {
-      bs.available = false;
-      bs.reason = *why;
-      results = notCompared(d.reference, tol, bs.id, Status::Skip, *why);
     } else {
+      // No probe before the render (a probe creates a context of its own in a child, as
+      // costly as the render's): an evaluator that cannot run here throws
+      // BackendUnavailable from render(), and a render that fails otherwise is probed
+      // then, so that one which cannot make a context here is still a skip.
       bs.available = true;
       try {
         RenderOutput out = b->render(scene, d.samples, passes);
@@ -66,8 +66,14 @@ CaseResult checkScene(const Scene& scene, const std::vector<Backend*>& backends,
         bs.reason = e.what();
         results = notCompared(d.reference, tol, bs.id, Status::Skip, e.what());
       } catch (const BackendError& e) {
-        bs.reason = e.what();
-        results = notCompared(d.reference, tol, bs.id, Status::Fail, e.what());
+        if (auto why = b->unavailableReason()) {
+          bs.available = false;
+          bs.reason = *why;
+          results = notCompared(d.reference, tol, bs.id, Status::Skip, *why);
+        } else {
+          bs.reason = e.what();
+          results = notCompared(d.reference, tol, bs.id, Status::Fail, e.what());
+        }
       }
     }
     bs.status = statusName(overallStatus(results, bs.id));

@@ -368,7 +368,7 @@ std::string errorTimePlotScript(const CaseTiming& c, const Machine& m, const std
     << "set format x '10^{%L}'\nset format y '10^{%L}'\n"
     << "set xlabel 'per-frame time, ms (median; every pass drawn and read back, setup excluded)'\n"
     << "set ylabel 'max |error| of the Sum'\n"
-    << "set title \"" << plotTitle(c, m, "error against run time") << "\"\n"
+    << "set title \"" << plotTitle(c, m, "error against run time") << "\" noenhanced\n"
     << "set key below maxrows 4 box\nset offsets graph 0.03, graph 0.3, graph 0.1, graph 0.05\n";
   if (pts.empty() && mesh.empty()) {
     o << "set label 1 'no variant ran' at graph 0.5, 0.5 center\nset xrange [1:10]\nset yrange [1:10]\n"
@@ -449,7 +449,7 @@ std::string sizePlotScript(const CaseTiming& c, const Machine& m, const std::str
     << "set format y '10^{%L}'\n"
     << "set xlabel 'samples lit per frame (images " << minw << "^2 to " << maxw
     << "^2)'\nset ylabel 'per-frame time, ms (median)'\n"
-    << "set title \"" << plotTitle(c, m, "cost against work") << "\"\n"
+    << "set title \"" << plotTitle(c, m, "cost against work") << "\" noenhanced\n"
     << "set key outside right top box\n";
   std::vector<std::string> plots;
   const char* colors[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2",

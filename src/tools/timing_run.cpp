@@ -267,6 +267,8 @@ VariantResult meshVariant(Backend& b, const Scene& scene, const MeshReference& m
     e.term = tc.term.label();
     e.max_abs = s.nan_count + s.inf_count ? std::numeric_limits<double>::infinity() : s.max_abs;
     e.rms = s.rms;
+    // No pixel counted (say every one excluded as ambiguous): no error measured, not 0.
+    if (s.counted == 0) e.max_abs = e.rms = std::numeric_limits<double>::quiet_NaN();
     e.counted = s.counted;
     v.terms.push_back(e);
   }
