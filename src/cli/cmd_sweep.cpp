@@ -78,10 +78,6 @@ std::vector<std::string> splitAll(const std::vector<std::string>& items) {
 
 int sweepCommand(const SweepArgs& a) {
   using namespace glp::sweep;
-  // llvmpipe's rasterizer threads (one set per context, every worker) only contend with
-  // the sweep's own parallel cases on images this small; the user's LP_NUM_THREADS wins.
-  // (The rasterizer's threads split the tiles; the shader code and the results are the same.)
-  if (!std::getenv("LP_NUM_THREADS")) setenv("LP_NUM_THREADS", "0", 1);
   // Everything that can be refused is refused before any output is written.
   if (a.reduce != "each" && a.reduce != "signature" && a.reduce != "none")
     throw InputError("--reduce", a.reduce, "expected each, signature or none");
