@@ -126,6 +126,20 @@ std::string replayCommand(const std::string& scene_file, const Backend& evaluato
   return "glparity run " + shellWord(scene_file) + " --backends " + shellWord(evaluator.id());
 }
 
+const TermFailure* headlineFailure(const EvaluatorResult& r) {
+  if (r.failures.empty()) return nullptr;
+  if (r.outcome == Outcome::Fail) {
+    const TermFailure* sum = nullptr;
+    for (const TermFailure& f : r.failures) {
+      if (!f.deviation.empty()) continue;
+      if (f.kind != TermKind::Sum) return &f;
+      if (!sum) sum = &f;
+    }
+    if (sum) return sum;
+  }
+  return &r.failures.front();
+}
+
 std::string outcomeName(Outcome o) {
   switch (o) {
     case Outcome::Pass: return "pass";
@@ -190,7 +204,7 @@ std::vector<EvaluatorResult> evaluatorResults(const CaseResult& checked) {
       r.outcome = unexplained ? Outcome::Fail : Outcome::Deviation;
       if (!unexplained)
         for (const std::string& d : deviations) r.deviation += (r.deviation.empty() ? "" : ",") + d;
-      r.reason = failureText(r.failures.front());
+      r.reason = failureText(*headlineFailure(r));
     }
     out.push_back(std::move(r));
   }

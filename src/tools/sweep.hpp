@@ -114,6 +114,12 @@ struct SweepResult {
 SweepResult runSweep(const std::vector<cases::Case>& cases, const std::vector<Backend*>& evaluators,
                      const SweepOptions& options);
 
+/// The failing term that names a result: for a real failure (Outcome::Fail) the first
+/// term that no known deviation explains, the first non-Sum one when there is one (a
+/// case can fail one term and show a known deviation on another); else the first failing
+/// term. nullptr when there is none (a crash, a timeout, a render error).
+const TermFailure* headlineFailure(const EvaluatorResult& r);
+
 /// The sweep's view of one checked case (exposed for the tests).
 std::vector<EvaluatorResult> evaluatorResults(const CaseResult& checked);
 

@@ -154,8 +154,8 @@ std::string junitXml(const SweepResult& r) {
           std::string message =
               e.outcome == Outcome::Deviation ? "known deviation " + e.deviation + ": " + e.reason : e.reason;
           // The term's diff image (heat map), when one was written, in the message itself.
-          if (!e.failures.empty() && !e.failures.front().error_image.empty())
-            message += "; heat map " + e.failures.front().error_image;
+          if (const TermFailure* h = headlineFailure(e); h && !h->error_image.empty())
+            message += "; heat map " + h->error_image;
           s.body << ">\n      <failure type=\"" << outcomeName(e.outcome) << "\" message=\"" << xmlEscape(message)
                  << "\">" << xmlEscape(details(c, e)) << "</failure>\n";
           break;
@@ -195,7 +195,7 @@ std::string csvText(const SweepResult& r) {
     for (const EvaluatorResult& e : c.evaluators) {
       std::string terms;
       for (const TermFailure& t : e.failures) terms += (terms.empty() ? "" : " ") + t.term;
-      const TermFailure* w = e.failures.empty() ? nullptr : &e.failures.front();
+      const TermFailure* w = headlineFailure(e);
       o << csvField(c.name) << "," << csvField(c.group) << "," << csvField(e.evaluator) << ","
         << outcomeName(e.outcome) << "," << csvField(e.deviation) << "," << csvField(terms) << ","
         << (w ? csvField(w->term) : "") << "," << num(w ? w->max_abs : e.max_abs, "%.6g") << ","
@@ -225,7 +225,7 @@ std::string failuresText(const SweepResult& r) {
       if (!failsSweep(e.outcome, false)) continue;
       std::string detail = e.outcome == Outcome::Deviation ? e.deviation
                            : e.failures.empty()            ? e.reason
-                                                           : e.failures.front().term;
+                                                           : headlineFailure(e)->term;
       for (char& ch : detail)
         if (ch == '\t' || ch == '\n' || ch == '\r') ch = ' ';
       o << c.name << "\t" << e.evaluator << "\t" << outcomeName(e.outcome) << "\t" << detail << "\n";

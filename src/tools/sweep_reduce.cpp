@@ -231,12 +231,15 @@ ReductionTarget reductionTarget(const EvaluatorResult& r) {
     t.outcome = r.failures.empty() && r.outcome != Outcome::Crash ? r.outcome : Outcome::Crash;
     return t;
   }
-  const TermFailure* pick = &r.failures.front();
-  for (const TermFailure& f : r.failures)
-    if (f.kind != TermKind::Sum) {
-      pick = &f;
-      break;
-    }
+  // A real failure is reduced on a term that no deviation explains (headlineFailure);
+  // a deviation on its first non-Sum term.
+  const TermFailure* pick = headlineFailure(r);
+  if (r.outcome != Outcome::Fail)
+    for (const TermFailure& f : r.failures)
+      if (f.kind != TermKind::Sum) {
+        pick = &f;
+        break;
+      }
   t.kind = pick->kind;
   t.light = pick->light;
   t.deviation = pick->deviation;

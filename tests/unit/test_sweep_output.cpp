@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "errors.hpp"
+#include "sweep.hpp"
 #include "sweep_output.hpp"
 
 namespace glp::sweep {
@@ -63,6 +64,37 @@ SweepResult sample() {
   add("corpus.directional", Outcome::Crash, Outcome::Skip);
   add("corpus.shininess_0", Outcome::Pass, Outcome::Pass);
   return r;
+}
+
+TEST(SweepOutput, AFailIsNamedAndReducedByTheTermNoDeviationExplains) {
+  // A case that shows a known deviation on emission and fails light0.specular outright.
+  EvaluatorResult r = result("ff-osmesa-llvmpipe", Outcome::Fail);
+  TermFailure explained = r.failures.front();
+  explained.term = "emission";
+  explained.kind = TermKind::Emission;
+  explained.light = -1;
+  explained.deviation = "mesa-color-material-back-only";
+  r.failures.insert(r.failures.begin(), explained);
+  TermFailure sum = r.failures.back();
+  sum.term = "sum";
+  sum.kind = TermKind::Sum;
+  sum.light = -1;
+  r.failures.push_back(sum);
+  ASSERT_NE(headlineFailure(r), nullptr);
+  EXPECT_EQ(headlineFailure(r)->term, "light0.specular");
+  const ReductionTarget t = reductionTarget(r);
+  EXPECT_EQ(t.kind, TermKind::Specular);
+  EXPECT_EQ(t.light, 0);
+  EXPECT_EQ(t.deviation, "") << "the reduced state must fail without a deviation, as the case did";
+  // Only the Sum unexplained: the Sum names it.
+  r.failures.erase(r.failures.begin() + 1);
+  EXPECT_EQ(headlineFailure(r)->term, "sum");
+  EXPECT_EQ(reductionTarget(r).kind, TermKind::Sum);
+  // A deviation: its first non-Sum term, with the deviation.
+  r.outcome = Outcome::Deviation;
+  r.failures.pop_back();
+  EXPECT_EQ(headlineFailure(r)->term, "emission");
+  EXPECT_EQ(reductionTarget(r).deviation, "mesa-color-material-back-only");
 }
 
 TEST(SweepOutput, FailureTextNamesTheTermAndTheWorstPixel) {
