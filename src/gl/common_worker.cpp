@@ -70,9 +70,9 @@ struct Reader {
   }
   template <class T> void getVector(std::vector<T>& v) {
     const uint64_t n = get<uint64_t>();
-    need(n * sizeof(T));
+    if (n > size_t(end - p) / sizeof(T)) throw std::runtime_error("worker protocol: message truncated");
     v.resize(n);
-    std::memcpy(v.data(), p, n * sizeof(T));
+    if (n != 0) std::memcpy(v.data(), p, n * sizeof(T));  // an empty vector's data() may be null
     p += n * sizeof(T);
   }
   std::string getString() {
