@@ -89,6 +89,23 @@ GlErrorCase shininessCase(const std::string& name, unsigned face, double value, 
   return c;
 }
 
+/// A call with an enum the command does not take (GL_INVALID_ENUM), read back with
+/// glGetIntegerv(`query`). `scene_pointer` empty: the scene format cannot express it.
+GlErrorCase enumCase(const std::string& name, const std::string& call, const std::string& rule, GlCall setup,
+                     GlCall bad, unsigned query, const std::string& scene_pointer, json scene_value) {
+  GlErrorCase c;
+  c.name = name;
+  c.call = call;
+  c.rule = fmt(kEnumRule, rule);
+  c.expected = GL_INVALID_ENUM;
+  c.probe.setup = setup;
+  c.probe.call = bad;
+  c.probe.query = {GlQuery::Fn::GetIntegerv, query, 0};
+  c.scene_pointer = scene_pointer;
+  c.scene_value = std::move(scene_value);
+  return c;
+}
+
 std::vector<GlErrorCase> buildCatalogue() {
   std::vector<GlErrorCase> v;
   const unsigned IV = GL_INVALID_VALUE, OK = GL_NO_ERROR;
@@ -147,44 +164,23 @@ std::vector<GlErrorCase> buildCatalogue() {
     c.scene_value = lights;
     v.push_back(c);
   }
-  // Enums the scene format never writes: only GL's side is checked.
-  {
-    GlErrorCase c;
-    c.name = "light_model.color_control.bad_enum";
-    c.call = "glLightModeli(GL_LIGHT_MODEL_COLOR_CONTROL, GL_FRONT)";
-    c.rule = fmt(kEnumRule, "GL_LIGHT_MODEL_COLOR_CONTROL takes SINGLE_COLOR or SEPARATE_SPECULAR_COLOR");
-    c.expected = GL_INVALID_ENUM;
-    c.probe.setup = {GlCall::Fn::LightModeli, GL_LIGHT_MODEL_COLOR_CONTROL, 0, double(GL_SEPARATE_SPECULAR_COLOR)};
-    c.probe.call = {GlCall::Fn::LightModeli, GL_LIGHT_MODEL_COLOR_CONTROL, 0, double(GL_FRONT)};
-    c.probe.query = {GlQuery::Fn::GetIntegerv, GL_LIGHT_MODEL_COLOR_CONTROL, 0};
-    v.push_back(c);
-  }
-  {
-    GlErrorCase c;
-    c.name = "color_material.mode.shininess";
-    c.call = "glColorMaterial(GL_FRONT, GL_SHININESS)";
-    c.rule = fmt(kEnumRule, "glColorMaterial's mode is EMISSION, AMBIENT, DIFFUSE, SPECULAR or AMBIENT_AND_DIFFUSE");
-    c.expected = GL_INVALID_ENUM;
-    c.probe.setup = {GlCall::Fn::ColorMaterial, GL_FRONT, GL_DIFFUSE, 0};
-    c.probe.call = {GlCall::Fn::ColorMaterial, GL_FRONT, GL_SHININESS, 0};
-    c.probe.query = {GlQuery::Fn::GetIntegerv, GL_COLOR_MATERIAL_PARAMETER, 0};
-    c.scene_pointer = "/color_material/mode";
-    c.scene_value = "shininess";
-    v.push_back(c);
-  }
-  {
-    GlErrorCase c;
-    c.name = "color_material.face.bad_enum";
-    c.call = "glColorMaterial(GL_LEFT, GL_DIFFUSE)";
-    c.rule = fmt(kEnumRule, "glColorMaterial's face is FRONT, BACK or FRONT_AND_BACK");
-    c.expected = GL_INVALID_ENUM;
-    c.probe.setup = {GlCall::Fn::ColorMaterial, GL_BACK, GL_DIFFUSE, 0};
-    c.probe.call = {GlCall::Fn::ColorMaterial, GL_LEFT, GL_DIFFUSE, 0};
-    c.probe.query = {GlQuery::Fn::GetIntegerv, GL_COLOR_MATERIAL_FACE, 0};
-    c.scene_pointer = "/color_material/face";
-    c.scene_value = "left";
-    v.push_back(c);
-  }
+  // Enums the scene format never writes (the light model's colour control): only GL's
+  // side is checked; the colour-material enums have a scene form.
+  v.push_back(enumCase("light_model.color_control.bad_enum", "glLightModeli(GL_LIGHT_MODEL_COLOR_CONTROL, GL_FRONT)",
+                       "GL_LIGHT_MODEL_COLOR_CONTROL takes SINGLE_COLOR or SEPARATE_SPECULAR_COLOR",
+                       {GlCall::Fn::LightModeli, GL_LIGHT_MODEL_COLOR_CONTROL, 0, double(GL_SEPARATE_SPECULAR_COLOR)},
+                       {GlCall::Fn::LightModeli, GL_LIGHT_MODEL_COLOR_CONTROL, 0, double(GL_FRONT)},
+                       GL_LIGHT_MODEL_COLOR_CONTROL, "", nullptr));
+  v.push_back(enumCase("color_material.mode.shininess", "glColorMaterial(GL_FRONT, GL_SHININESS)",
+                       "glColorMaterial's mode is EMISSION, AMBIENT, DIFFUSE, SPECULAR or AMBIENT_AND_DIFFUSE",
+                       {GlCall::Fn::ColorMaterial, GL_FRONT, GL_DIFFUSE, 0},
+                       {GlCall::Fn::ColorMaterial, GL_FRONT, GL_SHININESS, 0}, GL_COLOR_MATERIAL_PARAMETER,
+                       "/color_material/mode", "shininess"));
+  v.push_back(enumCase("color_material.face.bad_enum", "glColorMaterial(GL_LEFT, GL_DIFFUSE)",
+                       "glColorMaterial's face is FRONT, BACK or FRONT_AND_BACK",
+                       {GlCall::Fn::ColorMaterial, GL_BACK, GL_DIFFUSE, 0},
+                       {GlCall::Fn::ColorMaterial, GL_LEFT, GL_DIFFUSE, 0}, GL_COLOR_MATERIAL_FACE,
+                       "/color_material/face", "left"));
   return v;
 }
 

@@ -159,6 +159,37 @@ std::string groupOf(const std::string& id) {
   return "reference";
 }
 
+
+/// Renders once in timing mode (warm-up and repeated frames in the same context) and
+/// fills `v`'s status and timings; false when the evaluator was skipped or failed
+/// (status and reason set).
+template <class Output, class Render>
+bool timedRender(Backend& b, const TimingOptions& o, VariantResult& v, Output& out, Render render) {
+  if (auto* f = dynamic_cast<FixedFunctionBackend*>(&b)) f->setTimeout(o.timeout_s);
+  if (auto* g = dynamic_cast<GlslBackend*>(&b)) g->setTimeout(o.timeout_s);
+  b.setTiming(o.warmup, std::max(1, o.repeats));
+  try {
+    out = render();
+  } catch (const BackendUnavailable& e) {
+    v.status = "skip";
+    v.reason = e.what();
+    return false;
+  } catch (const BackendError& e) {
+    v.status = "error";
+    v.reason = e.what();
+    return false;
+  }
+  v.status = "ok";
+  v.renderer = out.renderer;
+  v.setup_ms = out.setup_ms;
+  v.context_ms = out.context_ms;
+  v.compile_ms = out.compile_ms;
+  v.programs_compiled = out.programs_compiled;
+  v.first_frame_ms = out.render_ms + out.readback_ms;
+  setFrameStats(v, out.frame_draw_ms, out.frame_readback_ms);
+  return true;
+}
+
 VariantResult glVariant(Backend& b, const CaseRef& r, const TimingOptions& o) {
   VariantResult v;
   v.variant = v.evaluator = b.id();
@@ -178,29 +209,8 @@ VariantResult glVariant(Backend& b, const CaseRef& r, const TimingOptions& o) {
     v.reason = *why;
     return v;
   }
-  if (auto* f = dynamic_cast<FixedFunctionBackend*>(&b)) f->setTimeout(o.timeout_s);
-  if (auto* g = dynamic_cast<GlslBackend*>(&b)) g->setTimeout(o.timeout_s);
-  b.setTiming(o.warmup, std::max(1, o.repeats));
   RenderOutput out;
-  try {
-    out = b.render(r.scene, r.samples, r.passes);
-  } catch (const BackendUnavailable& e) {
-    v.status = "skip";
-    v.reason = e.what();
-    return v;
-  } catch (const BackendError& e) {
-    v.status = "error";
-    v.reason = e.what();
-    return v;
-  }
-  v.status = "ok";
-  v.renderer = out.renderer;
-  v.setup_ms = out.setup_ms;
-  v.context_ms = out.context_ms;
-  v.compile_ms = out.compile_ms;
-  v.programs_compiled = out.programs_compiled;
-  v.first_frame_ms = out.render_ms + out.readback_ms;
-  setFrameStats(v, out.frame_draw_ms, out.frame_readback_ms);
+  if (!timedRender(b, o, v, out, [&] { return b.render(r.scene, r.samples, r.passes); })) return v;
   if (out.passes.size() != r.ev.terms.size()) {
     v.status = "error";
     v.reason = "returned " + std::to_string(out.passes.size()) + " passes for " +
@@ -236,29 +246,8 @@ VariantResult meshVariant(Backend& b, const Scene& scene, const MeshReference& m
     v.reason = *why;
     return v;
   }
-  if (auto* f = dynamic_cast<FixedFunctionBackend*>(&b)) f->setTimeout(o.timeout_s);
-  if (auto* g = dynamic_cast<GlslBackend*>(&b)) g->setTimeout(o.timeout_s);
-  b.setTiming(o.warmup, std::max(1, o.repeats));
   MeshRenderOutput out;
-  try {
-    out = b.renderMesh(scene, passes);
-  } catch (const BackendUnavailable& e) {
-    v.status = "skip";
-    v.reason = e.what();
-    return v;
-  } catch (const BackendError& e) {
-    v.status = "error";
-    v.reason = e.what();
-    return v;
-  }
-  v.status = "ok";
-  v.renderer = out.renderer;
-  v.setup_ms = out.setup_ms;
-  v.context_ms = out.context_ms;
-  v.compile_ms = out.compile_ms;
-  v.programs_compiled = out.programs_compiled;
-  v.first_frame_ms = out.render_ms + out.readback_ms;
-  setFrameStats(v, out.frame_draw_ms, out.frame_readback_ms);
+  if (!timedRender(b, o, v, out, [&] { return b.renderMesh(scene, passes); })) return v;
   const MeshComparison mc = compareMesh(mref, out, b.id());
   v.parity = statusName(mc.status);
   for (const MeshTermComparison& tc : mc.terms) {
