@@ -11,6 +11,7 @@
 #include "backend_user_glsl.hpp"
 #include "cases.hpp"
 #include "cli.hpp"
+#include "common_isolate.hpp"
 #include "errors.hpp"
 #include "sweep.hpp"
 #include "sweep_backends.hpp"
@@ -28,6 +29,7 @@ struct SweepArgs {
   unsigned jobs = 0;
   double timeout_s = 60;
   size_t max_reductions = 100, images = 20;
+  bool fast_compile = false;
   bool allow_deviations = false, no_workers = false, no_corpus = false, no_families = false, quiet = false;
 };
 
@@ -107,6 +109,13 @@ int sweepCommand(const SweepArgs& a) {
   std::vector<FailureEntry> baseline;
   if (!a.baseline.empty()) baseline = parseFailures(readFile(a.baseline, "baseline failures file"), a.baseline);
 
+  // --fast-compile: gallivm (llvmpipe's shaders, and the draw module's vertex shaders
+  // on both Mesa drivers) without LLVM's IR optimization passes, in every GL child.
+  std::string gallivm_perf = std::getenv("GALLIVM_PERF") ? std::getenv("GALLIVM_PERF") : "";
+  if (a.fast_compile && gallivm_perf.find("nopt") == std::string::npos) {
+    gallivm_perf += (gallivm_perf.empty() ? "" : ",") + std::string("nopt");
+    gl::setDriverEnvironment({{"GALLIVM_PERF", gallivm_perf}});
+  }
   EvaluatorSelection sel = selectSweepEvaluators(a.backends, a.user_glsl);
   std::vector<Backend*> evaluators;
   std::vector<std::pair<std::string, std::string>> missing;
@@ -144,6 +153,9 @@ int sweepCommand(const SweepArgs& a) {
   if (a.random > 0) head += ", random states: --random " + std::to_string(a.random) + " --seed " + std::to_string(co.seed);
   head += "\nevaluators:";
   for (Backend* b : evaluators) head += " " + b->id();
+  if (!gallivm_perf.empty())
+    head += "\nMesa gallivm: GALLIVM_PERF=" + gallivm_perf +
+            (a.fast_compile ? " (--fast-compile: no LLVM IR optimization passes; README \"Throughput\")" : "");
   if (!a.quiet) std::cout << head << "\n" << std::flush;
 
   SweepResult res = runSweep(mine, evaluators, opt);
@@ -237,6 +249,10 @@ GLP_REGISTER_COMMAND("sweep", 20, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--backends", a->backends,
                   std::string("Evaluators: ids or globs as for `run`, user-glsl:<name>, ff-egl-device:<name>; default ") +
                       sweep::kDefaultSweepBackends + " (or only the --user-glsl ones)");
+  sub->add_flag("--fast-compile", a->fast_compile,
+               "Compile Mesa's shaders without LLVM's IR optimization passes (GALLIVM_PERF=nopt in the GL "
+               "workers): about twice the states per minute on new states; the renders are bit-identical on "
+               "this Mesa (test FastCompile.*, README \"Throughput\")");
   sub->add_option("--user-glsl", a->user_glsl,
                   "A user's GLSL vertex shader ([NAME=]FILE), checked as evaluator user-glsl:<name> (README \"User GLSL\")");
   sub->add_option("--out", a->out_dir, "Directory for reproducers (repro/), images (images/) and failures.txt")

@@ -59,13 +59,15 @@ std::vector<std::unique_ptr<Backend>> makeGlslBackends();
 
 /// The robust GLSL variant (GlslOptions::robust, glsl/lighting_robust.glsl) in the
 /// same four configurations (empty without EGL). Not part of makeAllBackends():
-/// `glparity stability` adds them to show what robustness repairs and costs.
+/// `glparity stability` adds them to show what robustness repairs and costs; `run` and
+/// `sweep` take them by exact id (selectBackends).
 std::vector<std::unique_ptr<Backend>> makeRobustGlslBackends();
 
 /// The uber-shader variant (GlslOptions::uber) per vertex and per fragment on llvmpipe:
 /// "glsl-vertex-uber-llvmpipe", "glsl-fragment-uber-llvmpipe" (empty without EGL). Not
 /// part of makeAllBackends(): `glparity timing` measures them against the specialized
-/// programs.
+/// programs; `run` and `sweep` take them by exact id (selectBackends), e.g. for a sweep
+/// that compiles one GLSL program per worker instead of one per state.
 std::vector<std::unique_ptr<Backend>> makeUberGlslBackends();
 
 /// The state a pass's program is generated from: `pass_state` with every colour input

@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
+#include <mutex>
 #include <new>
 #include <thread>
 
@@ -20,6 +21,15 @@
 
 namespace glp::gl {
 namespace {
+
+std::mutex& driverEnvMutex() {
+  static std::mutex m;
+  return m;
+}
+std::vector<std::pair<std::string, std::string>>& driverEnvStore() {
+  static std::vector<std::pair<std::string, std::string>> env;
+  return env;
+}
 
 enum : int { kRunning = 0, kDone = 1, kUnavailable = 2, kError = 3 };
 
@@ -47,17 +57,16 @@ void copyText(char* dst, size_t cap, const std::string& s) {
 
 /// The child's whole life: environment, body, report, _exit (no atexit handlers,
 /// no stdio flush of buffers copied from the parent, no static destructors).
-[[noreturn]] void childMain(const IsolateOptions& o, Header* h, float* data, size_t count,
+[[noreturn]] void childMain(const IsolateOptions& o, const std::vector<std::pair<std::string, std::string>>& driver_env,
+                            Header* h, float* data, size_t count,
                             const std::function<void(ChildOutput&)>& body) {
   prctl(PR_SET_PDEATHSIG, SIGKILL);  // never outlive the parent
   const rlimit no_core{0, 0};
   setrlimit(RLIMIT_CORE, &no_core);   // a driver crash should not write a core file
   int state = kDone;
   try {
-    for (const auto& [name, value] : o.env) {
-      if (value.empty()) unsetenv(name.c_str());
-      else setenv(name.c_str(), value.c_str(), 1);
-    }
+    applyEnvironment(o.env);
+    applyEnvironment(driver_env);
     ChildOutput out;
     out.data = data;
     out.count = count;
@@ -89,6 +98,23 @@ void copyText(char* dst, size_t cap, const std::string& s) {
 
 }  // namespace
 
+void setDriverEnvironment(std::vector<std::pair<std::string, std::string>> env) {
+  std::lock_guard<std::mutex> lock(driverEnvMutex());
+  driverEnvStore() = std::move(env);
+}
+
+std::vector<std::pair<std::string, std::string>> driverEnvironment() {
+  std::lock_guard<std::mutex> lock(driverEnvMutex());
+  return driverEnvStore();
+}
+
+void applyEnvironment(const std::vector<std::pair<std::string, std::string>>& env) {
+  for (const auto& [name, value] : env) {
+    if (value.empty()) unsetenv(name.c_str());
+    else setenv(name.c_str(), value.c_str(), 1);
+  }
+}
+
 IsolatedResult runIsolated(const IsolateOptions& o, size_t float_count,
                            const std::function<void(ChildOutput&)>& body) {
   const size_t bytes = kDataOffset + float_count * sizeof(float);
@@ -105,9 +131,10 @@ IsolatedResult runIsolated(const IsolateOptions& o, size_t float_count,
   h->state.store(kRunning);
   float* data = reinterpret_cast<float*>(static_cast<char*>(mem) + kDataOffset);
 
+  const auto driver_env = driverEnvironment();  // read here: the child must not lock
   const pid_t pid = fork();
   if (pid < 0) throw BackendError(o.backend, std::string("fork failed: ") + std::strerror(errno));
-  if (pid == 0) childMain(o, h, data, float_count, body);
+  if (pid == 0) childMain(o, driver_env, h, data, float_count, body);
 
   // Parent: poll until the child exits or the deadline passes.
   using clock = std::chrono::steady_clock;

@@ -24,6 +24,18 @@ struct IsolateOptions {
   std::vector<std::pair<std::string, std::string>> env;
 };
 
+/// Environment every GL child (a per-render child or a persistent worker) gets after
+/// its evaluator's own IsolateOptions::env: driver settings that apply to the whole
+/// run, e.g. GALLIVM_PERF=nopt for `glparity sweep --fast-compile`. An empty value
+/// unsets. Set it before the first render: a persistent worker keeps the environment
+/// it was forked with. Thread-safe.
+void setDriverEnvironment(std::vector<std::pair<std::string, std::string>> env);
+std::vector<std::pair<std::string, std::string>> driverEnvironment();
+/// setenv / unsetenv (empty value) for each entry, in order: a child's first step,
+/// with its evaluator's env and the driverEnvironment() the parent read before the fork
+/// (a child never takes the lock: another thread of the parent may have held it).
+void applyEnvironment(const std::vector<std::pair<std::string, std::string>>& env);
+
 /// What the callable fills in the child.
 struct ChildOutput {
   float* data = nullptr;  // float_count floats, zero-initialized, in shared memory

@@ -186,6 +186,13 @@ ReadResult readMessage(int fd, std::vector<char>& bytes, const clock_type::time_
 
 // ---- the child ------------------------------------------------------------------
 
+/// `o` with driverEnvironment() appended to its env, read in the parent before a fork.
+IsolateOptions withDriverEnvironment(const IsolateOptions& o) {
+  IsolateOptions r = o;
+  for (auto& kv : driverEnvironment()) r.env.push_back(std::move(kv));
+  return r;
+}
+
 void childSetup(const IsolateOptions& o, int keep_fd) {
   prctl(PR_SET_PDEATHSIG, SIGKILL);  // never outlive the parent
   const rlimit no_core{0, 0};
@@ -194,10 +201,7 @@ void childSetup(const IsolateOptions& o, int keep_fd) {
   // see the parent's end close.
   for (int fd = 3; fd < 1024; ++fd)
     if (fd != keep_fd) ::close(fd);
-  for (const auto& [name, value] : o.env) {
-    if (value.empty()) unsetenv(name.c_str());
-    else setenv(name.c_str(), value.c_str(), 1);
-  }
+  applyEnvironment(o.env);  // the evaluator's, then the driver environment (withDriverEnvironment)
 }
 
 // The context a worker keeps, and what lives with it.
@@ -364,7 +368,8 @@ void retire(Worker& w, double grace_s) {
   w.pid = -1;
 }
 
-Worker startWorker(const IsolateOptions& o, const Replay& replay) {
+Worker startWorker(const IsolateOptions& options, const Replay& replay) {
+  const IsolateOptions o = withDriverEnvironment(options);
   int sv[2];
   if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sv) != 0)
     throw BackendError(o.backend, std::string("socketpair failed: ") + std::strerror(errno));
@@ -528,7 +533,8 @@ FailureKind classifyFailure(const std::string& message) {
   return FailureKind::Error;
 }
 
-std::string runIsolatedText(const IsolateOptions& o, const std::function<std::string()>& body) {
+std::string runIsolatedText(const IsolateOptions& options, const std::function<std::string()>& body) {
+  const IsolateOptions o = withDriverEnvironment(options);
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0) throw BackendError(o.backend, std::string("pipe failed: ") + std::strerror(errno));
   const pid_t pid = ::fork();

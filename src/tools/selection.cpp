@@ -94,9 +94,24 @@ BackendSelection selectBackends(const std::string& spec_in) {
       }
     }
     if (!matched) {
+      // Opt-in evaluators (the uber-shader and robust GLSL variants) are taken by their
+      // exact id only, so that a glob such as glsl-* keeps meaning the project's GLSL.
+      std::vector<std::unique_ptr<Backend>> opt_in = makeUberGlslBackends();
+      for (auto& b : makeRobustGlslBackends()) opt_in.push_back(std::move(b));
+      std::vector<std::string> opt_ids;
+      for (auto& b : opt_in) {
+        opt_ids.push_back(b->id());
+        if (matched || b->id() != item) continue;
+        matched = true;
+        bool have = false;
+        for (auto& h : sel.backends) have = have || h->id() == item;
+        if (!have) sel.backends.push_back(std::move(b));
+      }
+      if (matched) continue;
       // The evaluator may exist in general but have been left out of this build.
       throw InputError("--backends", item,
                        "matches no evaluator in this build; known: " + knownList(ids) +
+                           (opt_ids.empty() ? "" : "; opt-in, by exact id: " + knownList(opt_ids)) +
                            " (run `glparity backends`)");
     }
   }

@@ -1,0 +1,122 @@
+// Issue 5 (throughput): `glparity sweep --fast-compile` runs the GL children with
+// GALLIVM_PERF=nopt, which turns off LLVM's IR optimization passes in Mesa's gallivm.
+// That is only worth having if it changes nothing but the compile time, so these tests
+// pin it: the driver environment reaches every kind of GL child, and on random states
+// every evaluator's renders are bit-identical with and without it. Should a Mesa
+// update make them differ, FastCompile.RendersAreBitIdentical fails and names the
+// state, the evaluator, the pass and the first sample that differs.
+#include <cstdlib>
+#include <cstring>
+
+#include <gtest/gtest.h>
+
+#include "backend_fixed.hpp"
+#include "backend_glsl.hpp"
+#include "cases.hpp"
+#include "common_isolate.hpp"
+#include "common_worker.hpp"
+#include "gl_skip.hpp"
+#include "scene.hpp"
+
+namespace glp {
+namespace {
+
+struct ClearDriverEnvironment {
+  ~ClearDriverEnvironment() { gl::setDriverEnvironment({}); }
+};
+
+TEST(DriverEnvironment, ReachesPerRenderChildren) {
+  ClearDriverEnvironment clear;
+  gl::setDriverEnvironment({{"GLP_TEST_DRIVER_ENV", "seen"}, {"GLP_TEST_DRIVER_UNSET", ""}});
+  setenv("GLP_TEST_DRIVER_UNSET", "parent", 1);
+  gl::IsolateOptions o;
+  o.backend = "test";
+  o.timeout_s = 30;
+  o.env = {{"GLP_TEST_DRIVER_ENV", "evaluator"}};  // the driver environment comes after
+  const gl::IsolatedResult r = gl::runIsolated(o, 0, [](gl::ChildOutput& out) {
+    const char* v = std::getenv("GLP_TEST_DRIVER_ENV");
+    out.renderer = std::string(v ? v : "(unset)") + "/" + (std::getenv("GLP_TEST_DRIVER_UNSET") ? "set" : "unset");
+  });
+  EXPECT_EQ(r.renderer, "seen/unset");
+  const std::string text = gl::runIsolatedText(o, [] {
+    const char* v = std::getenv("GLP_TEST_DRIVER_ENV");
+    return std::string(v ? v : "(unset)");
+  });
+  EXPECT_EQ(text, "seen");
+  unsetenv("GLP_TEST_DRIVER_UNSET");
+  EXPECT_EQ(std::getenv("GLP_TEST_DRIVER_ENV"), nullptr) << "the parent's own environment is left alone";
+}
+
+TEST(DriverEnvironment, ReachesPersistentWorkers) {
+  ClearDriverEnvironment clear;
+  gl::setDriverEnvironment({{"GLP_TEST_DRIVER_ENV", "worker"}});
+  gl::setPersistentWorkers(true);
+  gl::IsolateOptions o;
+  o.backend = "test-driver-env-worker";
+  o.timeout_s = 30;
+  const Scene scene;
+  const SampleSet samples;
+  const std::vector<Pass> passes;
+  const gl::Replay replay = [](const Scene&, const SampleSet&, const std::vector<Pass>&) {
+    RenderOutput out;
+    const char* v = std::getenv("GLP_TEST_DRIVER_ENV");
+    out.renderer = v ? v : "(unset)";
+    return out;
+  };
+  const gl::IsolatedResult r = gl::runEvaluatorBody(
+      o, 0, [](gl::ChildOutput&) {}, scene, samples, passes, replay);
+  gl::stopWorkers();
+  gl::setPersistentWorkers(false);
+  EXPECT_EQ(r.renderer, "worker");
+}
+
+std::string firstDifference(const std::vector<float>& a, const std::vector<float>& b) {
+  if (a.size() != b.size()) return "sizes " + std::to_string(a.size()) + " and " + std::to_string(b.size());
+  for (size_t i = 0; i < a.size(); ++i)
+    if (std::memcmp(&a[i], &b[i], sizeof(float)) != 0)
+      return "sample " + std::to_string(i / 4) + " channel " + std::to_string(i % 4) + ": " + std::to_string(a[i]) +
+             " (default) against " + std::to_string(b[i]) + " (nopt)";
+  return "";
+}
+
+TEST(FastCompile, RendersAreBitIdentical) {
+  ClearDriverEnvironment clear;
+  std::vector<std::unique_ptr<Backend>> evaluators;
+  evaluators.push_back(std::make_unique<FixedFunctionBackend>(FixedFunctionBackend::Platform::Osmesa, "llvmpipe"));
+  evaluators.push_back(std::make_unique<FixedFunctionBackend>(FixedFunctionBackend::Platform::Osmesa, "softpipe"));
+  evaluators.push_back(std::make_unique<GlslBackend>(GlslOptions::Stage::PerVertex, "llvmpipe"));
+  for (auto& b : evaluators)
+    if (auto why = b->unavailableReason()) GLP_SKIP_WITHOUT_GL(b->id() << ": " << *why);
+
+  // Random states over the whole valid state space (the sweep's own generator), 64x64.
+  const std::vector<cases::Case> states = cases::randomCases(20261212, 12, 64);
+  size_t compared_passes = 0, compared_values = 0;
+  for (const cases::Case& c : states) {
+    const Scene scene = cases::materialize(c);
+    const SampleSet samples =
+        rasterizeSamples(scene.mesh, scene.eyeFromObject, scene.clipFromEye, scene.width, scene.height);
+    const std::vector<Pass> passes = makePasses(scene.state);
+    for (auto& b : evaluators) {
+      if (b->notApplicable(scene)) continue;
+      gl::setDriverEnvironment({{"GALLIVM_PERF", ""}});  // Mesa's default (unset)
+      const RenderOutput plain = b->render(scene, samples, passes);
+      gl::setDriverEnvironment({{"GALLIVM_PERF", "nopt"}});
+      const RenderOutput nopt = b->render(scene, samples, passes);
+      ASSERT_EQ(plain.passes.size(), passes.size());
+      ASSERT_EQ(nopt.passes.size(), passes.size());
+      for (size_t p = 0; p < passes.size(); ++p) {
+        EXPECT_EQ(firstDifference(plain.passes[p], nopt.passes[p]), "")
+            << c.name << " on " << b->id() << ", pass " << passes[p].term.label();
+        ++compared_passes;
+        compared_values += plain.passes[p].size();
+      }
+    }
+  }
+  // Every state must have been compared on at least one evaluator, most on all three.
+  EXPECT_GE(compared_passes, states.size() * 2);
+  EXPECT_GT(compared_values, size_t(100000));
+  RecordProperty("compared_passes", int(compared_passes));
+}
+
+}  // namespace
+}  // namespace glp
