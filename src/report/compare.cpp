@@ -75,6 +75,9 @@ void compareTerm(TermComparison& r, const SampleSet& s, const ref::SampleEvaluat
       const double v = got[4 * i + c];
       if (!std::isfinite(ref_v)) { ++st.undefined; continue; }
       const bool bad = !std::isfinite(v);
+      // NaN or Inf is legal only where a light factor leaves the float range (GL 2.1
+      // §2.1.1); next to a step either side is legal, but not a non-number.
+      if (bad && (amb[i] & kFloatRange)) { ++st.ambiguous; continue; }
       if (bad) {
         if (std::isnan(v)) ++st.nan_count; else ++st.inf_count;
         if (!st.worst.valid || std::isfinite(st.worst.abs_error)) {

@@ -150,6 +150,43 @@ std::vector<std::vector<LightSampleError>> lightErrors(const Scene& scene, const
   return out;
 }
 
+/// kFloatRange per sample: some enabled light's colour-independent factor (attenuation,
+/// spot, (n·ĥ)^s, n·VP, or a product of them, as an implementation may multiply them
+/// before the colour) is beyond FLT_MAX or not a number. Lights whose colours are
+/// all zero count too (the plan leaves them out, GL does not), so the factors come
+/// from a plan of the state with every colour of the lights and materials set to 1.
+std::vector<uint8_t> floatRangeHazards(const Scene& scene, const SampleSet& s) {
+  const size_t n = s.size();
+  std::vector<uint8_t> out(n, 0);
+  LightingState all = scene.state;
+  bool any = false;
+  const dvec4 one(1, 1, 1, 1);
+  for (Light& L : all.lights)
+    if (L.enabled) {
+      L.ambient = L.diffuse = L.specular = one;
+      any = true;
+    }
+  if (!any) return out;
+  for (Material* m : {&all.front, &all.back}) m->ambient = m->diffuse = m->specular = one;
+  const ref::Plan<double> plan = ref::makePlan<double>(all, scene.eyeFromObject);
+  const auto beyond = [](double v) { return !(std::abs(v) <= double(FLT_MAX)); };
+  for (size_t i = 0; i < n; ++i) {
+    const dvec3 p(s.pos_obj[0][i], s.pos_obj[1][i], s.pos_obj[2][i]);
+    const dvec3 nn(s.nrm_obj[0][i], s.nrm_obj[1][i], s.nrm_obj[2][i]);
+    const dvec4 c(s.color[0][i], s.color[1][i], s.color[2][i], s.color[3][i]);
+    const ref::Lit<double> lit = ref::evaluate(plan, p, nn, c, s.front_facing[i] != 0);
+    for (const ref::LightPlan<double>& L : plan.lights) {
+      const ref::LightEval<double>& e = lit.light[L.index];
+      const double att_spot = e.attenuation * e.spot;
+      const double diffuse = std::max(e.n_dot_vp, 0.0);
+      if (beyond(e.attenuation) || beyond(e.spot) || beyond(e.spec_factor) || beyond(diffuse) ||
+          beyond(att_spot) || beyond(att_spot * e.spec_factor) || beyond(att_spot * diffuse))
+        out[i] = kFloatRange;
+    }
+  }
+  return out;
+}
+
 int lightSlot(const ref::Plan<double>& plan, int light_index) {
   for (size_t l = 0; l < plan.lights.size(); ++l)
     if (plan.lights[l].index == light_index) return static_cast<int>(l);
@@ -188,6 +225,7 @@ CaseTolerance deriveTolerances(const Scene& scene, const SampleSet& s,
   ct.terms.resize(ev.terms.size());
   ct.ambiguous.assign(ev.terms.size(), std::vector<uint8_t>(n, 0));
   const size_t sum_t = ev.terms.size() - 1;
+  const std::vector<uint8_t> range = floatRangeHazards(scene, s);
   std::array<double, 4> sum_bound{}, sum_peaks{};
   for (size_t t = 0; t < sum_t; ++t) {
     const TermId id = ev.terms[t];
@@ -201,6 +239,7 @@ CaseTolerance deriveTolerances(const Scene& scene, const SampleSet& s,
       const ref::LightPlan<double>& lp = plan.lights[slot];
       if (!lp.cutoff180) info.spot_exponent = lp.spot_exponent;
     }
+    for (size_t i = 0; i < n; ++i) amb[i] |= range[i];
     if (id.kind == TermKind::Specular) info.shininess = shin;
     info.has_pow = info.shininess != 0 || info.spot_exponent != 0;
     // factor F = X·Y and its Δ at sample i (emission, scene ambient: F = 1, Δ = 0).
@@ -307,7 +346,7 @@ std::string toleranceModelSummary() {
          " delta = rho*|cos| + tau*sin + 3u through x^s exactly (condition number s);"
          " pow adds 2^-18 (llvmpipe) + ln2*s*2^-21 (log2); plus 4 ULP of the peak."
          " Sum = sum of the term tolerances (clamping does not amplify). u = 2^-24."
-         " Samples within delta of n.VP = 0 or of the spot cutoff are ambiguous (excluded).";
+         " Samples within delta of n.VP = 0 or of the spot cutoff, and where a light factor exceeds FLT_MAX (unspecified, GL 2.1 2.1.1), are ambiguous (excluded).";
 }
 
 }  // namespace glp

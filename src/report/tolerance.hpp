@@ -35,6 +35,15 @@
 //    kMinHalfLength, (|P|+|V|)/d > kMaxCancellation, |n| ≈ 0) may legally land on
 //    either side of a step or be unspecified; they are excluded and counted apart.
 //    The Sum is ambiguous where any of its terms is.
+//  * Out of float range (kFloatRange, every term): where a factor that does not depend
+//    on the colours, of any enabled light, exceeds FLT_MAX in exact arithmetic ((n·ĥ)^s
+//    with |n| > 1 after GL_RESCALE_NORMAL on a non-uniform modelview, say, or the
+//    attenuation of k0 = k1 = k2 = 0). A float implementation then holds Inf, and an
+//    implementation that evaluates a light whose colours are zero (fixed function
+//    does: the colours are not in its program key) gets 0·Inf = NaN in every pass. GL
+//    2.1 §2.1.1 asks for magnitudes up to 2^32 only and defines x·0 = 0 only for
+//    finite x, so the result is unspecified there; the reference, which leaves out
+//    zero terms, stays finite.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -97,6 +106,7 @@ enum AmbiguityBits : uint8_t {
   kNearSpecularStep = 1,  // |n·VP| within the dot's error: f_i may switch either way
   kNearSpotCutoff = 2,    // −VP·ŝ within error of cos(cutoff): cone edge
   kIllConditioned = 4,    // |h| ≈ 0, light on the vertex, or |n| ≈ 0
+  kFloatRange = 8,        // a colour-independent factor of an enabled light exceeds FLT_MAX
 };
 
 /// The derived tolerance of one term.
