@@ -1,5 +1,6 @@
 #include "deviations.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 
@@ -122,9 +123,13 @@ bool mesaLitExponentAt(const SampleContext& c) {
   if (shininessAt(c.scene, front) != 0 || c.scene.state.front.shininess != 0) return false;
   double slack = 0;
   const double model = mesaLitExponentModel(c, &slack);
-  // The deviation must be what moved the value: the model differs from the reference
-  // by more than the tolerance, and the value agrees with the model.
-  return std::abs(model - c.reference) > c.tolerance && std::abs(c.value - model) <= c.tolerance + slack;
+  // The value agrees with the model, and the deviation is what moved it: the model is
+  // further from the reference than the value is from the model. (Not "the model alone
+  // exceeds the tolerance": where the deviation moves a value by just under the
+  // tolerance, the float error of a correct implementation may carry it over; seen in
+  // the Sum of sweep cases random.s20261213.05542 and .04783.)
+  const double moved = std::abs(model - c.reference), left = std::abs(c.value - model);
+  return left <= c.tolerance + slack && moved > left;
 }
 
 const std::vector<Rule>& rules() {
@@ -179,25 +184,57 @@ const std::vector<KnownDeviation>& knownDeviations() {
 }
 
 std::string deviationDescription(const std::string& name) {
-  for (const Rule& r : rules())
-    if (r.info.name == name) return r.info.description;
-  return "";
+  // "a+b": several deviations together, each explaining part of the failing values.
+  std::string out;
+  size_t start = 0;
+  while (start <= name.size()) {
+    const size_t plus = std::min(name.find('+', start), name.size());
+    const std::string one = name.substr(start, plus - start);
+    std::string d;
+    for (const Rule& r : rules())
+      if (r.info.name == one) d = r.info.description;
+    if (d.empty()) return "";
+    out += (out.empty() ? "" : "; and ") + d;
+    start = plus + 1;
+  }
+  return out;
 }
 
 std::string explainDeviation(const Scene& scene, const SampleSet& samples, const ref::SampleEvaluation<double>& ev,
                              size_t term, const std::vector<FailingValue>& failing, const std::string& backend_id) {
   if (failing.empty() || term >= ev.terms.size()) return "";
-  for (const Rule& rule : rules()) {
-    if (!rule.applies(scene, backend_id)) continue;
+  std::vector<const Rule*> applicable;
+  for (const Rule& rule : rules())
+    if (rule.applies(scene, backend_id)) applicable.push_back(&rule);
+  // explained[k][f]: rule k explains failing value f.
+  std::vector<std::vector<bool>> explained(applicable.size(), std::vector<bool>(failing.size(), false));
+  for (size_t k = 0; k < applicable.size(); ++k) {
     bool all = true;
-    for (const FailingValue& f : failing)
-      if (!rule.explains(SampleContext{scene, samples, ev, term, f.sample, f.channel, f.value, f.reference, f.tolerance})) {
-        all = false;
-        break;
-      }
-    if (all) return rule.info.name;
+    for (size_t f = 0; f < failing.size(); ++f) {
+      const FailingValue& v = failing[f];
+      explained[k][f] = applicable[k]->explains(
+          SampleContext{scene, samples, ev, term, v.sample, v.channel, v.value, v.reference, v.tolerance});
+      all = all && explained[k][f];
+    }
+    if (all) return applicable[k]->info.name;  // one deviation explains everything
   }
-  return "";
+  // Several together: every failing value explained by at least one of them, and each
+  // one named explains at least one value (in rule order, e.g. two-sided colour
+  // material on the back faces and the shininess-0 LIT exponent on the front ones).
+  std::string names;
+  std::vector<bool> covered(failing.size(), false);
+  for (size_t k = 0; k < applicable.size(); ++k) {
+    bool used = false;
+    for (size_t f = 0; f < failing.size(); ++f)
+      if (explained[k][f]) {
+        used = true;
+        covered[f] = true;
+      }
+    if (used) names += (names.empty() ? "" : "+") + applicable[k]->info.name;
+  }
+  for (bool c : covered)
+    if (!c) return "";
+  return names;
 }
 
 void classifyDeviations(const Scene& scene, const SampleSet& samples,

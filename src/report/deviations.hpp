@@ -28,13 +28,16 @@ struct FailingValue {
 };
 
 /// The name of the known deviation whose rule explains EVERY value in `failing` (all of
-/// term `term`, an index into ev.terms, produced by `backend_id`), or "" when none does
-/// or `failing` is empty. Used by the core check and by `glparity stability`.
+/// term `term`, an index into ev.terms, produced by `backend_id`); failing that, the
+/// names joined by '+' (rule order) of the deviations that together explain every value,
+/// each at least one; or "" when no such set exists or `failing` is empty. Used by the
+/// core check and by `glparity stability`.
 std::string explainDeviation(const Scene& scene, const SampleSet& samples,
                              const ref::SampleEvaluation<double>& ev, size_t term,
                              const std::vector<FailingValue>& failing, const std::string& backend_id);
 
-/// The description of a known deviation by name ("" if unknown).
+/// The description of a known deviation by name, or of each part of an "a+b" name
+/// ("" if any part is unknown).
 std::string deviationDescription(const std::string& name);
 
 /// Sets TermComparison::deviation (and appends to its reason) for each failing

@@ -4,6 +4,7 @@
 #include <cfloat>
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 #include <stdexcept>
 
 namespace glp {
@@ -150,14 +151,60 @@ std::vector<std::vector<LightSampleError>> lightErrors(const Scene& scene, const
   return out;
 }
 
-/// kFloatRange per sample: some enabled light's colour-independent factor (attenuation,
-/// spot, (n·ĥ)^s, n·VP, or a product of them, as an implementation may multiply them
-/// before the colour) is beyond FLT_MAX or not a number. Lights whose colours are
-/// all zero count too (the plan leaves them out, GL does not), so the factors come
-/// from a plan of the state with every colour of the lights and materials set to 1.
-std::vector<uint8_t> floatRangeHazards(const Scene& scene, const SampleSet& s) {
+/// Whether a product of these factors can be flushed to zero on the way although its
+/// value is a normal float: the factors below 1 in magnitude, multiplied first, give
+/// less than FLT_MIN while the whole product is at least FLT_MIN (and finite).
+bool mayFlush(std::initializer_list<double> factors) {
+  double whole = 1, small = 1;
+  for (double f : factors) {
+    whole *= std::abs(f);
+    if (std::abs(f) < 1) small *= std::abs(f);
+  }
+  return whole >= double(FLT_MIN) && whole <= double(FLT_MAX) && small < double(FLT_MIN);
+}
+
+/// The material colour (channel `ch` of property `mode`) lighting sample i: the front or
+/// the back material (two-sided lighting on a back face), or the vertex colour where
+/// colour material tracks the property.
+double materialColour(const LightingState& st, const SampleSet& s, size_t i, ColorMaterialMode mode, int ch) {
+  const bool front = !(st.model.two_side && s.front_facing[i] == 0);
+  if (tracksColor(st, front, mode)) return s.color[size_t(ch)][i];
+  const Material& m = front ? st.front : st.back;
+  switch (mode) {
+    case ColorMaterialMode::Ambient: return m.ambient[ch];
+    case ColorMaterialMode::Diffuse: return m.diffuse[ch];
+    case ColorMaterialMode::Specular: return m.specular[ch];
+    default: return m.emission[ch];
+  }
+}
+
+/// Where the float range makes a term unspecified (kFloatRange), per sample.
+struct RangeHazards {
+  /// Every term: some enabled light's colour-independent factor (attenuation, spot,
+  /// (n·ĥ)^s, n·VP, or a product of them, as an implementation may multiply them
+  /// before the colour) is beyond FLT_MAX or not a number.
+  std::vector<uint8_t> all;
+  /// [light][kind 0 ambient, 1 diffuse, 2 specular]: the product of the term's factors
+  /// below 1 in magnitude (the colours, attenuation, spot, n·VP or (n·ĥ)^s) is below
+  /// FLT_MIN while the whole product is not: an implementation that multiplies those
+  /// first may flush the partial product to 0 (llvmpipe does), so the term lies anywhere
+  /// from 0 to its value. `scene_ambient` likewise for a_cm·a_cs.
+  std::array<std::array<std::vector<uint8_t>, 3>, kMaxLights> underflow;
+  std::vector<uint8_t> scene_ambient;
+};
+
+/// Lights whose colours are all zero count too (the plan leaves them out, GL does not),
+/// so the factors come from a plan of the state with every colour of the lights and
+/// materials set to 1.
+RangeHazards floatRangeHazards(const Scene& scene, const SampleSet& s) {
   const size_t n = s.size();
-  std::vector<uint8_t> out(n, 0);
+  RangeHazards out;
+  out.all.assign(n, 0);
+  out.scene_ambient.assign(n, 0);
+  for (size_t i = 0; i < n; ++i)
+    for (int ch = 0; ch < 3; ++ch)
+      if (mayFlush({materialColour(scene.state, s, i, ColorMaterialMode::Ambient, ch), scene.state.model.ambient[ch]}))
+        out.scene_ambient[i] = kFloatRange;
   LightingState all = scene.state;
   bool any = false;
   const dvec4 one(1, 1, 1, 1);
@@ -169,6 +216,8 @@ std::vector<uint8_t> floatRangeHazards(const Scene& scene, const SampleSet& s) {
   if (!any) return out;
   for (Material* m : {&all.front, &all.back}) m->ambient = m->diffuse = m->specular = one;
   const ref::Plan<double> plan = ref::makePlan<double>(all, scene.eyeFromObject);
+  for (const ref::LightPlan<double>& L : plan.lights)
+    for (auto& k : out.underflow[size_t(L.index)]) k.assign(n, 0);
   const auto beyond = [](double v) { return !(std::abs(v) <= double(FLT_MAX)); };
   for (size_t i = 0; i < n; ++i) {
     const dvec3 p(s.pos_obj[0][i], s.pos_obj[1][i], s.pos_obj[2][i]);
@@ -177,11 +226,23 @@ std::vector<uint8_t> floatRangeHazards(const Scene& scene, const SampleSet& s) {
     const ref::Lit<double> lit = ref::evaluate(plan, p, nn, c, s.front_facing[i] != 0);
     for (const ref::LightPlan<double>& L : plan.lights) {
       const ref::LightEval<double>& e = lit.light[L.index];
-      const double att_spot = e.attenuation * e.spot;
+      const double att = e.attenuation, spot = e.spot;
       const double diffuse = std::max(e.n_dot_vp, 0.0);
-      if (beyond(e.attenuation) || beyond(e.spot) || beyond(e.spec_factor) || beyond(diffuse) ||
-          beyond(att_spot) || beyond(att_spot * e.spec_factor) || beyond(att_spot * diffuse))
-        out[i] = kFloatRange;
+      const double att_spot = att * spot;
+      if (beyond(att) || beyond(spot) || beyond(e.spec_factor) || beyond(diffuse) || beyond(att_spot) ||
+          beyond(att_spot * e.spec_factor) || beyond(att_spot * diffuse))
+        out.all[i] = kFloatRange;
+      const double x[3] = {1, diffuse, e.spec_factor};
+      const Light& SL = scene.state.lights[size_t(L.index)];
+      const dvec4* light_colour[3] = {&SL.ambient, &SL.diffuse, &SL.specular};
+      const ColorMaterialMode mode[3] = {ColorMaterialMode::Ambient, ColorMaterialMode::Diffuse,
+                                         ColorMaterialMode::Specular};
+      for (int k = 0; k < 3; ++k)
+        for (int ch = 0; ch < 3; ++ch) {
+          const double m = materialColour(scene.state, s, i, mode[k], ch);
+          if (mayFlush({m, (*light_colour[k])[ch], att, spot, x[k]}))
+            out.underflow[size_t(L.index)][size_t(k)][i] = kFloatRange;
+        }
     }
   }
   return out;
@@ -225,7 +286,7 @@ CaseTolerance deriveTolerances(const Scene& scene, const SampleSet& s,
   ct.terms.resize(ev.terms.size());
   ct.ambiguous.assign(ev.terms.size(), std::vector<uint8_t>(n, 0));
   const size_t sum_t = ev.terms.size() - 1;
-  const std::vector<uint8_t> range = floatRangeHazards(scene, s);
+  const RangeHazards range = floatRangeHazards(scene, s);
   std::array<double, 4> sum_bound{}, sum_peaks{};
   for (size_t t = 0; t < sum_t; ++t) {
     const TermId id = ev.terms[t];
@@ -239,7 +300,14 @@ CaseTolerance deriveTolerances(const Scene& scene, const SampleSet& s,
       const ref::LightPlan<double>& lp = plan.lights[slot];
       if (!lp.cutoff180) info.spot_exponent = lp.spot_exponent;
     }
-    for (size_t i = 0; i < n; ++i) amb[i] |= range[i];
+    for (size_t i = 0; i < n; ++i) amb[i] |= range.all[i];
+    if (id.kind == TermKind::SceneAmbient)
+      for (size_t i = 0; i < n; ++i) amb[i] |= range.scene_ambient[i];
+    if (id.light >= 0 && id.kind != TermKind::Emission && id.kind != TermKind::SceneAmbient) {
+      const int k = id.kind == TermKind::Ambient ? 0 : id.kind == TermKind::Diffuse ? 1 : 2;
+      const std::vector<uint8_t>& under = range.underflow[size_t(id.light)][size_t(k)];
+      for (size_t i = 0; i < under.size() && i < n; ++i) amb[i] |= under[i];
+    }
     if (id.kind == TermKind::Specular) info.shininess = shin;
     info.has_pow = info.shininess != 0 || info.spot_exponent != 0;
     // factor F = X·Y and its Δ at sample i (emission, scene ambient: F = 1, Δ = 0).

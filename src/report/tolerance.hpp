@@ -43,7 +43,11 @@
 //    does: the colours are not in its program key) gets 0·Inf = NaN in every pass. GL
 //    2.1 §2.1.1 asks for magnitudes up to 2^32 only and defines x·0 = 0 only for
 //    finite x, so the result is unspecified there; the reference, which leaves out
-//    zero terms, stays finite.
+//    zero terms, stays finite. Likewise for the terms of one light where a partial
+//    product of a term's factors is below FLT_MIN while the whole is not (spot^e =
+//    1e-39 times (n·ĥ)^s = 1e29 with |n| > 1): a float implementation may flush the
+//    partial product to zero (llvmpipe does), so the term lies anywhere from 0 to its
+//    value there.
 #pragma once
 #include <array>
 #include <cstdint>

@@ -85,5 +85,35 @@ TEST(FloatRange, FixedFunctionNaNsLieExactlyOnFlaggedSamples) {
     EXPECT_EQ(r.status, Status::Pass) << r.term.label() << ": " << r.reason;
 }
 
+// random.s20261213.01952, reduced: the spot factor (about 1e-39) is below FLT_MIN while
+// (n.h)^79 with |n| = 2.65 is about 1e29, so the specular term is a normal float but
+// a float implementation that forms the spot factor first gets 0.
+TEST(FloatRange, ZerosFromAFlushedPartialProductLieOnFlaggedSamples) {
+  FixedFunctionBackend ff(FixedFunctionBackend::Platform::Osmesa, "llvmpipe");
+  if (auto why = ff.unavailableReason()) GLP_SKIP_WITHOUT_GL(*why);
+  const Scene scene =
+      loadSceneFile(std::string(GLP_TEST_DIR) + "/scenes/float_range_spot_underflow.json").front();
+  CheckData data;
+  const CaseResult cr = checkScene(scene, {&ff}, CheckOptions{}, &data);
+  const CaseTolerance tol = deriveTolerances(scene, data.samples, data.reference);
+  const RenderOutput& out = data.outputs.at(0).second;
+  size_t t = 0;
+  while (t < data.reference.terms.size() && data.reference.terms[t].kind != TermKind::Specular) ++t;
+  ASSERT_LT(t, data.reference.terms.size());
+  size_t zeros = 0, flagged = 0;
+  for (size_t i = 0; i < data.samples.size(); ++i) {
+    flagged += (tol.ambiguous[t][i] & kFloatRange) != 0;
+    for (int c = 0; c < 3; ++c) {
+      const double ref = data.reference.values[t][4 * i + c];
+      if (out.passes[t][4 * i + c] != 0.0f || !(ref > tol.terms[t].abs[c])) continue;
+      ++zeros;
+      EXPECT_TRUE(tol.ambiguous[t][i] & kFloatRange) << "sample " << i << ": 0 where the reference is " << ref;
+    }
+  }
+  EXPECT_GT(zeros, 0u) << "llvmpipe no longer flushes the partial product here";
+  EXPECT_LT(flagged, data.samples.size());
+  for (const TermComparison& r : cr.results) EXPECT_EQ(r.status, Status::Pass) << r.term.label() << ": " << r.reason;
+}
+
 }  // namespace
 }  // namespace glp

@@ -94,6 +94,16 @@ TEST(KnownDeviations, MesaLitExponentIsListed) {
   EXPECT_NE(deviationDescription("mesa-ff-shininess0-lit-exponent").find("(n.VP)^(n.VP)"), std::string::npos);
 }
 
+// Several deviations together are named "a+b"; each part keeps its description.
+TEST(KnownDeviations, ACombinedNameDescribesEachPart) {
+  const std::string a = "mesa-color-material-back-only", b = "mesa-ff-shininess0-lit-exponent";
+  const std::string both = deviationDescription(a + "+" + b);
+  EXPECT_NE(both.find(deviationDescription(a)), std::string::npos);
+  EXPECT_NE(both.find(deviationDescription(b)), std::string::npos);
+  EXPECT_EQ(deviationDescription(a + "+no-such-deviation"), "");
+  EXPECT_EQ(deviationDescription("no-such-deviation"), "");
+}
+
 // Mesa's (n.VP)^(n.VP) on the corpus scene's attenuated and spot lights: every failing
 // term (each light's specular and the Sum) is named, and nothing else fails.
 TEST(KnownDeviations, MesaLitExponentNamesEveryFailingTermOnFixedFunction) {
