@@ -14,6 +14,7 @@
 #include "deviations.hpp"
 #include "errors.hpp"
 #include "lighting.hpp"
+#include "common_isolate.hpp"
 #include "stability.hpp"
 #include "stability_f24.hpp"
 #include "tolerance.hpp"
@@ -603,6 +604,7 @@ namespace {
 
 /// Runs f(0..count-1) on `jobs` threads.
 template <class F> void parallelFor(size_t count, unsigned jobs, F&& f) {
+  jobs = gl::forkSafeThreads(jobs);  // 1 in sanitized builds (kForkUnsafeAllocator)
   jobs = std::max(1u, std::min<unsigned>(jobs, unsigned(std::max<size_t>(count, 1))));
   std::atomic<size_t> next{0};
   auto worker = [&] {

@@ -223,7 +223,8 @@ SweepResult runSweep(const std::vector<cases::Case>& all, const std::vector<Back
   }
   gl::setPersistentWorkers(o.persistent_workers);
   const gl::WorkerStats stats0 = gl::workerStats();
-  const unsigned jobs = o.jobs ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
+  // One case thread in sanitized builds (common_isolate.hpp: kForkUnsafeAllocator).
+  const unsigned jobs = gl::forkSafeThreads(o.jobs ? o.jobs : std::max(1u, std::thread::hardware_concurrency()));
 
   SweepResult res;
   for (Backend* b : evaluators) res.evaluators.push_back(b->id());

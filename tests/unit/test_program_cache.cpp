@@ -86,6 +86,9 @@ TEST_F(WorkersOn, TheUberShaderCompilesOnceForEveryState) {
 }
 
 TEST_F(WorkersOn, TwoThreadsRenderingAtOnceGetWhatOneThreadGets) {
+  if (gl::kForkUnsafeAllocator)
+    GTEST_SKIP() << "this sanitized build's allocator is not fork-safe (a worker forked while the other thread "
+                    "allocates may hang; common_isolate.hpp); the normal build runs it";
   std::vector<std::unique_ptr<Backend>> bs;
   for (auto& b : makeGlslBackends()) bs.push_back(std::move(b));
   for (auto& b : makeFixedFunctionBackends()) bs.push_back(std::move(b));

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "cases.hpp"
+#include "common_isolate.hpp"
 #include "common_worker.hpp"
 #include "errors.hpp"
 #include "evaluate_samples.hpp"
@@ -117,6 +118,9 @@ TEST_F(Workers, AreRecycledAfterSomeJobsAndOnePerConcurrentCaller) {
   EXPECT_EQ(render(e, 10), a);
   EXPECT_NE(render(e, 10), a) << "recycled after 2 jobs";
   gl::setWorkerRecycleJobs(0);
+  if (gl::kForkUnsafeAllocator)
+    GTEST_SKIP() << "the concurrent part: this sanitized build's allocator is not fork-safe (a worker forked "
+                    "while the other thread allocates may hang; common_isolate.hpp); the normal build runs it";
   std::string t1, t2;
   std::thread x([&] { t1 = render(e, 10); });
   std::thread y([&] { t2 = render(e, 20); });
