@@ -5,6 +5,7 @@
 #include <set>
 
 #include "check.hpp"
+#include "backend_glsl.hpp"
 #include "cli.hpp"
 #include "errors.hpp"
 #include "gl_errors.hpp"
@@ -163,6 +164,10 @@ GLP_REGISTER_COMMAND("backends", 90, [](CLI::App& app) -> std::function<int()> {
                   b->description().c_str(), why ? ": " : "", why ? why->c_str() : "");
       if (why) ++missing;
     }
+    std::printf("opt-in, by exact id only (not matched by globs):");
+    for (auto* make : {&makeUberGlslBackends, &makeRobustGlslBackends})
+      for (auto& b : make()) std::printf(" %s", b->id().c_str());
+    std::printf("\n");
     std::printf("planted GLSL bugs (append +bug-<name> to a glsl-* id):");
     for (auto& n : plantedBugNames()) std::printf(" %s", n.c_str());
     std::printf("\n");

@@ -15,8 +15,11 @@
 #include "cases.hpp"
 #include "common_isolate.hpp"
 #include "common_worker.hpp"
+#include "errors.hpp"
 #include "gl_skip.hpp"
 #include "scene.hpp"
+#include "selection.hpp"
+#include "test_sweep_util.hpp"
 
 namespace glp {
 namespace {
@@ -116,6 +119,40 @@ TEST(FastCompile, RendersAreBitIdentical) {
   EXPECT_GE(compared_passes, states.size() * 2);
   EXPECT_GT(compared_values, size_t(100000));
   RecordProperty("compared_passes", int(compared_passes));
+}
+
+// The uber-shader and robust GLSL variants are opt-in: taken by exact id, never by a glob.
+TEST(OptInEvaluators, AreTakenByExactIdOnly) {
+  BackendSelection uber = selectBackends("glsl-vertex-uber-llvmpipe");
+  ASSERT_EQ(uber.backends.size(), 1u);
+  EXPECT_EQ(uber.backends[0]->id(), "glsl-vertex-uber-llvmpipe");
+  BackendSelection robust = selectBackends("ff-osmesa-llvmpipe,glsl-fragment-robust-softpipe");
+  ASSERT_EQ(robust.backends.size(), 2u);
+  EXPECT_EQ(robust.backends[1]->id(), "glsl-fragment-robust-softpipe");
+  for (auto& b : selectBackends("glsl-*").backends) {
+    EXPECT_EQ(b->id().find("uber"), std::string::npos) << b->id();
+    EXPECT_EQ(b->id().find("robust"), std::string::npos) << b->id();
+  }
+  try {
+    selectBackends("glsl-vertex-uber");
+    FAIL() << "a prefix is not an id";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("opt-in, by exact id: glsl-vertex-uber-llvmpipe"), std::string::npos) << e.what();
+  }
+}
+
+// `sweep --fast-compile` says what it changed, and the renders it checks still pass.
+TEST(FastCompile, TheSweepNamesTheSettingAndItsStatesPass) {
+  const sweep_test::CliRun r = sweep_test::glparity(
+      "sweep --no-corpus --no-families --random 6 --seed 5 --backends glsl-vertex-llvmpipe --fast-compile "
+      "--reduce none --images 0 --out " + ::testing::TempDir() + "/fast-compile-sweep");
+  if (r.out.find("unavailable") != std::string::npos) GLP_SKIP_WITHOUT_GL(r.out);
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("Mesa gallivm: GALLIVM_PERF=nopt (--fast-compile"), std::string::npos) << r.out;
+  const sweep_test::CliRun plain = sweep_test::glparity(
+      "sweep --no-corpus --no-families --random 1 --seed 5 --backends reference-float --reduce none --images 0 --out " +
+      ::testing::TempDir() + "/plain-sweep", "env -u GALLIVM_PERF");
+  EXPECT_EQ(plain.out.find("GALLIVM_PERF"), std::string::npos) << plain.out;
 }
 
 }  // namespace

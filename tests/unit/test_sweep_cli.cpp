@@ -77,7 +77,13 @@ TEST_F(SweepCli, JunitAndCsvHaveEveryCaseTimesEvaluator) {
                             "' --junit '" + path("j.xml") + "' --csv '" + path("r.csv") + "'");
   ASSERT_EQ(r.code, 0) << r.out;
   const size_t cases = lines(glparity("list --no-corpus 'lighting.*'").out).size();
-  const size_t evaluators = lines(glparity("backends --backends 'reference-*'").out).size() - 1;  // minus the bug line
+  size_t evaluators = 0;  // the evaluator lines ("<id>  available|unavailable  ..."), not the notes after them
+  for (const std::string& l : lines(glparity("backends --backends 'reference-*'").out)) {
+    std::istringstream w(l);
+    std::string id, status;
+    w >> id >> status;
+    evaluators += status == "available" || status == "unavailable";
+  }
   const std::string x = readText(path("j.xml"));
   size_t testcases = 0;
   for (size_t p = x.find("<testcase "); p != std::string::npos; p = x.find("<testcase ", p + 1)) ++testcases;
