@@ -15,6 +15,8 @@
 #include <cctype>
 
 #include <gtest/gtest.h>
+
+#include "cli_run.hpp"
 #include <nlohmann/json.hpp>
 
 namespace glp {
@@ -47,15 +49,10 @@ std::string quote(const std::string& s) {
 CliResult glparity(const std::string& args, const fs::path& err_file) {
   const std::string cmd = quote(GLP_CLI_PATH) + " " + args + " 2>" + quote(err_file.string());
   CliResult r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int st = pclose(p);
-  if (WIFEXITED(st)) r.code = WEXITSTATUS(st);
-  // popen runs /bin/sh -c: a signal in glparity shows as the shell's exit 128 + N.
-  if (WIFEXITED(st) && r.code > 128) r.signal = r.code - 128;
+  const test::CliRun s = test::runShell(cmd);  // a signal shows as the shell's exit 128 + N
+  r.code = s.code;
+  r.signal = s.signal;
+  r.out = s.out;
   r.err = slurp(err_file);
   return r;
 }

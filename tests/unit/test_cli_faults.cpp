@@ -11,6 +11,8 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+
+#include "cli_run.hpp"
 #include <nlohmann/json.hpp>
 
 #include "gl_skip.hpp"
@@ -22,22 +24,9 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-struct CliResult {
-  int code = -1;
-  std::string out;
-};
+using CliResult = test::CliRun;
 
-CliResult glparity(const std::string& env, const std::string& args) {
-  CliResult r;
-  FILE* p = popen((env + " '" + std::string(GLP_CLI_PATH) + "' " + args + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int st = pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+CliResult glparity(const std::string& env, const std::string& args) { return test::glparity(args, env); }
 
 // glvnd finds no EGL vendor library: EGL is there but can make no display.
 const char* kNoEgl = "__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent/egl_vendor.json";

@@ -15,6 +15,8 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+
+#include "cli_run.hpp"
 #include <nlohmann/json.hpp>
 
 #include "gl_errors.hpp"
@@ -159,22 +161,8 @@ TEST(GlErrors, GlslEvaluatorsAreNotProbed) {
   EXPECT_NE(rep.not_probed[0].find("glsl-vertex-llvmpipe"), std::string::npos);
 }
 
-struct CliResult {
-  int code = -1;
-  std::string out;
-};
-
-CliResult glparity(const std::string& args) {
-  CliResult r;
-  FILE* p = popen(("'" + std::string(GLP_CLI_PATH) + "' " + args + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int st = pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+using CliResult = test::CliRun;
+using test::glparity;
 
 class GlErrorsCli : public GlErrorsGl {};
 

@@ -3,6 +3,8 @@
 // whose behaviour is known and the robust variant's repairs.
 #include <gtest/gtest.h>
 
+#include "cli_run.hpp"
+
 #include <cfloat>
 #include <cmath>
 #include <cstdio>
@@ -567,14 +569,9 @@ TEST_F(StabilityGl, TheRobustVariantRepairsTheMagnitudeCases) {
 // ---- the command --------------------------------------------------------------------------------
 
 std::string runCli(const std::string& args, int* status) {
-  const std::string cmd = "'" + std::string(GLP_CLI_PATH) + "' " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int st = pclose(p);
-  *status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return out;
+  const test::CliRun r = test::glparity(args);
+  *status = r.code;
+  return r.out;
 }
 
 TEST(StabilityCli, WritesJsonPlotsAndTables) {

@@ -1,5 +1,6 @@
 // Helpers of the sweep tests that run the glparity executable.
 #pragma once
+#include "cli_run.hpp"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -19,24 +20,8 @@ namespace glp::sweep_test {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int code = -1;
-  std::string out;  // stdout + stderr
-};
-
-/// Runs `glparity ARGS` (the shell sees ARGS), with `env` assignments in front.
-inline CliRun glparity(const std::string& args, const std::string& env = "") {
-  const std::string cmd = env + (env.empty() ? "" : " ") + "'" + std::string(GLP_CLI_PATH) + "' " + args + " 2>&1";
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int st = pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+using test::CliRun;
+using test::glparity;  // stdout + stderr
 
 inline std::string readText(const fs::path& p) {
   std::ifstream f(p, std::ios::binary);

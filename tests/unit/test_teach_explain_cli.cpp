@@ -8,6 +8,8 @@
 #include <cstdio>
 
 #include <gtest/gtest.h>
+
+#include "cli_run.hpp"
 #include <nlohmann/json.hpp>
 
 #include "gl_skip.hpp"
@@ -39,13 +41,11 @@ CliRun glparity(const std::string& args) {
   const std::string errfile = testing::TempDir() + "/teach_explain_stderr_" + std::to_string(::getpid());
   const std::string cmd = "'" + std::string(GLP_CLI_PATH) + "' " + args + " 2>'" + errfile + "'";
   CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
+  const test::CliRun s = test::runShell(cmd);
+  r.code = s.code;
+  r.out = s.out;
   std::array<char, 4096> buf;
   size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int st = pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   if (FILE* f = std::fopen(errfile.c_str(), "r")) {
     while ((n = fread(buf.data(), 1, buf.size(), f)) > 0) r.err.append(buf.data(), n);
     std::fclose(f);

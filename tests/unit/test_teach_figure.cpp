@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include "cli_run.hpp"
+
 #include "errors.hpp"
 #include "gl_skip.hpp"
 #include "selection.hpp"
@@ -37,15 +39,9 @@ class TeachFiles : public testing::Test {
 };
 
 int run(const std::string& args, std::string* out = nullptr) {
-  FILE* p = popen(("'" + std::string(GLP_CLI_PATH) + "' " + args + " 2>&1").c_str(), "r");
-  if (!p) return -1;
-  std::string text;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) text.append(buf.data(), n);
-  const int st = pclose(p);
-  if (out) *out = text;
-  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  const test::CliRun r = test::glparity(args);
+  if (out) *out = r.out;
+  return r.code;
 }
 
 TEST(Canvas, LabelsAreSpelledInAscii) {

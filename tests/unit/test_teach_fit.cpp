@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "cli_run.hpp"
+
 #include "errors.hpp"
 #include "teach_fit.hpp"
 
@@ -106,15 +108,9 @@ TEST(FitBlinn, RefusesWhatCannotBeFitted) {
 }
 
 TEST(FitBlinnCli, PrintsTheFittedExponent) {
-  const std::string cmd = "'" + std::string(GLP_CLI_PATH) + "' fit-blinn --phong 23 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  ASSERT_NE(p, nullptr);
-  std::string out;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
-  const int st = pclose(p);
-  ASSERT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << out;
+  const test::CliRun r = test::glparity("fit-blinn --phong 23");
+  const std::string& out = r.out;
+  ASSERT_EQ(r.code, 0) << out;
   const size_t at = out.find("best Blinn exponent: s = ");
   ASSERT_NE(at, std::string::npos) << out;
   const double s = std::stod(out.substr(at + 25));

@@ -13,6 +13,8 @@
 
 #include <gtest/gtest.h>
 
+#include "cli_run.hpp"
+
 #include "common_draw.hpp"
 #include "evaluate_samples.hpp"
 #include "gl_skip.hpp"
@@ -29,15 +31,9 @@ std::string testScene(const std::string& name) { return std::string(GLP_TEST_DIR
 std::string defaultScene() { return std::string(GLP_SOURCE_DIR) + "/scenes/default.json"; }
 
 int sh(const std::string& cmd, std::string* out = nullptr) {
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) return -1;
-  std::array<char, 4096> buf;
-  size_t n;
-  std::string text;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) text.append(buf.data(), n);
-  const int st = pclose(p);
-  if (out) *out = text;
-  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  const test::CliRun r = test::runShell(cmd + " 2>&1");
+  if (out) *out = r.out;
+  return r.code;
 }
 
 bool haveCompiler() { return sh("command -v cc >/dev/null") == 0; }

@@ -17,6 +17,8 @@
 #include <typeinfo>
 
 #include <gtest/gtest.h>
+
+#include "cli_run.hpp"
 #include <nlohmann/json.hpp>
 
 #include "backend_fixed.hpp"
@@ -337,22 +339,8 @@ TEST(TimingTool, UnknownVariantIsBadInput) {
   EXPECT_THROW(timing::runTiming(scenes, o), InputError);
 }
 
-struct CliRun {
-  int code = -1;
-  std::string out;
-};
-CliRun glparity(const std::string& args, const std::string& env = "") {
-  const std::string cmd = env + (env.empty() ? "" : " ") + "'" + std::string(GLP_CLI_PATH) + "' " + args + " 2>&1";
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int st = pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+using test::CliRun;
+using test::glparity;
 
 TEST(TimingCli, WritesTableCsvJsonAndPlot) {
   const fs::path dir = fs::temp_directory_path() / ("glp-timing-" + std::to_string(::getpid()));
