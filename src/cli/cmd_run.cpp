@@ -5,7 +5,6 @@
 #include <set>
 
 #include "check.hpp"
-#include "backend_glsl.hpp"
 #include "cli.hpp"
 #include "errors.hpp"
 #include "gl_errors.hpp"
@@ -165,8 +164,7 @@ GLP_REGISTER_COMMAND("backends", 90, [](CLI::App& app) -> std::function<int()> {
       if (why) ++missing;
     }
     std::printf("opt-in, by exact id only (not matched by globs):");
-    for (auto* make : {&makeUberGlslBackends, &makeRobustGlslBackends})
-      for (auto& b : make()) std::printf(" %s", b->id().c_str());
+    for (auto& b : makeOptInBackends()) std::printf(" %s", b->id().c_str());
     std::printf("\n");
     std::printf("planted GLSL bugs (append +bug-<name> to a glsl-* id):");
     for (auto& n : plantedBugNames()) std::printf(" %s", n.c_str());

@@ -57,8 +57,7 @@ void copyText(char* dst, size_t cap, const std::string& s) {
 
 /// The child's whole life: environment, body, report, _exit (no atexit handlers,
 /// no stdio flush of buffers copied from the parent, no static destructors).
-[[noreturn]] void childMain(const IsolateOptions& o, const std::vector<std::pair<std::string, std::string>>& driver_env,
-                            Header* h, float* data, size_t count,
+[[noreturn]] void childMain(const IsolateOptions& o, Header* h, float* data, size_t count,
                             const std::function<void(ChildOutput&)>& body) {
   prctl(PR_SET_PDEATHSIG, SIGKILL);  // never outlive the parent
   const rlimit no_core{0, 0};
@@ -66,7 +65,6 @@ void copyText(char* dst, size_t cap, const std::string& s) {
   int state = kDone;
   try {
     applyEnvironment(o.env);
-    applyEnvironment(driver_env);
     ChildOutput out;
     out.data = data;
     out.count = count;
@@ -108,6 +106,12 @@ std::vector<std::pair<std::string, std::string>> driverEnvironment() {
   return driverEnvStore();
 }
 
+IsolateOptions withDriverEnvironment(const IsolateOptions& o) {
+  IsolateOptions r = o;
+  for (auto& kv : driverEnvironment()) r.env.push_back(std::move(kv));
+  return r;
+}
+
 void applyEnvironment(const std::vector<std::pair<std::string, std::string>>& env) {
   for (const auto& [name, value] : env) {
     if (value.empty()) unsetenv(name.c_str());
@@ -115,8 +119,9 @@ void applyEnvironment(const std::vector<std::pair<std::string, std::string>>& en
   }
 }
 
-IsolatedResult runIsolated(const IsolateOptions& o, size_t float_count,
+IsolatedResult runIsolated(const IsolateOptions& options, size_t float_count,
                            const std::function<void(ChildOutput&)>& body) {
+  const IsolateOptions o = withDriverEnvironment(options);
   const size_t bytes = kDataOffset + float_count * sizeof(float);
   void* mem = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
   if (mem == MAP_FAILED)
@@ -131,10 +136,9 @@ IsolatedResult runIsolated(const IsolateOptions& o, size_t float_count,
   h->state.store(kRunning);
   float* data = reinterpret_cast<float*>(static_cast<char*>(mem) + kDataOffset);
 
-  const auto driver_env = driverEnvironment();  // read here: the child must not lock
   const pid_t pid = fork();
   if (pid < 0) throw BackendError(o.backend, std::string("fork failed: ") + std::strerror(errno));
-  if (pid == 0) childMain(o, driver_env, h, data, float_count, body);
+  if (pid == 0) childMain(o, h, data, float_count, body);
 
   // Parent: poll until the child exits or the deadline passes.
   using clock = std::chrono::steady_clock;

@@ -51,10 +51,13 @@ struct IsolateOptions {
 /// it was forked with. Thread-safe.
 void setDriverEnvironment(std::vector<std::pair<std::string, std::string>> env);
 std::vector<std::pair<std::string, std::string>> driverEnvironment();
-/// setenv / unsetenv (empty value) for each entry, in order: a child's first step,
-/// with its evaluator's env and the driverEnvironment() the parent read before the fork
-/// (a child never takes the lock: another thread of the parent may have held it).
+/// setenv / unsetenv (empty value) for each entry, in order: a child's first step.
 void applyEnvironment(const std::vector<std::pair<std::string, std::string>>& env);
+
+/// `o` with driverEnvironment() appended to its env. Every fork site calls it in the
+/// parent before forking, so a child never takes the lock (another thread of the
+/// parent may have held it at the fork) and applies only its options' env.
+IsolateOptions withDriverEnvironment(const IsolateOptions& o);
 
 /// What the callable fills in the child.
 struct ChildOutput {

@@ -186,13 +186,6 @@ ReadResult readMessage(int fd, std::vector<char>& bytes, const clock_type::time_
 
 // ---- the child ------------------------------------------------------------------
 
-/// `o` with driverEnvironment() appended to its env, read in the parent before a fork.
-IsolateOptions withDriverEnvironment(const IsolateOptions& o) {
-  IsolateOptions r = o;
-  for (auto& kv : driverEnvironment()) r.env.push_back(std::move(kv));
-  return r;
-}
-
 void childSetup(const IsolateOptions& o, int keep_fd) {
   prctl(PR_SET_PDEATHSIG, SIGKILL);  // never outlive the parent
   const rlimit no_core{0, 0};
@@ -201,7 +194,7 @@ void childSetup(const IsolateOptions& o, int keep_fd) {
   // see the parent's end close.
   for (int fd = 3; fd < 1024; ++fd)
     if (fd != keep_fd) ::close(fd);
-  applyEnvironment(o.env);  // the evaluator's, then the driver environment (withDriverEnvironment)
+  applyEnvironment(o.env);  // the evaluator's and the driver environment (withDriverEnvironment)
 }
 
 // The context a worker keeps, and what lives with it.

@@ -27,6 +27,12 @@ std::string knownList(const std::vector<std::string>& ids) {
 
 }  // namespace
 
+std::vector<std::unique_ptr<Backend>> makeOptInBackends() {
+  std::vector<std::unique_ptr<Backend>> v = makeUberGlslBackends();
+  for (auto& b : makeRobustGlslBackends()) v.push_back(std::move(b));
+  return v;
+}
+
 std::vector<std::string> plantedBugNames() {
   std::vector<std::string> v;
   for (GlslBug b : kAllBugs) v.push_back(glslBugName(b));
@@ -96,8 +102,7 @@ BackendSelection selectBackends(const std::string& spec_in) {
     if (!matched) {
       // Opt-in evaluators (the uber-shader and robust GLSL variants) are taken by their
       // exact id only, so that a glob such as glsl-* keeps meaning the project's GLSL.
-      std::vector<std::unique_ptr<Backend>> opt_in = makeUberGlslBackends();
-      for (auto& b : makeRobustGlslBackends()) opt_in.push_back(std::move(b));
+      std::vector<std::unique_ptr<Backend>> opt_in = makeOptInBackends();
       std::vector<std::string> opt_ids;
       for (auto& b : opt_in) {
         opt_ids.push_back(b->id());

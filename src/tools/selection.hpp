@@ -22,6 +22,10 @@ struct BackendSelection {
 };
 BackendSelection selectBackends(const std::string& spec);
 
+/// The opt-in evaluators, taken by exact id only (never by a glob): the uber-shader and
+/// robust GLSL variants (backend_glsl.hpp).
+std::vector<std::unique_ptr<Backend>> makeOptInBackends();
+
 /// Every known planted-bug name ("specular-without-facing-test", ...).
 std::vector<std::string> plantedBugNames();
 
