@@ -19,6 +19,7 @@ using Type = GlslUniform::Type;
 const char* typeName(Type t) {
   switch (t) {
     case Type::Bool: return "bool";
+    case Type::Int: return "int";
     case Type::Float: return "float";
     case Type::Vec3: return "vec3";
     case Type::Vec4: return "vec4";
@@ -390,10 +391,10 @@ GlslProgramSource Generator::run() {
 
 // ---- the uber-shader variant (GlslOptions::uber) -----------------------------------
 //
-// The same twins of lighting.glsl, called for all eight lights, each behind its
-// u_lightN_enabled; every choice the specialized generator makes from the state is a
-// uniform here (the names of glsl_uniforms.cpp). The state never changes the source,
-// so every scene and pass shares one program.
+// The same twins of lighting.glsl; every choice the specialized generator makes from
+// the state is a uniform here (the names of glsl_uniforms.cpp). The lights of a pass
+// are packed into u_L[0 .. u_nlights-1] and lit in a loop (GlslOptions::uber). The
+// state never changes the source, so every scene and pass shares one program.
 
 GlslProgramSource uberProgram(const GlslOptions& o) {
   if (o.interpolation != GlslOptions::Interpolation::Flat)
@@ -402,7 +403,7 @@ GlslProgramSource uberProgram(const GlslOptions& o) {
   std::vector<GlslUniform> lighting = {
       {"u_clamp", Type::Bool}, {"u_rescale", Type::Bool}, {"u_normalize", Type::Bool},
       {"u_two_side", Type::Bool}, {"u_local_viewer", Type::Bool}, {"u_phong", Type::Bool},
-      {"u_separate_specular", Type::Bool}, {"u_scene_ambient", Type::Vec3}};
+      {"u_separate_specular", Type::Bool}, {"u_scene_ambient", Type::Vec3}, {"u_nlights", Type::Int}};
   for (const char* face : {"front", "back"}) {
     const std::string f = std::string("u_") + face + "_";
     for (auto [name, t] : {std::pair{"ambient", Type::Vec3}, {"diffuse", Type::Vec4}, {"specular", Type::Vec3},
@@ -411,28 +412,28 @@ GlslProgramSource uberProgram(const GlslOptions& o) {
                            {"track_emission", Type::Bool}})
       lighting.push_back({f + name, t});
   }
-  for (int i = 0; i < kMaxLights; ++i) {
-    const std::string u = "u_light" + std::to_string(i) + "_";
-    for (auto [name, t] : {std::pair{"enabled", Type::Bool}, {"cutoff180", Type::Bool}, {"position", Type::Vec4},
-                           {"spot_direction", Type::Vec3}, {"cos_cutoff", Type::Float},
-                           {"spot_exponent", Type::Float}, {"k", Type::Vec3}, {"ambient", Type::Vec3},
-                           {"diffuse", Type::Vec3}, {"specular", Type::Vec3}})
-      lighting.push_back({u + name, t});
-  }
+  // The light slots: declared as one array of structs (light_decl), valued per member.
+  const std::vector<std::pair<const char*, Type>> members = {
+      {"position", Type::Vec4}, {"spot_direction", Type::Vec3}, {"cutoff180", Type::Bool},
+      {"cos_cutoff", Type::Float}, {"spot_exponent", Type::Float}, {"k", Type::Vec3},
+      {"ambient", Type::Vec3}, {"diffuse", Type::Vec3}, {"specular", Type::Vec3}};
+  std::string light_decl = "struct UberLight {\n";
+  for (auto [name, t] : members) light_decl += std::string("  ") + typeName(t) + " " + name + ";\n";
+  light_decl += "};\nuniform UberLight u_L[" + std::to_string(kMaxLights) + "];\n";
+  std::vector<GlslUniform> slots;
+  for (int i = 0; i < kMaxLights; ++i)
+    for (auto [name, t] : members) slots.push_back({"u_L[" + std::to_string(i) + "]." + name, t});
   std::string shade =
       "struct Face { vec3 a_cm; vec3 d_cm; vec3 s_cm; float shininess; };\n\n"
-      "void uberLight(vec3 V, vec3 n, vec3 to_eye, Face f, bool enabled, vec4 position, vec3 spot_direction,\n"
-      "               bool cutoff180, float cos_cutoff, float spot_exponent, vec3 k, vec3 ambient,\n"
-      "               vec3 diffuse, vec3 specular, inout vec3 pri, inout vec3 sec) {\n"
-      "  if (!enabled) return;\n"
+      "void uberLight(vec3 V, vec3 n, vec3 to_eye, Face f, UberLight L, inout vec3 pri, inout vec3 sec) {\n"
       "  float d;\n"
-      "  vec3 vp = lightVector(position, V, d);\n"
-      "  float att_spot = attenuationFactor(position.w != 0.0, k.x, k.y, k.z, d) *\n"
-      "                   spotFactor(dot(-vp, spot_direction), cos_cutoff, spot_exponent, cutoff180);\n"
+      "  vec3 vp = lightVector(L.position, V, d);\n"
+      "  float att_spot = attenuationFactor(L.position.w != 0.0, L.k.x, L.k.y, L.k.z, d) *\n"
+      "                   spotFactor(dot(-vp, L.spot_direction), L.cos_cutoff, L.spot_exponent, L.cutoff180);\n"
       "  float n_dot_vp = dot(n, vp);\n"
-      "  pri += att_spot * (f.a_cm * ambient) + att_spot * max(n_dot_vp, 0.0) * (f.d_cm * diffuse);\n"
+      "  pri += att_spot * (f.a_cm * L.ambient) + att_spot * max(n_dot_vp, 0.0) * (f.d_cm * L.diffuse);\n"
       "  float n_dot_h = u_phong ? dot(reflectVector(n, vp), to_eye) : dot(n, halfVector(vp, V, u_local_viewer));\n"
-      "  vec3 s = att_spot * specularFactor(n_dot_vp, max(n_dot_h, 0.0), f.shininess) * (f.s_cm * specular);\n"
+      "  vec3 s = att_spot * specularFactor(n_dot_vp, max(n_dot_h, 0.0), f.shininess) * (f.s_cm * L.specular);\n"
       "  if (u_separate_specular) sec += s; else pri += s;\n"
       "}\n\n"
       "vec4 shade(vec3 V, vec3 n, vec4 color, bool back) {\n"
@@ -449,18 +450,11 @@ GlslProgramSource uberProgram(const GlslOptions& o) {
       "  float alpha = td ? color.a : m_diffuse.a;\n"
       "  vec3 pri = (te ? color.rgb : (back ? u_back_emission : u_front_emission)) + f.a_cm * u_scene_ambient;\n"
       "  vec3 sec = vec3(0.0);\n"
-      "  vec3 to_eye = u_local_viewer ? normalizeVec(-V) : vec3(0.0, 0.0, 1.0);\n";
-  for (int i = 0; i < kMaxLights; ++i) {
-    const std::string u = "u_light" + std::to_string(i) + "_";
-    shade += "  uberLight(V, n, to_eye, f, " + u + "enabled, " + u + "position, " + u + "spot_direction, " + u +
-             "cutoff180, " + u + "cos_cutoff, " + u + "spot_exponent, " + u + "k, " + u + "ambient, " + u +
-             "diffuse, " + u + "specular, pri, sec);\n";
-  }
-  shade +=
+      "  vec3 to_eye = u_local_viewer ? normalizeVec(-V) : vec3(0.0, 0.0, 1.0);\n"
+      "  for (int i = 0; i < u_nlights; ++i) uberLight(V, n, to_eye, f, u_L[i], pri, sec);\n"
       "  if (u_clamp) return vec4(clamp(clamp(pri, 0.0, 1.0) + clamp(sec, 0.0, 1.0), 0.0, 1.0), clamp(alpha, 0.0, 1.0));\n"
       "  return vec4(pri + sec, alpha);\n"
       "}\n\n";
-
   const std::vector<GlslUniform> vertex_uniforms = {{"u_clipFromObject", Type::Mat4},
                                                     {"u_eyeFromObject", Type::Mat4},
                                                     {"u_eyeFromObjectInv", Type::Mat3}};
@@ -477,8 +471,10 @@ GlslProgramSource uberProgram(const GlslOptions& o) {
   if (per_vertex) {
     vs_io += "flat out vec4 v_front;\nflat out vec4 v_back;\n";
     fs_io += "flat in vec4 v_front;\nflat in vec4 v_back;\n";
+    // The back colour in a loop that turns only with two-sided lighting (see uber).
     vs_main += "  v_front = shade(V, n, in_color, false);\n"
-               "  v_back = u_two_side ? shade(V, -n, in_color, true) : v_front;\n";
+               "  v_back = v_front;\n"
+               "  for (int side = 0; side < int(u_two_side); ++side) v_back = shade(V, -n, in_color, true);\n";
     fs_two_side = "uniform bool u_two_side;\n";
     fs_main += "  out_color = (u_two_side && !gl_FrontFacing) ? v_back : v_front;\n";
     vs_body = shade;
@@ -487,8 +483,8 @@ GlslProgramSource uberProgram(const GlslOptions& o) {
     fs_io += "flat in vec3 v_position_eye;\nflat in vec3 v_normal_eye;\nflat in vec4 v_color;\n";
     vs_main += "  v_position_eye = V;\n  v_normal_eye = n;\n  v_color = in_color;\n";
     fs_main += "  vec3 V = v_position_eye, n = v_normal_eye;\n"
-               "  out_color = (u_two_side && !gl_FrontFacing) ? shade(V, -n, v_color, true)\n"
-               "                                             : shade(V, n, v_color, false);\n";
+               "  bool back = u_two_side && !gl_FrontFacing;\n"
+               "  out_color = shade(V, back ? -n : n, v_color, back);\n";
     fs_body = shade;
   }
   vs_main += "  gl_Position = u_clipFromObject * vec4(in_position_obj, 1.0);\n}\n";
@@ -503,13 +499,14 @@ GlslProgramSource uberProgram(const GlslOptions& o) {
   const std::string vs_code = vs_body + vs_main;
   // Per fragment the vertex stage still transforms the normal: its two switches too.
   const std::string vs_normal_switches = per_vertex ? "" : "uniform bool u_rescale;\nuniform bool u_normalize;\n";
-  out.vertex = header + vs_io + declare(vs_uniforms) + vs_normal_switches + "\n" + twinsUsedBy(vs_code, o.robust) +
-               vs_code;
+  out.vertex = header + vs_io + declare(vs_uniforms) + (per_vertex ? light_decl : "") + vs_normal_switches + "\n" +
+               twinsUsedBy(vs_code, o.robust) + vs_code;
   const std::string fs_code = fs_body + fs_main;
-  out.fragment = header + fs_io + (per_vertex ? fs_two_side : declare(lighting)) + "\n" +
+  out.fragment = header + fs_io + (per_vertex ? fs_two_side : declare(lighting) + light_decl) + "\n" +
                  twinsUsedBy(fs_code, o.robust) + fs_code;
   out.uniforms = vertex_uniforms;
   out.uniforms.insert(out.uniforms.end(), lighting.begin(), lighting.end());
+  out.uniforms.insert(out.uniforms.end(), slots.begin(), slots.end());
   out.uses_color = true;
   out.key = std::string(per_vertex ? "uber-vertex-" : "uber-fragment-") + hexHash(out.vertex + '\0' + out.fragment);
   return out;

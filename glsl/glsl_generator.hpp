@@ -54,24 +54,29 @@ struct GlslOptions {
   /// ~1e-19), a zero vector normalizes to zero instead of NaN, pow guarded (x^0 = 1,
   /// 0^e = 0). Used by `glparity stability` to show what robustness repairs and costs.
   bool robust = false;
-  /// The uber-shader variant (`glparity timing`): one program for every state, with
-  /// every feature behind a uniform (all eight lights, directional or positional,
+  /// The uber-shader variant (`glparity timing`, `sweep`'s fastest GLSL): one program
+  /// for every state, with every feature behind a uniform (directional or positional,
   /// attenuation, spot, local viewer, Phong or Blinn, two-sided lighting, colour
   /// material per face and property, separate specular, GL_NORMALIZE and
   /// GL_RESCALE_NORMAL), against the specialized program that leaves out what the state
-  /// does not use. Samples mode only (Interpolation::Flat); planted bugs do not apply.
+  /// does not use. The lights a pass needs (enabled, some colour non-zero) are packed
+  /// into the uniform array u_L[0 .. u_nlights-1] and lit in a loop of that many
+  /// iterations, and the back face is shaded in a loop of int(u_two_side) iterations:
+  /// llvmpipe runs both sides of an if under a mask, a loop only as often as it turns,
+  /// so a term pass lights one light, not eight. Samples mode only
+  /// (Interpolation::Flat); planted bugs do not apply.
   bool uber = false;
 };
 
 /// A uniform the generated program declares.
 struct GlslUniform {
-  enum class Type { Bool, Float, Vec3, Vec4, Mat3, Mat4 };
+  enum class Type { Bool, Int, Float, Vec3, Vec4, Mat3, Mat4 };
   std::string name;
   Type type = Type::Float;
 };
 
 /// A uniform's value for one pass (column-major for matrices; `value.size()` is
-/// 1, 1, 3, 4, 9 or 16 by type; Bool is 0 or 1).
+/// 1, 1, 1, 3, 4, 9 or 16 by type; Bool is 0 or 1, Int a small whole number).
 struct GlslUniformValue {
   std::string name;
   GlslUniform::Type type = GlslUniform::Type::Float;

@@ -38,6 +38,8 @@ glm::vec3 spotDirectionEye(const Light& light, const dmat4& eyeFromLight) {
 namespace {
 
 using Type = GlslUniform::Type;
+
+bool isZero3(const dvec4& c) { return c.r == 0.0 && c.g == 0.0 && c.b == 0.0; }
 using Values = std::map<std::string, std::pair<Type, std::vector<float>>>;
 
 std::vector<float> f3(const dvec4& c) { return {float(c.x), float(c.y), float(c.z)}; }
@@ -98,9 +100,29 @@ Values allValues(const LightingState& s, const dmat4& eyeFromObject, const dmat4
     v[u + "ambient"] = {Type::Vec3, f3(L.ambient)};
     v[u + "diffuse"] = {Type::Vec3, f3(L.diffuse)};
     v[u + "specular"] = {Type::Vec3, f3(L.specular)};
-    v[u + "enabled"] = flag(L.enabled);
     v[u + "cutoff180"] = flag(L.spot_cutoff == 180.0);
   }
+  // The uber-shader's light slots (GlslOptions::uber): the lights this pass needs,
+  // packed. A light is left out when disabled, or when its colours are all zero in this
+  // pass (every other light of a term pass): its terms are 0 * factor = 0 then, except
+  // where a factor exceeds FLT_MAX (0 * Inf), and such samples are ambiguous
+  // (kFloatRange, src/report/tolerance.hpp), where any value is accepted. Unused slots
+  // repeat slot 0's values (never read).
+  int slot = 0;
+  const auto fill = [&](int s_index, int light) {
+    const std::string from = "u_light" + std::to_string(light) + "_";
+    const std::string to = "u_L[" + std::to_string(s_index) + "].";
+    for (const char* m : {"position", "spot_direction", "cutoff180", "cos_cutoff", "spot_exponent", "k", "ambient",
+                          "diffuse", "specular"})
+      v[to + m] = v.at(from + m);
+  };
+  for (int i = 0; i < kMaxLights; ++i) {
+    const Light& L = s.lights[i];
+    if (!L.enabled || (isZero3(L.ambient) && isZero3(L.diffuse) && isZero3(L.specular))) continue;
+    fill(slot++, i);
+  }
+  v["u_nlights"] = {Type::Int, {float(slot)}};
+  for (int k = slot; k < kMaxLights; ++k) fill(k, 0);
   return v;
 }
 

@@ -193,6 +193,7 @@ void setUniforms(const Api& g, const Program& p, const std::vector<GlslUniformVa
     if (loc < 0) continue;
     switch (v.type) {
       case T::Bool: g.Uniform1i(loc, v.value[0] != 0.0f ? 1 : 0); break;
+      case T::Int: g.Uniform1i(loc, GLint(v.value[0])); break;
       case T::Float: g.Uniform1f(loc, v.value[0]); break;
       case T::Vec3: g.Uniform3fv(loc, 1, v.value.data()); break;
       case T::Vec4: g.Uniform4fv(loc, 1, v.value.data()); break;

@@ -625,7 +625,9 @@ TEST(StabilityCli, WholeCatalogueWithTheDefaultEvaluators) {
     for (const auto& c : j["cases"])
       if (c["name"] == "shininess-0-attenuated")
         for (const auto& e : c["evaluators"])
-          if (e["id"] == ff) EXPECT_EQ(e["deviation_names"], nlohmann::json::array({"mesa-ff-shininess0-lit-exponent"}));
+          if (e["id"] == ff) {
+            EXPECT_EQ(e["deviation_names"], nlohmann::json::array({"mesa-ff-shininess0-lit-exponent"}));
+          }
   }
   for (const char* c : {"magnitude-position", "magnitude-light-position", "magnitude-light-direction", "vertex-at-light"}) {
     const std::string plain = v[c]["glsl-vertex-llvmpipe"], robust = v[c]["glsl-vertex-robust-llvmpipe"];

@@ -221,6 +221,48 @@ TEST(UberShader, OneProgramForEveryStateWithEveryUniformValued) {
   EXPECT_THROW(generateGlsl(defaultLightingState(), smooth), std::invalid_argument);
 }
 
+/// The uber-shader lights only what a pass needs: its u_L slots hold the enabled
+/// lights with some non-zero colour in that pass, in index order, and u_nlights counts
+/// them, so a term pass loops once and the emission pass not at all.
+TEST(UberShader, APassLoopsOverTheLightsItNeedsOnly) {
+  LightingState st = defaultLightingState();
+  st.lights[0].enabled = false;
+  for (int i : {1, 4, 6}) {
+    st.lights[i].enabled = true;
+    st.lights[i].diffuse = dvec4(0.5, 0.25, 0.125, 1);
+    st.lights[i].position = dvec4(i, 1, 2, 1);
+  }
+  st.lights[6].ambient = st.lights[6].diffuse = st.lights[6].specular = dvec4(0, 0, 0, 1);  // enabled, dark
+  st.front.emission = dvec4(0.1, 0.2, 0.3, 1);
+  GlslOptions o;
+  o.uber = true;
+  const GlslProgramSource p = generateGlsl(st, o);
+  const dmat4 eye(1.0), clip(1.0);
+  auto value = [](const std::vector<GlslUniformValue>& vs, const std::string& name) {
+    for (const GlslUniformValue& v : vs)
+      if (v.name == name) return v.value;
+    ADD_FAILURE() << "no uniform " << name;
+    return std::vector<float>{};
+  };
+  std::map<std::string, int> nlights;
+  for (const Pass& pass : makePasses(st)) {
+    const std::vector<GlslUniformValue> vs = glslUniformValues(p, pass.state, eye, clip, pass.clamp);
+    nlights[pass.term.label()] = int(value(vs, "u_nlights").at(0));
+    if (pass.term.light >= 0) {  // the one slot is this light: its eye-space position
+      const std::vector<float> pos = value(vs, "u_L[0].position");
+      ASSERT_EQ(pos.size(), 4u);
+      EXPECT_EQ(pos[0], float(pass.term.light)) << pass.term.label();
+    }
+  }
+  ASSERT_EQ(nlights.count("emission") + nlights.count("light1.diffuse") + nlights.count("light4.diffuse"), 3u);
+  EXPECT_EQ(nlights["emission"], 0);
+  EXPECT_EQ(nlights["light1.diffuse"], 1);
+  EXPECT_EQ(nlights["light4.diffuse"], 1);
+  EXPECT_EQ(nlights["sum"], 2);  // lights 1 and 4; not the dark 6
+  EXPECT_EQ(nlights.count("light6.diffuse"), 0u);
+  EXPECT_NE(p.vertex.find("for (int i = 0; i < u_nlights; ++i)"), std::string::npos);
+}
+
 /// The uber-shader passes the corpus within the derived tolerance wherever the
 /// specialized program of the same stage does (same status per term).
 TEST(UberShader, AgreesWithTheReferenceLikeTheSpecializedProgram) {
