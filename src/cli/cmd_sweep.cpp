@@ -111,11 +111,20 @@ int sweepCommand(const SweepArgs& a) {
 
   // --fast-compile: gallivm (llvmpipe's shaders, and the draw module's vertex shaders
   // on both Mesa drivers) without LLVM's IR optimization passes, in every GL child.
+  std::vector<std::pair<std::string, std::string>> driver_env;
   std::string gallivm_perf = std::getenv("GALLIVM_PERF") ? std::getenv("GALLIVM_PERF") : "";
   if (a.fast_compile && gallivm_perf.find("nopt") == std::string::npos) {
     gallivm_perf += (gallivm_perf.empty() ? "" : ",") + std::string("nopt");
-    gl::setDriverEnvironment({{"GALLIVM_PERF", gallivm_perf}});
+    driver_env.emplace_back("GALLIVM_PERF", gallivm_perf);
   }
+  // Several case threads use the cores already: llvmpipe's own rasterizer threads would
+  // only compete with them (a 64x64 image gains nothing from them), so the GL workers
+  // rasterize in their calling thread. The renders are bit-identical (FastCompile.*);
+  // an LP_NUM_THREADS in the environment is left as it is.
+  const unsigned jobs = sweepJobs(a.jobs);
+  const bool lp_threads_off = jobs > 1 && !std::getenv("LP_NUM_THREADS");
+  if (lp_threads_off) driver_env.emplace_back("LP_NUM_THREADS", "0");
+  gl::setDriverEnvironment(driver_env);
   EvaluatorSelection sel = selectSweepEvaluators(a.backends, a.user_glsl);
   std::vector<Backend*> evaluators;
   std::vector<std::pair<std::string, std::string>> missing;
@@ -131,7 +140,7 @@ int sweepCommand(const SweepArgs& a) {
 
   SweepOptions opt;
   opt.out_dir = a.out_dir;
-  opt.jobs = a.jobs;
+  opt.jobs = jobs;
   opt.timeout_s = a.timeout_s;
   opt.persistent_workers = !a.no_workers;
   opt.reduce = a.reduce;
@@ -153,6 +162,8 @@ int sweepCommand(const SweepArgs& a) {
   if (a.random > 0) head += ", random states: --random " + std::to_string(a.random) + " --seed " + std::to_string(co.seed);
   head += "\nevaluators:";
   for (Backend* b : evaluators) head += " " + b->id();
+  head += "\ncase threads: " + std::to_string(jobs) + (a.jobs ? "" : " (default: CPUs + 1)") +
+          (lp_threads_off ? "; llvmpipe: LP_NUM_THREADS=0 (no rasterizer threads beside the case threads)" : "");
   if (!gallivm_perf.empty())
     head += "\nMesa gallivm: GALLIVM_PERF=" + gallivm_perf +
             (a.fast_compile ? " (--fast-compile: no LLVM IR optimization passes; README \"Throughput\")" : "");
@@ -264,7 +275,7 @@ GLP_REGISTER_COMMAND("sweep", 20, [](CLI::App& app) -> std::function<int()> {
                   "A failures file of an earlier sweep: only new failures fail (exit 1), fixed ones are reported");
   sub->add_flag("--allow-known-deviations", a->allow_deviations,
                 "Known, named deviations (README \"Known deviations\") are reported but do not fail the sweep");
-  sub->add_option("--jobs", a->jobs, "Cases in parallel (default: the number of CPUs)");
+  sub->add_option("--jobs", a->jobs, "Cases in parallel (default: the number of CPUs + 1)");
   sub->add_option("--timeout", a->timeout_s, "Seconds one render may take before it counts as a timeout")
       ->capture_default_str();
   sub->add_flag("--no-workers", a->no_workers, "One fresh child process per render instead of persistent GL workers");

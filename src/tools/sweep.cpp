@@ -211,6 +211,10 @@ std::vector<EvaluatorResult> evaluatorResults(const CaseResult& checked) {
   return out;
 }
 
+unsigned sweepJobs(unsigned requested) {
+  return gl::forkSafeThreads(requested ? requested : std::max(1u, std::thread::hardware_concurrency()) + 1);
+}
+
 SweepResult runSweep(const std::vector<cases::Case>& all, const std::vector<Backend*>& evaluators,
                      const SweepOptions& o) {
   const auto t_start = clock_type::now();
@@ -223,8 +227,7 @@ SweepResult runSweep(const std::vector<cases::Case>& all, const std::vector<Back
   }
   gl::setPersistentWorkers(o.persistent_workers);
   const gl::WorkerStats stats0 = gl::workerStats();
-  // One case thread in sanitized builds (common_isolate.hpp: kForkUnsafeAllocator).
-  const unsigned jobs = gl::forkSafeThreads(o.jobs ? o.jobs : std::max(1u, std::thread::hardware_concurrency()));
+  const unsigned jobs = sweepJobs(o.jobs);
 
   SweepResult res;
   for (Backend* b : evaluators) res.evaluators.push_back(b->id());

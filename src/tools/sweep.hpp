@@ -79,7 +79,7 @@ struct Progress {
 
 struct SweepOptions {
   std::string out_dir = "glparity-sweep";  // reproducers under DIR/repro, images under DIR/images
-  unsigned jobs = 0;                       // cases in parallel (0 = hardware threads)
+  unsigned jobs = 0;                       // cases in parallel (0 = sweepJobs(0))
   double timeout_s = 60;                   // per render
   bool persistent_workers = true;          // keep GL contexts across cases (common_worker.hpp)
   /// Reduction of failing results: "each" (every failing case x evaluator, except that a
@@ -107,6 +107,12 @@ struct SweepResult {
   double total_ms = 0;                        // everything
   size_t workers_started = 0, worker_jobs = 0;
 };
+
+/// The case threads a sweep runs: `requested`, or for 0 one more than the hardware
+/// threads (a case thread's own work and its waits on a GL worker then overlap with the
+/// other workers' compiles: +8 % states/min on 2 cores, README "Throughput"); 1 in
+/// sanitized builds (common_isolate.hpp: kForkUnsafeAllocator).
+unsigned sweepJobs(unsigned requested);
 
 /// Runs the cases. The evaluators must have been probed (unavailableReason) by the
 /// caller; they are used from several threads. Throws InputError for a case that

@@ -1,10 +1,12 @@
 // Issue 5 (throughput): `glparity sweep --fast-compile` runs the GL children with
-// GALLIVM_PERF=nopt, which turns off LLVM's IR optimization passes in Mesa's gallivm.
-// That is only worth having if it changes nothing but the compile time, so these tests
-// pin it: the driver environment reaches every kind of GL child, and on random states
-// every evaluator's renders are bit-identical with and without it. Should a Mesa
-// update make them differ, FastCompile.RendersAreBitIdentical fails and names the
-// state, the evaluator, the pass and the first sample that differs.
+// GALLIVM_PERF=nopt, which turns off LLVM's IR optimization passes in Mesa's gallivm,
+// and a sweep with several case threads runs them with LP_NUM_THREADS=0 (llvmpipe
+// rasterizes in the calling thread). That is only worth having if it changes nothing
+// but the time, so these tests pin it: the driver environment reaches every kind of GL
+// child, and on random states every evaluator's renders are bit-identical with and
+// without both settings. Should a Mesa update make them differ,
+// FastCompile.RendersAreBitIdentical fails and names the state, the evaluator, the pass
+// and the first sample that differs.
 #include <cstdlib>
 #include <cstring>
 
@@ -78,7 +80,7 @@ std::string firstDifference(const std::vector<float>& a, const std::vector<float
   for (size_t i = 0; i < a.size(); ++i)
     if (std::memcmp(&a[i], &b[i], sizeof(float)) != 0)
       return "sample " + std::to_string(i / 4) + " channel " + std::to_string(i % 4) + ": " + std::to_string(a[i]) +
-             " (default) against " + std::to_string(b[i]) + " (nopt)";
+             " (default) against " + std::to_string(b[i]) + " (nopt, no rasterizer threads)";
   return "";
 }
 
@@ -101,9 +103,9 @@ TEST(FastCompile, RendersAreBitIdentical) {
     const std::vector<Pass> passes = makePasses(scene.state);
     for (auto& b : evaluators) {
       if (b->notApplicable(scene)) continue;
-      gl::setDriverEnvironment({{"GALLIVM_PERF", ""}});  // Mesa's default (unset)
+      gl::setDriverEnvironment({{"GALLIVM_PERF", ""}, {"LP_NUM_THREADS", ""}});  // Mesa's defaults (unset)
       const RenderOutput plain = b->render(scene, samples, passes);
-      gl::setDriverEnvironment({{"GALLIVM_PERF", "nopt"}});
+      gl::setDriverEnvironment({{"GALLIVM_PERF", "nopt"}, {"LP_NUM_THREADS", "0"}});  // the fast sweep's
       const RenderOutput nopt = b->render(scene, samples, passes);
       ASSERT_EQ(plain.passes.size(), passes.size());
       ASSERT_EQ(nopt.passes.size(), passes.size());
@@ -151,8 +153,22 @@ TEST(FastCompile, TheSweepNamesTheSettingAndItsStatesPass) {
   EXPECT_NE(r.out.find("Mesa gallivm: GALLIVM_PERF=nopt (--fast-compile"), std::string::npos) << r.out;
   const sweep_test::CliRun plain = sweep_test::glparity(
       "sweep --no-corpus --no-families --random 1 --seed 5 --backends reference-float --reduce none --images 0 --out " +
-      ::testing::TempDir() + "/plain-sweep", "env -u GALLIVM_PERF");
+      ::testing::TempDir() + "/plain-sweep", "env -u GALLIVM_PERF -u LP_NUM_THREADS");
   EXPECT_EQ(plain.out.find("GALLIVM_PERF"), std::string::npos) << plain.out;
+  // Several case threads: llvmpipe's rasterizer threads off, and said; one case thread,
+  // or an LP_NUM_THREADS of the user's own: left alone.
+  // (Sanitized builds run one case thread: common_isolate.hpp, kForkUnsafeAllocator.)
+  if (!gl::kForkUnsafeAllocator) {
+    EXPECT_NE(plain.out.find("llvmpipe: LP_NUM_THREADS=0"), std::string::npos) << plain.out;
+  }
+  for (const char* run : {"--jobs 1", "--jobs 2"}) {
+    const sweep_test::CliRun kept = sweep_test::glparity(
+        std::string("sweep --no-corpus --no-families --random 1 --seed 5 --backends reference-float --reduce none "
+                    "--images 0 ") + run + " --out " + ::testing::TempDir() + "/threads-sweep",
+        std::string(run) == "--jobs 1" ? "env -u LP_NUM_THREADS" : "env LP_NUM_THREADS=2");
+    EXPECT_EQ(kept.code, 0) << kept.out;
+    EXPECT_EQ(kept.out.find("LP_NUM_THREADS"), std::string::npos) << run << ": " << kept.out;
+  }
 }
 
 }  // namespace
