@@ -12,6 +12,15 @@
 //                                  timed inside the GL child, after a warm-up)
 //   BM_RatioFixedFunctionOverReference   both measured in one run, interleaved: the
 //                                  counters give the medians and their ratio
+//   BM_SweepNewStates/config       issue 5's throughput target: `glparity sweep` on 300
+//                                  random states never seen before (a new seed and an
+//                                  empty Mesa shader cache per round, the GL workers
+//                                  stopped after each, so nothing compiled is kept), 64x64,
+//                                  the reference against ff-osmesa-llvmpipe and a GLSL
+//                                  evaluator; 3 rounds, counters: states_per_min (median),
+//                                  min and max. config 0 = the defaults
+//                                  (glsl-vertex-llvmpipe), 1 = the fastest
+//                                  (--fast-compile, glsl-vertex-uber-llvmpipe)
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -21,9 +30,19 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+
 #include "backend_fixed.hpp"
+#include "cases.hpp"
+#include "common_isolate.hpp"
+#include "common_worker.hpp"
 #include "evaluate_samples_detail.hpp"
 #include "scene.hpp"
+#include "sweep.hpp"
+#include "sweep_backends.hpp"
 
 namespace {
 
@@ -163,6 +182,62 @@ void BM_RatioFixedFunctionOverReference(benchmark::State& st) {
   st.SetLabel(backends[0]->id() + " / reference-double, " + d.cases[c].name);
 }
 BENCHMARK(BM_RatioFixedFunctionOverReference)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+void BM_SweepNewStates(benchmark::State& st) {
+  const bool fast = st.range(0) == 1;
+  const std::string ids = fast ? "ff-osmesa-llvmpipe,glsl-vertex-uber-llvmpipe" : "ff-osmesa-llvmpipe,glsl-vertex-llvmpipe";
+  glp::sweep::EvaluatorSelection sel = glp::sweep::selectSweepEvaluators(ids, {});
+  std::vector<glp::Backend*> evaluators;
+  for (auto& b : sel.backends) {
+    if (auto why = b->unavailableReason()) {
+      st.SkipWithError((b->id() + " cannot run here: " + *why).c_str());
+      for (auto _ : st) {
+      }
+      return;
+    }
+    evaluators.push_back(b.get());
+  }
+  const unsigned jobs = glp::sweep::sweepJobs(0);
+  glp::sweep::keepFreedMemory();
+  std::vector<std::pair<std::string, std::string>> env;  // as `glparity sweep` sets it
+  if (fast) env.emplace_back("GALLIVM_PERF", "nopt");
+  if (jobs > 1 && !std::getenv("LP_NUM_THREADS")) env.emplace_back("LP_NUM_THREADS", "0");
+  glp::gl::setDriverEnvironment(env);
+  const std::filesystem::path tmp = std::filesystem::temp_directory_path() / ("glparity-bench-sweep-" + std::to_string(getpid()));
+  const char* old_cache = std::getenv("MESA_SHADER_CACHE_DIR");
+  const std::string kept_cache = old_cache ? old_cache : "";
+  constexpr size_t kStates = 300;
+  std::vector<double> rates;
+  uint64_t seed = 20261300;
+  for (auto _ : st) {
+    for (int round = 0; round < 3; ++round, ++seed) {
+      const std::filesystem::path cache = tmp / ("cache-" + std::to_string(seed));
+      std::filesystem::create_directories(cache);
+      setenv("MESA_SHADER_CACHE_DIR", cache.c_str(), 1);  // the workers fork with it
+      glp::sweep::SweepOptions o;
+      o.out_dir = (tmp / "out").string();
+      o.jobs = jobs;
+      o.reduce = "none";
+      o.max_image_cases = 0;
+      const std::vector<glp::cases::Case> cases = glp::cases::randomCases(seed, kStates, 64);
+      const glp::sweep::SweepResult r = glp::sweep::runSweep(cases, evaluators, o);
+      glp::gl::stopWorkers();  // the next round compiles everything again
+      rates.push_back(60e3 * double(kStates) / r.wall_ms);
+      st.SetIterationTime(r.wall_ms * 1e-3);
+    }
+  }
+  if (old_cache) setenv("MESA_SHADER_CACHE_DIR", kept_cache.c_str(), 1);
+  else unsetenv("MESA_SHADER_CACHE_DIR");
+  glp::gl::setDriverEnvironment({});
+  std::error_code ec;
+  std::filesystem::remove_all(tmp, ec);
+  st.counters["states_per_min"] = median(rates);
+  st.counters["min"] = *std::min_element(rates.begin(), rates.end());
+  st.counters["max"] = *std::max_element(rates.begin(), rates.end());
+  st.counters["case_threads"] = jobs;
+  st.SetLabel(ids + (fast ? ", --fast-compile" : "") + ", 300 new states per round, 3 rounds");
+}
+BENCHMARK(BM_SweepNewStates)->ArgName("config")->Arg(0)->Arg(1)->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
 
 }  // namespace
 

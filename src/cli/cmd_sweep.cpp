@@ -122,6 +122,7 @@ int sweepCommand(const SweepArgs& a) {
   // rasterize in their calling thread. The renders are bit-identical (FastCompile.*);
   // an LP_NUM_THREADS in the environment is left as it is.
   const unsigned jobs = sweepJobs(a.jobs);
+  keepFreedMemory();  // before any GL worker is forked: they inherit it
   const bool lp_threads_off = jobs > 1 && !std::getenv("LP_NUM_THREADS");
   if (lp_threads_off) driver_env.emplace_back("LP_NUM_THREADS", "0");
   gl::setDriverEnvironment(driver_env);

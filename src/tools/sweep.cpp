@@ -1,5 +1,7 @@
 #include "sweep.hpp"
 
+#include <malloc.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -209,6 +211,14 @@ std::vector<EvaluatorResult> evaluatorResults(const CaseResult& checked) {
     out.push_back(std::move(r));
   }
   return out;
+}
+
+bool keepFreedMemory() {
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
+  return mallopt(M_MMAP_THRESHOLD, 32 << 20) == 1 && mallopt(M_TRIM_THRESHOLD, 256 << 20) == 1;
+#else
+  return false;
+#endif
 }
 
 unsigned sweepJobs(unsigned requested) {

@@ -114,6 +114,15 @@ struct SweepResult {
 /// sanitized builds (common_isolate.hpp: kForkUnsafeAllocator).
 unsigned sweepJobs(unsigned requested);
 
+/// Tunes glibc's allocator of this process, and so of the GL workers it forks later,
+/// for a long sweep: blocks up to 32 MiB come from the heap, not from mmap, and up to
+/// 256 MiB of freed heap stay mapped instead of going back to the kernel. Each case
+/// allocates and frees the same large buffers (samples, passes, tolerances; in the
+/// workers LLVM's compile of every new state), and each mmap / trim costs page faults
+/// the next case pays again. +4 to 6 % states/min on 2 cores (README "Throughput").
+/// Returns false where the allocator refuses (not glibc's, a sanitizer's).
+bool keepFreedMemory();
+
 /// Runs the cases. The evaluators must have been probed (unavailableReason) by the
 /// caller; they are used from several threads. Throws InputError for a case that
 /// comes from a scene file and does not parse (before anything runs).

@@ -21,6 +21,7 @@
 #include "gl_skip.hpp"
 #include "scene.hpp"
 #include "selection.hpp"
+#include "sweep.hpp"
 #include "test_sweep_util.hpp"
 
 namespace glp {
@@ -144,6 +145,16 @@ TEST(OptInEvaluators, AreTakenByExactIdOnly) {
 }
 
 // `sweep --fast-compile` says what it changed, and the renders it checks still pass.
+// The sweep's allocator setting (sweep::keepFreedMemory) is taken by glibc's malloc;
+// a sanitizer's allocator refuses it, and says so.
+TEST(SweepAllocator, GlibcTakesTheSetting) {
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
+  EXPECT_TRUE(sweep::keepFreedMemory());
+#else
+  EXPECT_FALSE(sweep::keepFreedMemory());
+#endif
+}
+
 TEST(FastCompile, TheSweepNamesTheSettingAndItsStatesPass) {
   const sweep_test::CliRun r = sweep_test::glparity(
       "sweep --no-corpus --no-families --random 6 --seed 5 --backends glsl-vertex-llvmpipe --fast-compile "
