@@ -12,6 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "shell_word.hpp"
 #include "stability.hpp"
 
 namespace glp::stability {
@@ -322,12 +323,6 @@ std::string findOnPath(const std::string& exe) {
   return "";
 }
 
-std::string shellQuote(const std::string& s) {
-  std::string r = "'";
-  for (char ch : s) r += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return r + "'";
-}
-
 /// Error plotted on a log axis: non-finite at 1e2 (the NaN/Inf band), below 1e-12 at 1e-12.
 std::string yval(double e) {
   if (std::isnan(e) || std::isinf(e)) return "1e2";
@@ -531,8 +526,8 @@ std::vector<std::string> writePlots(const std::vector<CaseResult>& results, cons
     return lines;
   }
   for (const std::string& name : written) {
-    const std::string cmd = "cd " + shellQuote(pdir.string()) + " && " + shellQuote(gnuplot) + " " +
-                            shellQuote(name + ".gp") + " > " + shellQuote(name + ".log") + " 2>&1";
+    const std::string cmd = "cd " + shellWord(pdir.string()) + " && " + shellWord(gnuplot) + " " +
+                            shellWord(name + ".gp") + " > " + shellWord(name + ".log") + " 2>&1";
     const int rc = std::system(cmd.c_str());
     std::error_code e2;
     const bool png = fs::is_regular_file(pdir / (name + ".png"), e2) && fs::file_size(pdir / (name + ".png"), e2) > 0;

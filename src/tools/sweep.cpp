@@ -18,6 +18,7 @@
 #include "errors.hpp"
 #include "images.hpp"
 #include "scene_write.hpp"
+#include "shell_word.hpp"
 #include "sweep_output.hpp"
 #include "teach_state.hpp"
 
@@ -107,16 +108,6 @@ std::string signatureOf(const EvaluatorResult& r) {
   const ReductionTarget t = reductionTarget(r);
   s += "|" + std::to_string(int(t.kind)) + "|" + t.deviation;
   return s;
-}
-
-/// `s` as one shell word.
-std::string shellWord(const std::string& s) {
-  if (!s.empty() && s.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_./:=+,-") ==
-                        std::string::npos)
-    return s;
-  std::string o = "'";
-  for (char c : s) o += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return o + "'";
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include <gtest/gtest.h>
 
 #include "cli_run.hpp"
+#include "shell_word.hpp"
 #include <nlohmann/json.hpp>
 
 namespace glp {
@@ -39,15 +40,9 @@ std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
 /// Runs glparity with `args`, stdout and stderr kept apart (stderr through a file).
 CliResult glparity(const std::string& args, const fs::path& err_file) {
-  const std::string cmd = quote(GLP_CLI_PATH) + " " + args + " 2>" + quote(err_file.string());
+  const std::string cmd = shellWord(GLP_CLI_PATH) + " " + args + " 2>" + shellWord(err_file.string());
   CliResult r;
   const test::CliRun s = test::runShell(cmd);  // a signal shows as the shell's exit 128 + N
   r.code = s.code;
@@ -97,8 +92,8 @@ TEST_P(CliBadFile, ExitsWithItsCodeAndMessageAndWritesNothing) {
   const fs::path images = dir_ / "images";
   // --backends reference-float: nothing may reach an evaluator anyway; this keeps a
   // wrongly accepted file from spending minutes in the GL evaluators.
-  const CliResult r = glparity("run " + quote((bad / file).string()) + " --backends reference-float --json " +
-                                   quote(report.string()) + " --out " + quote(images.string()) + " -q",
+  const CliResult r = glparity("run " + shellWord((bad / file).string()) + " --backends reference-float --json " +
+                                   shellWord(report.string()) + " --out " + shellWord(images.string()) + " -q",
                                dir_ / "stderr.txt");
   EXPECT_EQ(r.signal, 0) << "killed by signal " << r.signal << "\n" << r.err;
   EXPECT_EQ(r.code, entry.at("exit").get<int>()) << r.err;
