@@ -30,6 +30,9 @@ struct Rule {
   std::function<bool(const Scene&, const std::string& backend)> applies;
   /// Whether it explains this failing sample.
   std::function<bool(const SampleContext&)> explains;
+  /// Whether its wrong values may be NaN or ±Inf. Only such a rule explains a non-finite
+  /// value; every other rule's model is a finite number, which NaN never matches.
+  bool non_finite = false;
 };
 
 double shininessAt(const Scene& s, bool front) {
@@ -137,13 +140,14 @@ const std::vector<Rule>& rules() {
       {{"mesa-color-material-back-only",
         "Mesa's fixed-function vertex program lights back faces wrongly when glColorMaterial "
         "tracks GL_BACK alone (two-sided lighting): measured on Mesa 22.3 softpipe as a doubled "
-        "scene and light ambient, on llvmpipe as unrelated values; GL_FRONT and "
-        "GL_FRONT_AND_BACK are right"},
+        "scene and light ambient, on llvmpipe as unrelated values that change from run to run "
+        "(at times NaN or 1e26: data never written); GL_FRONT and GL_FRONT_AND_BACK are right"},
        [](const Scene& s, const std::string& b) {
          return b.rfind("ff-", 0) == 0 && s.state.color_material.enabled &&
                 s.state.color_material.face == Face::Back && s.state.model.two_side;
        },
-       [](const SampleContext& c) { return c.samples.front_facing[c.sample] == 0; }},
+       [](const SampleContext& c) { return c.samples.front_facing[c.sample] == 0; },
+       /*non_finite=*/true},
       {{"llvmpipe-pow-0-0",
         "llvmpipe computes pow(0, 0) as exp2(0 * log2 0) = 0, so with shininess 0 the specular "
         "term vanishes where n.h <= 0 < n.VP; GL 2.1 section 2.1.1 says 0^0 = 1 (GLSL leaves "
@@ -212,8 +216,9 @@ std::string explainDeviation(const Scene& scene, const SampleSet& samples, const
     bool all = true;
     for (size_t f = 0; f < failing.size(); ++f) {
       const FailingValue& v = failing[f];
-      explained[k][f] = applicable[k]->explains(
-          SampleContext{scene, samples, ev, term, v.sample, v.channel, v.value, v.reference, v.tolerance});
+      explained[k][f] = (std::isfinite(v.value) || applicable[k]->non_finite) &&
+                        applicable[k]->explains(SampleContext{scene, samples, ev, term, v.sample, v.channel,
+                                                              v.value, v.reference, v.tolerance});
       all = all && explained[k][f];
     }
     if (all) return applicable[k]->info.name;  // one deviation explains everything
@@ -244,7 +249,8 @@ void classifyDeviations(const Scene& scene, const SampleSet& samples,
   if (out.passes.size() != ev.terms.size()) return;
   const size_t n = samples.size();
   for (TermComparison& r : results) {
-    if (r.status != Status::Fail || r.backend != backend_id || r.nan_count || r.inf_count) continue;
+    // NaN and Inf are failing values too; only a rule marked non_finite explains them.
+    if (r.status != Status::Fail || r.backend != backend_id) continue;
     size_t t = 0;
     while (t < ev.terms.size() && !(ev.terms[t] == r.term)) ++t;
     if (t == ev.terms.size() || out.passes[t].size() != 4 * n) continue;
@@ -262,8 +268,12 @@ void classifyDeviations(const Scene& scene, const SampleSet& samples,
     const std::string name = explainDeviation(scene, samples, ev, t, failing, backend_id);
     if (!name.empty()) {
       r.deviation = name;
+      const std::string non_finite = r.nan_count || r.inf_count
+                                         ? " (" + std::to_string(r.nan_count) + " NaN and " +
+                                               std::to_string(r.inf_count) + " Inf among them)"
+                                         : "";
       r.reason = "known deviation " + name + " explains all " + std::to_string(failing.size()) +
-                 " failing sample-channels: " + deviationDescription(name);
+                 " failing sample-channels" + non_finite + ": " + deviationDescription(name);
     }
   }
 }

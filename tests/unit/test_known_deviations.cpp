@@ -8,6 +8,7 @@
 #include <cfloat>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 
 #include "check.hpp"
 #include "compare.hpp"
@@ -84,6 +85,70 @@ std::vector<TermComparison> failures(const Scene& scene, Backend& b) {
   for (const TermComparison& r : cr.results)
     if (r.status == Status::Fail) f.push_back(r);
   return f;
+}
+
+/// An evaluator that returns the reference (rounded to float) with `garbage` in every
+/// term at the samples `where` picks: uninitialized data, as llvmpipe shows it for
+/// mesa-color-material-back-only (NaN at times, 1e26 at others).
+class GarbageBackend : public Backend {
+ public:
+  GarbageBackend(std::string id, std::function<bool(const SampleSet&, size_t)> where, float garbage)
+      : id_(std::move(id)), where_(std::move(where)), garbage_(garbage) {}
+  std::string id() const override { return id_; }
+  std::string description() const override { return "model of an implementation reading garbage"; }
+  RenderOutput render(const Scene& scene, const SampleSet& samples, const std::vector<Pass>&) override {
+    const auto ev = ref::evaluateSamples<double>(scene.state, scene.eyeFromObject, samples, 1);
+    RenderOutput o;
+    for (const auto& p : ev.values) {
+      o.passes.emplace_back(p.begin(), p.end());
+      for (size_t i = 0; i < samples.size(); ++i)
+        if (where_(samples, i))
+          for (int c = 0; c < 3; ++c) o.passes.back()[4 * i + size_t(c)] = garbage_;
+    }
+    return o;
+  }
+
+ private:
+  std::string id_;
+  std::function<bool(const SampleSet&, size_t)> where_;
+  float garbage_;
+};
+
+// mesa-color-material-back-only explains any value on a back face, NaN and Inf included
+// (the one rule marked non_finite); a NaN on a front face, or on an evaluator the rule
+// is not about, stays a failure.
+TEST(KnownDeviations, ColorMaterialBackOnlyExplainsNonFiniteGarbageOnBackFacesOnly) {
+  // Both faces in view, two-sided, colour material on GL_BACK alone: the rule's state.
+  Scene s = corpusScene("two_side_hemisphere");
+  ASSERT_TRUE(s.state.model.two_side);
+  s.state.color_material.enabled = true;
+  s.state.color_material.face = Face::Back;
+  s.state.color_material.mode = ColorMaterialMode::AmbientAndDiffuse;
+  const auto back = [](const SampleSet& ss, size_t i) { return ss.front_facing[i] == 0; };
+  size_t first_front = 0;
+  {
+    const SampleSet ss = rasterizeSamples(s.mesh, s.eyeFromObject, s.clipFromEye, s.width, s.height);
+    while (first_front < ss.size() && ss.front_facing[first_front] == 0) ++first_front;
+    ASSERT_LT(first_front, ss.size());
+    size_t backs = 0;
+    for (size_t i = 0; i < ss.size(); ++i) backs += ss.front_facing[i] == 0;
+    ASSERT_GT(backs, 10u) << "the scene must show back faces";
+  }
+  for (float garbage : {std::nanf(""), INFINITY, 2.3e26f}) {
+    GarbageBackend ff("ff-osmesa-llvmpipe", back, garbage);
+    const std::vector<TermComparison> f = failures(s, ff);
+    ASSERT_FALSE(f.empty()) << garbage;
+    for (const TermComparison& r : f) EXPECT_EQ(r.deviation, "mesa-color-material-back-only") << r.term.label() << " " << garbage;
+    GarbageBackend glsl("glsl-vertex-llvmpipe", back, garbage);
+    for (const TermComparison& r : failures(s, glsl)) EXPECT_EQ(r.deviation, "") << r.term.label() << " " << garbage;
+  }
+  // Back faces garbage and one front-facing sample NaN: not explained.
+  GarbageBackend front_too(
+      "ff-osmesa-llvmpipe", [&](const SampleSet& ss, size_t i) { return ss.front_facing[i] == 0 || i == first_front; },
+      std::nanf(""));
+  const std::vector<TermComparison> f = failures(s, front_too);
+  ASSERT_FALSE(f.empty());
+  for (const TermComparison& r : f) EXPECT_EQ(r.deviation, "") << r.term.label();
 }
 
 TEST(KnownDeviations, MesaLitExponentIsListed) {
@@ -226,7 +291,9 @@ TEST(SpotCutoffEdge, EitherSideOfThe90DegreeEdgeIsAccepted) {
   // Only samples within the float error of the edge are: those 1e-4 and more away in
   // cosine are judged.
   for (size_t i = 0; i < e.c.samples.size(); ++i)
-    if (std::abs(e.ev.spot_cos[0][i]) >= 1e-4) EXPECT_FALSE(tol.ambiguous[e.diffuse][i]) << e.c.notes[i].label;
+    if (std::abs(e.ev.spot_cos[0][i]) >= 1e-4) {
+      EXPECT_FALSE(tol.ambiguous[e.diffuse][i]) << e.c.notes[i].label;
+    }
   // Inside (as the reference and a float cos(90) = -4.4e-8 say) and outside (as Mesa's
   // strict test and a double cos(90) = 6.1e-17 say): both pass, the edge counted apart.
   for (bool inside : {true, false}) {
