@@ -21,6 +21,15 @@ constexpr double u = kUnitRoundoff;
 
 int channelCount(const TermId& t) { return t.kind == TermKind::Sum ? 4 : 3; }
 
+/// Whether a term's values ([4*sample]) are one value everywhere, up to the last bits a
+/// double interpolation of equal corner values leaves.
+bool constantOverMesh(const std::vector<double>& v) {
+  for (size_t c = 0; c < 4 && c < v.size(); ++c)
+    for (size_t i = c; i < v.size(); i += 4)
+      if (!(std::abs(v[i] - v[c]) <= 1e-12 * std::max(1.0, std::abs(v[c])))) return false;
+  return true;
+}
+
 /// Canonical id per mesh vertex: vertices with the same position, normal and colour
 /// light the same, so triangles sharing such a vertex join without a colour step.
 std::vector<uint32_t> weldVertices(const Mesh& m) {
@@ -322,12 +331,15 @@ MeshReference buildMeshReference(const Scene& scene) {
   for (size_t t = 0; t < nt; ++t) {
     const ToleranceInfo& tp = r.pixel_tolerance.terms[t];
     const ToleranceInfo& tv = r.vertex_tolerance.terms[t];
+    // Near an edge GL may show another triangle's value; where the term has one value
+    // over the whole mesh, every triangle shows it and the pixel is judged.
+    const bool varies = !constantOverMesh(r.per_pixel.values[t]) || !constantOverMesh(r.gouraud[t]);
     for (size_t i = 0; i < n; ++i) {
       const glm::uvec3 tri = mesh.triangles[r.pixels.triangle[i]];
       const bool front = r.pixels.front_facing[i] != 0;
       uint8_t amb_v = 0;
       for (int k = 0; k < 3; ++k) amb_v |= r.vertex_tolerance.ambiguous[t][vl.index(tri[k], front)];
-      const uint8_t edge = r.near_edge[i] ? kMeshNearEdge : uint8_t(0);
+      const uint8_t edge = r.near_edge[i] && varies ? kMeshNearEdge : uint8_t(0);
       r.amb_per_pixel[t][i] = r.pixel_tolerance.ambiguous[t][i] | edge;
       r.amb_gouraud[t][i] = amb_v | edge;
       for (int c = 0; c < 4; ++c) {
@@ -462,6 +474,13 @@ MeshComparison compareMesh(const MeshReference& ref, const MeshRenderOutput& out
       const size_t p = size_t(y) * size_t(ref.width) + size_t(x);
       if (!out.coverage[p]) continue;
       if (amb[i]) {
+        // Either side of a step, or another triangle, is legal there, but a non-number is
+        // not, except where a light factor leaves the float range (GL 2.1 §2.1.1).
+        if (!(amb[i] & kFloatRange))
+          for (int c = 0; c < cc; ++c) {
+            const double v = img[4 * p + size_t(c)];
+            if (!std::isfinite(v)) addError(tc.judged_error, s2j, v, J[4 * i + size_t(c)], tol[4 * i + size_t(c)], true, x, y, c);
+          }
         if (amb[i] & kMeshNearEdge) ++tc.ambiguous_edge;
         else ++tc.ambiguous_lighting;
         continue;

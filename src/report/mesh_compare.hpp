@@ -83,8 +83,13 @@ inline constexpr double kInterpUnits = 8;
 inline constexpr double kMaxUnexplainedCoverage = 0;
 }  // namespace mesh_tolerance_constants
 
-/// Mesh-mode ambiguity bit (beside tolerance.hpp's AmbiguityBits): near an edge.
-inline constexpr uint8_t kMeshNearEdge = 8;
+/// Mesh-mode ambiguity bit (beside tolerance.hpp's AmbiguityBits, distinct from all of
+/// them): near an edge. Set on a term only where the term's value varies over the mesh:
+/// a term with one value everywhere (emission without colour material, the scene
+/// ambient, a directional light's ambient) is decided whichever triangle GL shows.
+inline constexpr uint8_t kMeshNearEdge = 64;
+static_assert((kMeshNearEdge & (kNearSpecularStep | kNearSpotCutoff | kIllConditioned | kFloatRange)) == 0,
+              "the mesh-mode bit must not alias a lighting ambiguity bit");
 
 /// The reference side of mesh mode (see the file comment). Sample-indexed arrays
 /// follow `pixels` order.

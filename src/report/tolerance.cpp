@@ -22,8 +22,9 @@ struct LightSampleError {
   double y = 1, dy = 0;            // spot factor and its Δ
   double att_rel = 0;              // relative error of the attenuation
   double pow_spec_rel = 0, pow_spot_rel = 0;  // the pow implementations' own error
-  uint8_t amb_light = 0;           // ambiguity of every term of this light
-  uint8_t amb_spec = 0;            // extra ambiguity of the specular term
+  /// Ambiguity of this light's ambient, diffuse and specular term (AmbiguityBits). Each
+  /// rule sets its bit on a term only where the values it allows differ for that term.
+  std::array<uint8_t, 3> amb{};
 };
 
 /// Absolute error of a float dot of two float-built directions whose exact cosine
@@ -106,7 +107,13 @@ std::vector<std::vector<LightSampleError>> lightErrors(const Scene& scene, const
       // VP: a positional light's P − V cancels when d ≪ |P| + |V|.
       double amp = 1;
       if (L.positional) amp = (glm::length(dvec3(L.position_eye) / L.position_eye.w) + vlen) / e.distance;
-      if (!(nlen > 1e-30) || !(amp < kMaxCancellation)) r.amb_light |= kIllConditioned;
+      // Light on the vertex: VP's direction, hence n·VP, n·ĥ and the spot cosine, is
+      // undefined in float, while the distance (and so the attenuation) stays small and
+      // well-defined in absolute terms.
+      const bool on_vertex = !(amp < kMaxCancellation);
+      // |n| ≈ 0: the direction of a normalized normal is undefined; without normalize the
+      // dot products are tiny and the near-step rule below judges them.
+      const bool zero_normal = !(nlen > 1e-30);
       if (!std::isfinite(amp)) amp = kMaxCancellation;
       const double tau_vp = (kTransform * amp + (L.positional ? 1 : 0) + kNormTangential) * u;
       const double rho_vp = kNormRadial * u;
@@ -115,16 +122,19 @@ std::vector<std::vector<LightSampleError>> lightErrors(const Scene& scene, const
       const double d_vp = cn * cosError(e.n_dot_vp / cn, rho_n + rho_vp, tau_n + tau_vp);
       r.x_diff = std::max(e.n_dot_vp, 0.0);
       r.dx_diff = powDelta(e.n_dot_vp, 1, d_vp);
-      if (std::abs(e.n_dot_vp) <= d_vp) r.amb_spec |= kNearSpecularStep;
+      const bool near_step = std::abs(e.n_dot_vp) <= d_vp;
+      // f_i = 0 whatever the rounding: the light is decisively behind the surface.
+      const bool facing_off = !on_vertex && e.n_dot_vp < -d_vp;
       // Specular factor.
       double d_h;
+      bool half_short = false;
       if (plan.phong) {
         // R = 2(n·VP)n − VP: its error is about 2δ(n·VP) plus n's, VP's and VP_e's.
         d_h = cn * cn * (2 * d_vp / cn + 2 * (rho_n + tau_n) + rho_vp + tau_vp + rho_e + tau_e + (3 + kDot) * u);
       } else {
         const dvec3 to_eye = plan.local_viewer ? glm::normalize(-lit.position_eye) : dvec3(0, 0, 1);
         const double hlen = glm::length(e.vp + to_eye);
-        if (!(hlen >= kMinHalfLength)) r.amb_spec |= kIllConditioned;
+        half_short = !(hlen >= kMinHalfLength);
         const double tau_h = (rho_vp + tau_vp + rho_e + tau_e) / std::max(hlen, kMinHalfLength) +
                              (1 + kNormTangential) * u;
         d_h = cn * cosError(e.n_dot_h / cn, rho_n + kNormRadial * u, tau_n + tau_h);
@@ -132,11 +142,16 @@ std::vector<std::vector<LightSampleError>> lightErrors(const Scene& scene, const
       r.x_spec = e.n_dot_vp > 0 ? std::pow(std::max(e.n_dot_h, 0.0), shin) : 0;
       r.dx_spec = e.n_dot_vp > 0 ? powDelta(e.n_dot_h, shin, d_h) : 0;
       r.pow_spec_rel = powRel(std::max(e.n_dot_h, 0.0), shin);
+      // (n·ĥ)^s = 0 whatever the rounding: s > 0 and n·ĥ decisively ≤ 0 (Blinn, ĥ defined).
+      const bool spec_base_off = !plan.phong && !on_vertex && !half_short && shin > 0 && e.n_dot_h < -d_h;
       // Spot factor and the cone edge.
+      bool cone_edge = false, cone_off = false;
       if (!L.cutoff180) {
         const double y = glm::dot(-e.vp, L.spot_dir_eye);
         const double d_s = cosError(y, rho_vp + rho_s, tau_vp + tau_s);
-        if (std::abs(y - L.cos_cutoff) <= d_s + kCosCutoff * u) r.amb_light |= kNearSpotCutoff;
+        cone_edge = std::abs(y - L.cos_cutoff) <= d_s + kCosCutoff * u;
+        // Outside the cone whatever the rounding: every term of the light is 0.
+        cone_off = !on_vertex && y < L.cos_cutoff - (d_s + kCosCutoff * u);
         const bool inside = y >= L.cos_cutoff;
         r.y = inside ? std::pow(std::max(y, 0.0), L.spot_exponent) : 0;
         r.dy = inside ? powDelta(y, L.spot_exponent, d_s) : 0;
@@ -146,6 +161,29 @@ std::vector<std::vector<LightSampleError>> lightErrors(const Scene& scene, const
         const double eps_d = (kDistance + kTransform * amp) * u;
         r.att_rel = 2 * eps_d + kAttPoly * u;
       }
+      // Each rule marks a term only where the alternatives it allows give different
+      // values of that term (see AmbiguityBits).
+      // Ambient a·att·spot: no n, no f_i, no ĥ. The cone edge switches it; a light on the
+      // vertex leaves it defined when there is no cone and the attenuation does not
+      // depend on the (cancelled) distance.
+      uint8_t& a_amb = r.amb[0];
+      if (cone_edge) a_amb |= kNearSpotCutoff;
+      if (on_vertex && (!L.cutoff180 || L.k1 != 0 || L.k2 != 0)) a_amb |= kLightOnVertex;
+      // Diffuse a·max(n·VP,0)·att·spot: continuous at n·VP = 0 (the error model covers it);
+      // 0 on both sides of the cone edge when the light is decisively behind the surface.
+      uint8_t& a_dif = r.amb[1];
+      if (cone_edge && !facing_off) a_dif |= kNearSpotCutoff;
+      if (on_vertex) a_dif |= kLightOnVertex;
+      if (zero_normal && plan.normalize) a_dif |= kZeroNormal;
+      // Specular a·f_i·(n·ĥ)^s·att·spot: 0 whatever the rounding when f_i = 0 decisively,
+      // outside the cone decisively, or (n·ĥ)^s = 0 decisively; then no rule may hide it.
+      uint8_t& a_spe = r.amb[2];
+      const bool spec_off = facing_off || cone_off || spec_base_off;
+      if (near_step && !cone_off && !spec_base_off) a_spe |= kNearSpecularStep;
+      if (half_short && !facing_off && !cone_off) a_spe |= kHalfVectorShort;
+      if (cone_edge && !facing_off && !spec_base_off) a_spe |= kNearSpotCutoff;
+      if (on_vertex) a_spe |= kLightOnVertex;
+      if (zero_normal && plan.normalize && !spec_off) a_spe |= kZeroNormal;
     }
   }
   return out;
@@ -269,6 +307,21 @@ void finishInfo(ToleranceInfo& t, const std::array<double, 4>& bound) {
 
 }  // namespace
 
+std::string ambiguityReason(uint8_t bits) {
+  static const std::pair<uint8_t, const char*> kReasons[] = {
+      {kNearSpecularStep, "n\u00b7VP within its float error of 0 (the specular switch f_i may go either way)"},
+      {kNearSpotCutoff, "\u2212VP\u00b7\u015d within its float error of cos(cutoff) (the spot cone's edge)"},
+      {kHalfVectorShort, "ill-conditioned: |h| = |VP + VP_e| \u2248 0, the half vector's direction is undefined in float"},
+      {kFloatRange, "a light factor beyond the float range (FLT_MAX or a flushed partial product): the result is unspecified (GL 2.1 \u00a72.1.1)"},
+      {kLightOnVertex, "ill-conditioned: |VP| \u2248 0, the light sits on the vertex and VP's direction is undefined in float"},
+      {kZeroNormal, "ill-conditioned: |n| \u2248 0, the normal's direction is undefined"},
+  };
+  std::string out;
+  for (const auto& [bit, text] : kReasons)
+    if (bits & bit) out += (out.empty() ? "" : "; ") + std::string(text);
+  return out;
+}
+
 double ToleranceInfo::maxAbs() const { return std::max({abs[0], abs[1], abs[2]}); }
 
 CaseTolerance deriveTolerances(const Scene& scene, const SampleSet& s,
@@ -295,8 +348,8 @@ CaseTolerance deriveTolerances(const Scene& scene, const SampleSet& s,
     const std::vector<LightSampleError>* L = slot >= 0 ? &le[slot] : nullptr;
     std::vector<uint8_t>& amb = ct.ambiguous[t];
     if (L) {
-      for (size_t i = 0; i < n; ++i)
-        amb[i] = (*L)[i].amb_light | (id.kind == TermKind::Specular ? (*L)[i].amb_spec : uint8_t(0));
+      const size_t k = id.kind == TermKind::Ambient ? 0 : id.kind == TermKind::Diffuse ? 1 : 2;
+      for (size_t i = 0; i < n; ++i) amb[i] = (*L)[i].amb[k];
       const ref::LightPlan<double>& lp = plan.lights[slot];
       if (!lp.cutoff180) info.spot_exponent = lp.spot_exponent;
     }
@@ -390,7 +443,7 @@ CaseTolerance deriveTolerances(const Scene& scene, const SampleSet& s,
   // The Sum also switches specular on at n·VP = 0 for every light with specular.
   for (size_t l = 0; l < plan.lights.size(); ++l)
     if (plan.lights[l].has_specular)
-      for (size_t i = 0; i < n; ++i) samb[i] |= le[l][i].amb_spec;
+      for (size_t i = 0; i < n; ++i) samb[i] |= le[l][i].amb[2];
   const std::vector<double>& sv = ev.values[sum_t];
   for (size_t i = 0; i < n; ++i) {
     if (samb[i]) continue;

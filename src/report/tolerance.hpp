@@ -105,13 +105,25 @@ inline constexpr double kMinHalfLength = 0x1p-8;
 inline constexpr double kMaxCancellation = 0x1p10;
 }  // namespace tolerance_constants
 
-/// Why a sample is excluded from a term's count (bits).
+/// Why a sample is excluded from a term's count (bits). A bit is set on a term only
+/// where the values the rule allows differ for that term: where the spec decides the
+/// term's value whatever the float rounding (f_i = 0 decisively, outside the cone
+/// decisively, a factor that does not depend on the ill-conditioned quantity), the
+/// sample is counted.
 enum AmbiguityBits : uint8_t {
   kNearSpecularStep = 1,  // |n·VP| within the dot's error: f_i may switch either way
   kNearSpotCutoff = 2,    // −VP·ŝ within error of cos(cutoff): cone edge
-  kIllConditioned = 4,    // |h| ≈ 0, light on the vertex, or |n| ≈ 0
+  kHalfVectorShort = 4,   // |h| = |VP + VP_e| ≈ 0: ĥ's direction is undefined in float
   kFloatRange = 8,        // a colour-independent factor of an enabled light exceeds FLT_MAX
+  kLightOnVertex = 16,    // a positional light (almost) on the vertex: VP's direction is undefined
+  kZeroNormal = 32,       // |n| ≈ 0: the normal's direction is undefined
+  /// The three ill-conditioned-geometry rules together.
+  kIllConditioned = kHalfVectorShort | kLightOnVertex | kZeroNormal,
 };
+
+/// The reasons `bits` stand for, in words ("n·VP within its float error of 0 (the
+/// specular switch f_i)", ...), joined by "; ". Empty for 0.
+std::string ambiguityReason(uint8_t bits);
 
 /// The derived tolerance of one term.
 struct ToleranceInfo {
