@@ -88,7 +88,7 @@ inline constexpr double kMaxUnexplainedCoverage = 0;
 /// a term with one value everywhere (emission without colour material, the scene
 /// ambient, a directional light's ambient) is decided whichever triangle GL shows.
 inline constexpr uint8_t kMeshNearEdge = 64;
-static_assert((kMeshNearEdge & (kNearSpecularStep | kNearSpotCutoff | kIllConditioned | kFloatRange)) == 0,
+static_assert((kMeshNearEdge & (kNearSpecularStep | kNearSpotCutoff | kIllConditioned | kFloatRange | kFloatUnderflow)) == 0,
               "the mesh-mode bit must not alias a lighting ambiguity bit");
 
 /// The reference side of mesh mode (see the file comment). Sample-indexed arrays

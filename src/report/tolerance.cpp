@@ -113,7 +113,11 @@ std::vector<std::vector<LightSampleError>> lightErrors(const Scene& scene, const
       const bool on_vertex = !(amp < kMaxCancellation);
       // |n| ≈ 0: the direction of a normalized normal is undefined; without normalize the
       // dot products are tiny and the near-step rule below judges them.
-      const bool zero_normal = !(nlen > 1e-30);
+      // With GL_NORMALIZE the length that matters is the one before normalizing: below
+      // 2^-63 its float square underflows and normalize(n) has no float direction.
+      const double raw_nlen = glm::length(glm::transpose(plan.eyeFromObjectInv) * nn);
+      const bool zero_normal = !(nlen > 1e-30) || (plan.normalize && !(raw_nlen > 0x1p-63));
+      const bool cancels_to_zero = !(amp < 0x1p22);
       if (!std::isfinite(amp)) amp = kMaxCancellation;
       const double tau_vp = (kTransform * amp + (L.positional ? 1 : 0) + kNormTangential) * u;
       const double rho_vp = kNormRadial * u;
@@ -166,9 +170,14 @@ std::vector<std::vector<LightSampleError>> lightErrors(const Scene& scene, const
       // Ambient a·att·spot: no n, no f_i, no ĥ. The cone edge switches it; a light on the
       // vertex leaves it defined when there is no cone and the attenuation does not
       // depend on the (cancelled) distance.
+      // The ambient pass still evaluates the light's other factors with zeroed colours:
+      // where float P − V may cancel to exactly 0 (d below an ULP of the coordinates,
+      // amp ≥ 2^22) or a normalized zero normal is NaN, 0·NaN makes that pass
+      // unspecified too.
       uint8_t& a_amb = r.amb[0];
       if (cone_edge) a_amb |= kNearSpotCutoff;
-      if (on_vertex && (!L.cutoff180 || L.k1 != 0 || L.k2 != 0)) a_amb |= kLightOnVertex;
+      if (on_vertex && (!L.cutoff180 || L.k1 != 0 || L.k2 != 0 || cancels_to_zero)) a_amb |= kLightOnVertex;
+      if (zero_normal && plan.normalize) a_amb |= kZeroNormal;
       // Diffuse a·max(n·VP,0)·att·spot: continuous at n·VP = 0 (the error model covers it);
       // 0 on both sides of the cone edge when the light is decisively behind the surface.
       uint8_t& a_dif = r.amb[1];
@@ -242,7 +251,7 @@ RangeHazards floatRangeHazards(const Scene& scene, const SampleSet& s) {
   for (size_t i = 0; i < n; ++i)
     for (int ch = 0; ch < 3; ++ch)
       if (mayFlush({materialColour(scene.state, s, i, ColorMaterialMode::Ambient, ch), scene.state.model.ambient[ch]}))
-        out.scene_ambient[i] = kFloatRange;
+        out.scene_ambient[i] = kFloatUnderflow;
   LightingState all = scene.state;
   bool any = false;
   const dvec4 one(1, 1, 1, 1);
@@ -279,7 +288,7 @@ RangeHazards floatRangeHazards(const Scene& scene, const SampleSet& s) {
         for (int ch = 0; ch < 3; ++ch) {
           const double m = materialColour(scene.state, s, i, mode[k], ch);
           if (mayFlush({m, (*light_colour[k])[ch], att, spot, x[k]}))
-            out.underflow[size_t(L.index)][size_t(k)][i] = kFloatRange;
+            out.underflow[size_t(L.index)][size_t(k)][i] = kFloatUnderflow;
         }
     }
   }
@@ -312,9 +321,10 @@ std::string ambiguityReason(uint8_t bits) {
       {kNearSpecularStep, "n\u00b7VP within its float error of 0 (the specular switch f_i may go either way)"},
       {kNearSpotCutoff, "\u2212VP\u00b7\u015d within its float error of cos(cutoff) (the spot cone's edge)"},
       {kHalfVectorShort, "ill-conditioned: |h| = |VP + VP_e| \u2248 0, the half vector's direction is undefined in float"},
-      {kFloatRange, "a light factor beyond the float range (FLT_MAX or a flushed partial product): the result is unspecified (GL 2.1 \u00a72.1.1)"},
+      {kFloatRange, "a light factor beyond the float range (above FLT_MAX): the result is unspecified (GL 2.1 \u00a72.1.1)"},
       {kLightOnVertex, "ill-conditioned: |VP| \u2248 0, the light sits on the vertex and VP's direction is undefined in float"},
       {kZeroNormal, "ill-conditioned: |n| \u2248 0, the normal's direction is undefined"},
+      {kFloatUnderflow, "a partial product of the term's factors below FLT_MIN: the term may be flushed, judged between 0 and its value"},
   };
   std::string out;
   for (const auto& [bit, text] : kReasons)

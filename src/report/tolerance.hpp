@@ -47,7 +47,7 @@
 //    product of a term's factors is below FLT_MIN while the whole is not (spot^e =
 //    1e-39 times (n·ĥ)^s = 1e29 with |n| > 1): a float implementation may flush the
 //    partial product to zero (llvmpipe does), so the term lies anywhere from 0 to its
-//    value there.
+//    value there (kFloatUnderflow: judged against that range, not excluded).
 #pragma once
 #include <array>
 #include <cstdint>
@@ -117,6 +117,11 @@ enum AmbiguityBits : uint8_t {
   kFloatRange = 8,        // a colour-independent factor of an enabled light exceeds FLT_MAX
   kLightOnVertex = 16,    // a positional light (almost) on the vertex: VP's direction is undefined
   kZeroNormal = 32,       // |n| ≈ 0: the normal's direction is undefined
+  /// A partial product of a term's factors below FLT_MIN while the whole is a normal
+  /// float: an implementation may flush it, so the term lies between 0 and its value.
+  /// Not excluded: the comparison judges the sample against that range (not the Sum,
+  /// whose range would need every term's share).
+  kFloatUnderflow = 128,
   /// The three ill-conditioned-geometry rules together.
   kIllConditioned = kHalfVectorShort | kLightOnVertex | kZeroNormal,
 };

@@ -102,17 +102,30 @@ TEST(FloatRange, ZerosFromAFlushedPartialProductLieOnFlaggedSamples) {
   ASSERT_LT(t, data.reference.terms.size());
   size_t zeros = 0, flagged = 0;
   for (size_t i = 0; i < data.samples.size(); ++i) {
-    flagged += (tol.ambiguous[t][i] & kFloatRange) != 0;
+    flagged += (tol.ambiguous[t][i] & kFloatUnderflow) != 0;
     for (int c = 0; c < 3; ++c) {
       const double ref = data.reference.values[t][4 * i + c];
       if (out.passes[t][4 * i + c] != 0.0f || !(ref > tol.terms[t].abs[c])) continue;
       ++zeros;
-      EXPECT_TRUE(tol.ambiguous[t][i] & kFloatRange) << "sample " << i << ": 0 where the reference is " << ref;
+      EXPECT_TRUE(tol.ambiguous[t][i] & kFloatUnderflow) << "sample " << i << ": 0 where the reference is " << ref;
     }
   }
   EXPECT_GT(zeros, 0u) << "llvmpipe no longer flushes the partial product here";
   EXPECT_LT(flagged, data.samples.size());
   for (const TermComparison& r : cr.results) EXPECT_EQ(r.status, Status::Pass) << r.term.label() << ": " << r.reason;
+  // The flagged samples are judged against [0, reference], not excluded: a value above
+  // the reference there is caught.
+  RenderOutput planted = out;
+  size_t planted_samples = 0;
+  for (size_t i = 0; i < data.samples.size(); ++i)
+    if (tol.ambiguous[t][i] == kFloatUnderflow && data.reference.values[t][4 * i] > 0) {
+      planted.passes[t][4 * i] = float(2 * data.reference.values[t][4 * i] + 0.01);
+      ++planted_samples;
+    }
+  ASSERT_GT(planted_samples, 0u);
+  const auto again = compareEvaluator(scene, data.samples, data.reference, tol, planted, ff.id());
+  EXPECT_EQ(again[t].status, Status::Fail) << "twice the value is outside [0, value]";
+  EXPECT_EQ(again[t].over, planted_samples);
 }
 
 }  // namespace
