@@ -91,28 +91,12 @@ void compareTerm(TermComparison& r, const SampleSet& s, const ref::SampleEvaluat
         }
         continue;
       }
-      if (amb[i] == kFloatUnderflow && r.term.kind != TermKind::Sum) {
-        // Flushing a partial product moves the term towards 0 and no further: the value
-        // must lie between 0 and the reference (within the tolerance).
-        const double lo = std::min(0.0, ref_v) - st.tolerance, hi = std::max(0.0, ref_v) + st.tolerance;
-        ++st.ambiguous;
-        if (v < lo || v > hi) {
-          ++st.over;
-          const double err = std::abs(v - ref_v);
-          if (!st.worst.valid || (std::isfinite(st.worst.abs_error) && err > st.worst.abs_error)) {
-            st.worst.valid = true;
-            st.worst.sample = i;
-            st.worst.channel = c;
-            st.worst.value = v;
-            st.worst.reference = ref_v;
-            st.worst.abs_error = err;
-          }
-          st.max_abs = std::max(st.max_abs, err);
-        }
-        continue;
-      }
-      if (amb[i]) { ++st.ambiguous; continue; }
-      const double err = std::abs(v - ref_v);
+      // Flushing a partial product moves the term towards 0 and no further
+      // (kFloatUnderflow): the sample is judged by its distance from [0, reference].
+      const bool range_judged = amb[i] == kFloatUnderflow && r.term.kind != TermKind::Sum;
+      if (amb[i] && !range_judged) { ++st.ambiguous; continue; }
+      const double err = range_judged ? std::max({0.0, std::min(0.0, ref_v) - v, v - std::max(0.0, ref_v)})
+                                      : std::abs(v - ref_v);
       ++st.counted;
       sum2[c] += err * err;
       st.max_ulp = std::max(st.max_ulp, err / ulpOfReference(ref_v));

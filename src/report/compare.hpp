@@ -2,7 +2,9 @@
 // reference: error statistics per channel, the worst sample, and a status.
 //
 // Samples are "counted" unless ambiguous (near a step, see tolerance.hpp) or the
-// reference itself is not finite (an unspecified result, GL 2.1 §2.1.1). Statistics
+// reference itself is not finite (an unspecified result, GL 2.1 §2.1.1). A sample whose
+// only hazard is a flushable partial product (kFloatUnderflow) is counted with its
+// distance from [0, reference] as the error (docs/exclusion-rules.md). Statistics
 // (max_abs, rms, max_ulp, over) are over counted samples; NaN/Inf are counted over
 // every sample whose reference is finite. A term fails when any counted sample is
 // over its channel's tolerance (|err| > tolerance; equal passes) or any NaN/Inf

@@ -20,7 +20,7 @@ namespace glp {
 namespace {
 
 Scene floatRangeScene() {
-  return loadSceneFile(std::string(GLP_TEST_DIR) + "/scenes/float_range_zero_light_rescale.json").front();
+  return loadSceneFile(std::string(GLP_TEST_DIR) + "/scenes/hazards/float_range_zero_light_rescale.json").front();
 }
 
 TEST(FloatRange, OverflowingFactorsOfAZeroColourLightAreAmbiguousInEveryTerm) {
@@ -92,7 +92,7 @@ TEST(FloatRange, ZerosFromAFlushedPartialProductLieOnFlaggedSamples) {
   FixedFunctionBackend ff(FixedFunctionBackend::Platform::Osmesa, "llvmpipe");
   if (auto why = ff.unavailableReason()) GLP_SKIP_WITHOUT_GL(*why);
   const Scene scene =
-      loadSceneFile(std::string(GLP_TEST_DIR) + "/scenes/float_range_spot_underflow.json").front();
+      loadSceneFile(std::string(GLP_TEST_DIR) + "/scenes/hazards/float_range_spot_underflow.json").front();
   CheckData data;
   const CaseResult cr = checkScene(scene, {&ff}, CheckOptions{}, &data);
   const CaseTolerance tol = deriveTolerances(scene, data.samples, data.reference);
