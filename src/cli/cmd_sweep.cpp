@@ -30,6 +30,8 @@ struct SweepArgs {
   double timeout_s = 60;
   size_t max_reductions = 100, images = 20;
   bool fast_compile = false;
+  bool coverage = false;   // --coverage given
+  std::string coverage_csv;  // its value ("" = OUT/coverage.csv)
   bool allow_deviations = false, no_workers = false, no_corpus = false, no_families = false, quiet = false;
 };
 
@@ -147,6 +149,7 @@ int sweepCommand(const SweepArgs& a) {
   opt.reduce = a.reduce;
   opt.max_reductions = a.max_reductions;
   opt.max_image_cases = a.images;
+  opt.coverage = a.coverage;
   for (const FailureEntry& e : baseline) opt.baseline.insert({e.case_name, e.evaluator});
   const bool progress = stdoutIsTerminal() && !a.quiet;
   if (progress)
@@ -178,6 +181,9 @@ int sweepCommand(const SweepArgs& a) {
   writeFileAtomic(failures_path, failuresText(res));
   if (!a.junit.empty()) writeFileAtomic(a.junit, junitXml(res));
   if (!a.csv.empty()) writeFileAtomic(a.csv, csvText(res));
+  const std::string coverage_path =
+      !a.coverage ? "" : a.coverage_csv.empty() ? a.out_dir + "/coverage.csv" : a.coverage_csv;
+  if (a.coverage) writeFileAtomic(coverage_path, coverage::tableCsv(res.coverage));
 
   const BaselineComparison cmp = compareWithBaseline(res, baseline, a.allow_deviations);
   std::map<std::string, size_t> by_deviation;
@@ -227,6 +233,11 @@ int sweepCommand(const SweepArgs& a) {
     o << "\nfailures file: " << failures_path << " (give it to --baseline next time)\n";
     if (!a.junit.empty()) o << "junit: " << a.junit << "\n";
     if (!a.csv.empty()) o << "csv: " << a.csv << "\n";
+    if (a.coverage) {
+      char cov[160];
+      std::snprintf(cov, sizeof cov, " (%.1f s of case-thread time)", res.coverage_ms / 1000);
+      o << "\n" << coverage::tableText(res.coverage) << "coverage: " << coverage_path << cov << "\n\n";
+    }
     if (!res.files.empty()) o << "reproducers: " << a.out_dir << "/repro/ (" << res.files.size() << " files)\n";
     char line[320];
     const double minutes = res.wall_ms / 60000;
@@ -271,6 +282,11 @@ GLP_REGISTER_COMMAND("sweep", 20, [](CLI::App& app) -> std::function<int()> {
       ->capture_default_str();
   sub->add_option("--junit", a->junit, "Write JUnit XML here (one testcase per case x evaluator)");
   sub->add_option("--csv", a->csv, "Write every case's figures and timings here");
+  sub->add_option("--coverage", a->coverage_csv,
+                  "Count which side of each decision of the lighting equation the reference takes at the "
+                  "cases' samples, print the table and write it as CSV here (default OUT/coverage.csv; "
+                  "docs/coverage.md)")
+      ->expected(0, 1);
   sub->add_option("--failures", a->failures, "Write the failures file here (default OUT/failures.txt)");
   sub->add_option("--baseline", a->baseline,
                   "A failures file of an earlier sweep: only new failures fail (exit 1), fixed ones are reported");
@@ -290,7 +306,10 @@ GLP_REGISTER_COMMAND("sweep", 20, [](CLI::App& app) -> std::function<int()> {
   sub->add_flag("--no-corpus", a->no_corpus, "Leave the scene corpus out");
   sub->add_flag("--no-families", a->no_families, "Leave the generated lighting.* and pairwise.* families out");
   sub->add_flag("-q,--quiet", a->quiet, "Print nothing but errors");
-  return [a] { return sweepCommand(*a); };
+  return [a, sub] {
+    if (sub->count("--coverage") > 0) a->coverage = true;
+    return sweepCommand(*a);
+  };
 });
 
 }  // namespace

@@ -34,10 +34,10 @@ const std::vector<Feature>& features() {
   static const std::vector<Feature> v = {
       f("geometry", {"sphere", "hemisphere", "plane_back"}),
       f("lights.count", {"n1", "n2", "n3", "n8"}),
-      f("light.position", {"positional", "directional", "w2", "near"}),
+      f("light.position", {"positional", "directional", "w2", "near", "grazing"}),
       f("spot.cutoff", {"c180", "c90", "c45", "c15"}),
       f("spot.exponent", {"e0", "e1", "e20", "e128"}),
-      f("spot.direction", {"unit", "nonunit"}),
+      f("spot.direction", {"unit", "nonunit", "away"}),
       f("attenuation", {"none", "constant", "linear", "quadratic", "weak"}),
       f("shininess", {"s23", "s0", "s1", "s128"}),
       f("viewer", {"infinite", "local"}),
@@ -53,7 +53,7 @@ const std::vector<Feature>& features() {
       f("light_space", {"world", "eye", "object"}),
       f("colors", {"in_range", "out_of_range"}),
       f("clamp", {"on", "off"}),
-      f("alpha", {"opaque", "translucent"}),
+      f("alpha", {"opaque", "translucent", "out_of_range"}),
   };
   return v;
 }
@@ -74,6 +74,9 @@ std::vector<int> oneFeatureLevels(size_t feature, size_t level) {
   if (f == "color_material.face") set("color_material.mode", "diffuse");
   if (f == "normals.mode") set("normals.length", "long"), set("transform", "uniform_scale");
   if (f == "two_side") set("geometry", "hemisphere");
+  // A directional light in the plane's own plane: n·VP = 0 at every sample, the
+  // specular switch's step (on a curved surface no sample lands that close to it).
+  if (f == "light.position" && fs[feature].levels.at(level).name == "grazing") set("geometry", "plane_back");
   lv[feature] = int(level);
   return lv;
 }
@@ -124,6 +127,7 @@ json generatedScene(const std::vector<int>& lv, int image) {
     glm::dvec3 point = p;
     if (pos == "near") point = 1.25 * glm::normalize(p);
     if (pos == "directional") light["position"] = rgba(p.x, p.y, p.z, 0);
+    else if (pos == "grazing") light["position"] = rgba(p.x, p.y, 0, 0);
     else if (pos == "w2") light["position"] = rgba(2 * point.x, 2 * point.y, 2 * point.z, 2);
     else light["position"] = rgba(point.x, point.y, point.z, 1);
     const std::string cutoff = L["spot.cutoff"];
@@ -133,6 +137,9 @@ json generatedScene(const std::vector<int>& lv, int image) {
       // Aimed at the object's centre, a little off, so that narrow cones cut across it.
       glm::dvec3 dir = glm::normalize(-point) + glm::dvec3(0.05, 0.03, 0.0);
       if (L["spot.direction"] == "nonunit") dir *= 3.0;
+      // Aimed away from the object: every sample is behind the light (−VP·ŝ < 0), those
+      // within the cutoff of straight behind it where |−VP·ŝ| would be inside the cone.
+      if (L["spot.direction"] == "away") dir = -dir;
       light["spot_direction"] = vec(dir);
     }
     const std::string att = L["attenuation"];
@@ -147,8 +154,10 @@ json generatedScene(const std::vector<int>& lv, int image) {
 
   // Materials: distinct faces, so that two-sided lighting shows which one is used.
   const double shininess = std::stod(L["shininess"].substr(1));
-  const double alpha_front = L["alpha"] == "translucent" ? 0.5 : 1.0;
-  const double alpha_back = L["alpha"] == "translucent" ? 0.25 : 1.0;
+  // Out of range: the lit alpha (d_cm's) above 1 on the front, below 0 on the back,
+  // which GL_CLAMP_VERTEX_COLOR clamps.
+  const double alpha_front = L["alpha"] == "translucent" ? 0.5 : L["alpha"] == "out_of_range" ? 1.5 : 1.0;
+  const double alpha_back = L["alpha"] == "translucent" ? 0.25 : L["alpha"] == "out_of_range" ? -0.5 : 1.0;
   json front = {{"ambient", rgba(0.2, 0.2, 0.2)},
                 {"diffuse", rgba(0.7, 0.5, 0.3, alpha_front)},
                 {"specular", loud ? rgba(1.4, 0.9, -0.3) : rgba(0.8, 0.8, 0.8)},

@@ -53,7 +53,8 @@ TermFailure termFailure(const TermComparison& r) {
   return f;
 }
 
-CaseOutcome checkOne(const cases::Case& c, const std::vector<Backend*>& evaluators) {
+CaseOutcome checkOne(const cases::Case& c, const std::vector<Backend*>& evaluators, coverage::Counts* counts,
+                     double* coverage_ms) {
   const auto t0 = clock_type::now();
   CaseOutcome out;
   out.name = c.name;
@@ -77,7 +78,13 @@ CaseOutcome checkOne(const cases::Case& c, const std::vector<Backend*>& evaluato
     return out;
   }
   out.prepare_ms = msSince(t0);
-  const CaseResult checked = checkScene(scene, evaluators, CheckOptions{});
+  CheckData data;
+  const CaseResult checked = checkScene(scene, evaluators, CheckOptions{}, counts ? &data : nullptr);
+  if (counts) {
+    const auto t_cov = clock_type::now();
+    *counts = coverage::countDecisions(scene, data.samples);
+    *coverage_ms = msSince(t_cov);
+  }
   out.samples = checked.samples;
   out.reference_ms = checked.reference_ms;
   out.evaluators = evaluatorResults(checked);
@@ -237,8 +244,11 @@ SweepResult runSweep(const std::vector<cases::Case>& all, const std::vector<Back
   Progress prog;
   prog.total = all.size();
   prog.phase = "cases";
+  std::vector<coverage::Counts> counts(o.coverage ? all.size() : 0);
+  std::vector<double> coverage_ms(counts.size(), 0.0);
   parallelFor(all.size(), jobs, [&](size_t k) {
-    res.cases[k] = checkOne(all[k], evaluators);
+    res.cases[k] = checkOne(all[k], evaluators, o.coverage ? &counts[k] : nullptr,
+                            o.coverage ? &coverage_ms[k] : nullptr);
     if (!o.progress) return;
     std::lock_guard<std::mutex> lk(progress_mutex);
     ++prog.done;
@@ -248,6 +258,11 @@ SweepResult runSweep(const std::vector<cases::Case>& all, const std::vector<Back
     o.progress(prog);
   });
   res.wall_ms = msSince(t_start);
+  for (size_t k = 0; k < counts.size(); ++k)
+    if (res.cases[k].error.empty()) {
+      res.coverage.add(counts[k]);
+      res.coverage_ms += coverage_ms[k];
+    }
 
   // Failing cases: new ones first (not in the baseline), real failures before deviations.
   struct Failing {

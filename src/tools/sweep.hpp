@@ -15,6 +15,7 @@
 #include "backend.hpp"
 #include "cases.hpp"
 #include "compare.hpp"
+#include "coverage.hpp"
 #include "report.hpp"
 
 namespace glp::sweep {
@@ -92,6 +93,9 @@ struct SweepOptions {
   /// (case, evaluator) failing in the baseline: reduced and imaged after the new ones.
   std::set<std::pair<std::string, std::string>> baseline;
   std::function<void(const Progress&)> progress;
+  /// Counts the decision sides the reference takes at every case's samples
+  /// (coverage.hpp): a pass of its own over the samples, after each case's check.
+  bool coverage = false;
 };
 
 /// A file for the CLI to write.
@@ -106,6 +110,9 @@ struct SweepResult {
   double wall_ms = 0;                         // the cases (without reproducers and reductions)
   double total_ms = 0;                        // everything
   size_t workers_started = 0, worker_jobs = 0;
+  /// With SweepOptions::coverage: the decision sides over the cases that were built.
+  coverage::Table coverage;
+  double coverage_ms = 0;                     // the coverage passes, summed over the case threads
 };
 
 /// The case threads a sweep runs: `requested`, or for 0 one more than the hardware
