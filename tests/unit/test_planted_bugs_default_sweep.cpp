@@ -1,0 +1,304 @@
+// Every planted bug is caught by the DEFAULT sweep's case set (the corpus and the
+// generated families, as `glparity sweep` runs them with no case options): each
+// planted-bug shader of tests/user_glsl/ and each GlslBug of the project's GLSL fails
+// at least one case on a term of the kind its bug changes, with no known deviation to
+// explain it, while correct.vert (the same emulator without a bug) and the clean
+// glsl-vertex-llvmpipe fail none. A bug class that only a hand-picked --include finds
+// (tests/unit/test_sweep_user_glsl.cpp, test_planted_bugs.cpp) would go unseen by a
+// plain `glparity sweep`; this test keeps the default case set honest about that.
+//
+// All evaluators run through the library's runSweep (no reductions, no images, no
+// files written), a few at a time so that the persistent GL workers (one per evaluator
+// and case thread) stay few.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "backend_user_glsl.hpp"
+#include "cases.hpp"
+#include "gl_skip.hpp"
+#include "selection.hpp"
+#include "sweep.hpp"
+#include "sweep_backends.hpp"
+
+namespace glp {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The term kind each planted bug changes: the sweep must fail some case on a term of
+// this kind. Every planted-bug shader in tests/user_glsl/ must be listed here (a new
+// one without an entry fails UserShader.EveryPlantedShaderHasAnExpectedKind).
+const std::map<std::string, TermKind>& expectedUserShaderKinds() {
+  static const std::map<std::string, TermKind> m = {
+      // spot cone
+      {"spot_back_cone", TermKind::Ambient},
+      {"spot_cutoff_radians", TermKind::Ambient},
+      {"spot_cutoff_90_as_180", TermKind::Ambient},
+      {"spot_direction_sign", TermKind::Ambient},
+      {"spot_direction_unnormalized", TermKind::Ambient},
+      {"spot_directional_ignored", TermKind::Ambient},
+      {"spot_off_ambient", TermKind::Ambient},
+      // attenuation
+      {"attenuation_on_directional", TermKind::Ambient},
+      {"attenuation_linear_squared", TermKind::Ambient},
+      {"weak_light_dropped", TermKind::Ambient},
+      {"ignore_w", TermKind::Diffuse},
+      {"light_position_retransformed", TermKind::Diffuse},
+      // diffuse and specular
+      {"diffuse_unclamped", TermKind::Diffuse},
+      {"local_viewer_ignored", TermKind::Specular},
+      {"half_vector_unnormalized", TermKind::Specular},
+      {"phong_reflection", TermKind::Specular},
+      {"specular_base_unclamped", TermKind::Specular},
+      {"pow_zero_zero", TermKind::Specular},
+      // colour sum, emission, scene ambient, alpha
+      {"separate_specular_ignored", TermKind::Sum},
+      {"clamp_each_term", TermKind::Ambient},
+      {"emission_per_light", TermKind::Emission},
+      {"scene_ambient_times_diffuse", TermKind::SceneAmbient},
+      {"alpha_from_ambient", TermKind::Sum},
+      {"alpha_from_sum", TermKind::Sum},
+      // faces and colour material
+      {"two_side_front_material", TermKind::Diffuse},
+      {"two_side_front_normal", TermKind::Diffuse},
+      {"color_material_face_ignored", TermKind::Diffuse},
+      {"color_material_ambient_and_diffuse_as_diffuse", TermKind::Ambient},
+      // normals
+      {"rescale_as_normalize", TermKind::Diffuse},
+      {"normalize_skipped_with_rescale", TermKind::Diffuse},
+      {"rescale_from_modelview", TermKind::Diffuse},
+  };
+  return m;
+}
+
+const std::map<std::string, TermKind>& expectedGlslBugKinds() {
+  static const std::map<std::string, TermKind> m = {
+      {"specular-without-facing-test", TermKind::Specular}, {"attenuation-off-ambient", TermKind::Ambient},
+      {"spot-ignored-on-directional", TermKind::Diffuse},   {"back-face-front-normal", TermKind::Diffuse},
+      {"rescale-as-normalize", TermKind::Diffuse},          {"half-vector-wrong-viewer", TermKind::Specular},
+      {"unguarded-pow", TermKind::Specular},
+  };
+  return m;
+}
+
+// Shaders in tests/user_glsl/ that are not lighting bug classes: the reference
+// emulator itself, and an endless loop (the timeout test's).
+bool isPlantedBugShader(const std::string& stem) { return stem != "correct" && stem != "hang"; }
+
+std::vector<std::string> userShaderStems() {
+  std::vector<std::string> v;
+  for (auto& e : fs::directory_iterator(fs::path(GLP_TEST_DIR) / "user_glsl"))
+    if (e.path().extension() == ".vert") v.push_back(e.path().stem().string());
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+std::string userShaderPath(const std::string& stem) {
+  return (fs::path(GLP_TEST_DIR) / "user_glsl" / (stem + ".vert")).string();
+}
+
+/// What the default sweep made of one evaluator.
+struct Verdict {
+  std::vector<std::string> caught;  // "case: term" for failures of the expected kind, no deviation
+  std::map<std::string, std::string> not_passing;  // case -> outcome: reason (any outcome but pass)
+  size_t cases = 0;
+};
+
+struct DefaultSweep {
+  std::string unavailable;  // why nothing could run, or ""
+  std::string error;        // an exception from building or running, or ""
+  std::map<std::string, Verdict> by_evaluator;
+  size_t cases = 0;
+  double seconds = 0;
+};
+
+// The evaluator ids: user-glsl:<stem>, glsl-vertex-llvmpipe+bug-<name>, and the controls.
+std::string userId(const std::string& stem) { return "user-glsl:" + stem; }
+std::string bugId(const std::string& name) { return "glsl-vertex-llvmpipe+bug-" + name; }
+constexpr const char* kCleanGlsl = "glsl-vertex-llvmpipe";
+
+std::optional<TermKind> expectedKind(const std::string& evaluator) {
+  for (auto& [stem, kind] : expectedUserShaderKinds())
+    if (evaluator == userId(stem)) return kind;
+  for (auto& [name, kind] : expectedGlslBugKinds())
+    if (evaluator == bugId(name)) return kind;
+  return std::nullopt;
+}
+
+void record(const sweep::SweepResult& res, DefaultSweep& out) {
+  for (const sweep::CaseOutcome& c : res.cases) {
+    for (const sweep::EvaluatorResult& r : c.evaluators) {
+      Verdict& v = out.by_evaluator[r.evaluator];
+      ++v.cases;
+      if (!c.error.empty()) {
+        v.not_passing[c.name] = "case error: " + c.error;
+        continue;
+      }
+      if (r.outcome != sweep::Outcome::Pass)
+        v.not_passing[c.name] = sweep::outcomeName(r.outcome) + ": " + r.reason;
+      const std::optional<TermKind> kind = expectedKind(r.evaluator);
+      if (!kind || r.outcome != sweep::Outcome::Fail) continue;
+      for (const sweep::TermFailure& t : r.failures)
+        if (t.kind == *kind && t.deviation.empty()) {
+          v.caught.push_back(c.name + ": " + t.term);
+          break;
+        }
+    }
+  }
+}
+
+// The default case set, every planted bug and the two controls, once per test binary.
+const DefaultSweep& defaultSweep() {
+  static const DefaultSweep result = [] {
+    DefaultSweep d;
+    const auto t0 = std::chrono::steady_clock::now();
+    try {
+      // Exactly what `glparity sweep` selects without case options.
+      const std::vector<cases::Case> cases =
+          cases::selectCases(cases::buildCatalogue(cases::CatalogueOptions{}), {}, {}, "");
+      d.cases = cases.size();
+
+      std::vector<std::string> user;
+      for (const std::string& stem : userShaderStems())
+        if (stem != "hang") user.push_back(userShaderPath(stem));
+      std::string glsl = kCleanGlsl;
+      for (const std::string& name : plantedBugNames()) glsl += "," + bugId(name);
+      sweep::EvaluatorSelection users = sweep::selectSweepEvaluators("", user);
+      sweep::EvaluatorSelection glsls = sweep::selectSweepEvaluators(glsl, {});
+      std::vector<Backend*> all;
+      for (auto& b : users.backends) all.push_back(b.get());
+      for (auto& b : glsls.backends) all.push_back(b.get());
+      for (Backend* b : all) {
+        if (auto why = b->unavailableReason()) {
+          d.unavailable += b->id() + ": " + *why + "; ";
+          continue;
+        }
+        if (auto* u = dynamic_cast<UserGlslBackend*>(b)) u->checkCompiles(60);
+      }
+      if (!d.unavailable.empty()) return d;
+
+      sweep::SweepOptions o;
+      o.out_dir = (fs::temp_directory_path() / "glparity-planted-default-sweep").string();  // nothing is written
+      o.reduce = "none";
+      o.max_image_cases = 0;
+      // A few evaluators per sweep: each keeps one GL worker per case thread.
+      constexpr size_t kBatch = 8;
+      for (size_t from = 0; from < all.size(); from += kBatch) {
+        const std::vector<Backend*> batch(all.begin() + long(from), all.begin() + long(std::min(all.size(), from + kBatch)));
+        record(sweep::runSweep(cases, batch, o), d);
+      }
+    } catch (const std::exception& e) {
+      d.error = e.what();
+    }
+    d.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return d;
+  }();
+  return result;
+}
+
+std::string listed(const std::map<std::string, std::string>& m, size_t at_most = 10) {
+  std::string s;
+  size_t n = 0;
+  for (auto& [name, why] : m) {
+    if (n++ == at_most) {
+      s += "\n  ... and " + std::to_string(m.size() - at_most) + " more";
+      break;
+    }
+    s += "\n  " + name + " (" + why + ")";
+  }
+  return s;
+}
+
+// The sweep's results; skips only where an evaluator cannot run (no GL context).
+#define GLP_REQUIRE_DEFAULT_SWEEP(d)                                                                \
+  const DefaultSweep& d = defaultSweep();                                                           \
+  if (!d.unavailable.empty()) GLP_SKIP_WITHOUT_GL("an evaluator is unavailable: " << d.unavailable); \
+  ASSERT_TRUE(d.error.empty()) << d.error;                                                          \
+  ASSERT_GT(d.cases, 0u)
+
+class UserShader : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(UserShader, IsCaughtByTheDefaultSweep) {
+  const std::string& stem = GetParam();
+  ASSERT_TRUE(expectedUserShaderKinds().count(stem)) << stem << ".vert has no expected term kind in this test";
+  GLP_REQUIRE_DEFAULT_SWEEP(d);
+  const auto it = d.by_evaluator.find(userId(stem));
+  ASSERT_NE(it, d.by_evaluator.end()) << userId(stem) << " did not run";
+  EXPECT_EQ(it->second.cases, d.cases);
+  const std::string kind = TermId{expectedUserShaderKinds().at(stem), 0}.kindName();
+  EXPECT_FALSE(it->second.caught.empty())
+      << userId(stem) << " fails no case of the default sweep on a " << kind
+      << " term (with no known deviation); what did not pass:" << listed(it->second.not_passing);
+  if (!it->second.caught.empty())
+    std::printf("  %s: caught in %zu of %zu cases, first %s\n", userId(stem).c_str(), it->second.caught.size(),
+                d.cases, it->second.caught.front().c_str());
+}
+
+std::vector<std::string> plantedShaderStems() {
+  std::vector<std::string> v;
+  for (const std::string& s : userShaderStems())
+    if (isPlantedBugShader(s)) v.push_back(s);
+  return v;
+}
+
+INSTANTIATE_TEST_SUITE_P(Planted, UserShader, ::testing::ValuesIn(plantedShaderStems()),
+                         [](const ::testing::TestParamInfo<std::string>& i) { return i.param; });
+
+TEST(UserShaderList, EveryExpectedKindHasItsShader) {
+  const std::vector<std::string> stems = userShaderStems();
+  for (auto& [stem, kind] : expectedUserShaderKinds())
+    EXPECT_TRUE(std::count(stems.begin(), stems.end(), stem)) << "no tests/user_glsl/" << stem << ".vert";
+  EXPECT_GE(plantedShaderStems().size(), expectedUserShaderKinds().size());
+}
+
+class GlslPlantedBug : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(GlslPlantedBug, IsCaughtByTheDefaultSweep) {
+  const std::string& name = GetParam();
+  ASSERT_TRUE(expectedGlslBugKinds().count(name)) << "planted bug " << name << " has no expected term kind in this test";
+  GLP_REQUIRE_DEFAULT_SWEEP(d);
+  const auto it = d.by_evaluator.find(bugId(name));
+  ASSERT_NE(it, d.by_evaluator.end()) << bugId(name) << " did not run";
+  EXPECT_EQ(it->second.cases, d.cases);
+  const std::string kind = TermId{expectedGlslBugKinds().at(name), 0}.kindName();
+  EXPECT_FALSE(it->second.caught.empty())
+      << bugId(name) << " fails no case of the default sweep on a " << kind
+      << " term (with no known deviation); what did not pass:" << listed(it->second.not_passing);
+  if (!it->second.caught.empty())
+    std::printf("  %s: caught in %zu of %zu cases, first %s\n", bugId(name).c_str(), it->second.caught.size(),
+                d.cases, it->second.caught.front().c_str());
+}
+
+INSTANTIATE_TEST_SUITE_P(Planted, GlslPlantedBug, ::testing::ValuesIn(plantedBugNames()),
+                         [](const ::testing::TestParamInfo<std::string>& i) {
+                           std::string n = i.param;
+                           for (char& c : n)
+                             if (c == '-') c = '_';
+                           return n;
+                         });
+
+// The controls: without the bugs, the same default sweep flags nothing.
+TEST(PlantedBugControls, CorrectShaderAndCleanGlslPassEveryDefaultCase) {
+  GLP_REQUIRE_DEFAULT_SWEEP(d);
+  for (const std::string id : {userId("correct"), std::string(kCleanGlsl)}) {
+    const auto it = d.by_evaluator.find(id);
+    ASSERT_NE(it, d.by_evaluator.end()) << id << " did not run";
+    EXPECT_EQ(it->second.cases, d.cases) << id;
+    EXPECT_TRUE(it->second.not_passing.empty())
+        << id << ": " << it->second.not_passing.size() << " of " << d.cases
+        << " default cases do not pass:" << listed(it->second.not_passing);
+  }
+  std::printf("  default sweep: %zu cases, %zu evaluators, %.1f s\n", d.cases, d.by_evaluator.size(), d.seconds);
+}
+
+}  // namespace
+}  // namespace glp
