@@ -9,6 +9,7 @@
 #include <random>
 
 #include "errors.hpp"
+#include "shell_word.hpp"
 
 namespace glp::cli {
 
@@ -30,14 +31,19 @@ std::string defaultScenePath() {
                    "the default scene is missing (give a scene file on the command line)");
 }
 
+std::string quotedPath(const std::string& path) { return shellWord(path); }
+
 std::vector<Scene> loadScenes(const std::vector<std::string>& paths) {
   std::vector<Scene> all;
   for (const auto& p : paths)
-    for (auto& s : loadSceneFile(p)) all.push_back(std::move(s));
+    for (auto& s : doing("reading the scene file " + quotedPath(p), [&] { return loadSceneFile(p); }))
+      all.push_back(std::move(s));
   return all;
 }
 
-void writeFileAtomic(const std::string& path, const std::string& content) {
+namespace {
+
+void writeFileAtomicUnwrapped(const std::string& path, const std::string& content) {
   const fs::path target(path);
   std::error_code ec;
   if (target.has_parent_path()) {
@@ -65,6 +71,45 @@ void writeFileAtomic(const std::string& path, const std::string& content) {
     fs::remove(tmp, ec2);
     throw InputError(path, "", "cannot rename the temporary file into place: " + ec.message());
   }
+}
+
+}  // namespace
+
+void writeFileAtomic(const std::string& path, const std::string& content) {
+  doing("writing " + quotedPath(path), [&] { writeFileAtomicUnwrapped(path, content); });
+}
+
+namespace {
+
+/// The nearest folder on the way to `p` that exists must be a folder (a regular file
+/// there makes every path below it impossible).
+void checkWay(const fs::path& p, const std::string& option) {
+  for (fs::path up = p.parent_path(); !up.empty(); up = up.parent_path()) {
+    std::error_code ec;
+    const fs::file_status st = fs::status(up, ec);
+    if (fs::exists(st)) {
+      if (!fs::is_directory(st))
+        throw InputError(p.string(), option, "cannot be written: " + up.string() + " is a file, not a folder");
+      return;
+    }
+    if (up == up.parent_path()) return;  // the root
+  }
+}
+
+}  // namespace
+
+void checkOutputFile(const std::string& path, const std::string& option) {
+  checkWay(path, option);
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw InputError(path, option, "is a folder, not a file");
+}
+
+void checkOutputDir(const std::string& path, const std::string& option) {
+  const fs::path p(path);
+  checkWay(p, option);
+  std::error_code ec;
+  const fs::file_status st = fs::status(p, ec);
+  if (fs::exists(st) && !fs::is_directory(st)) throw InputError(path, option, "is a file, not a folder");
 }
 
 bool stdoutIsTerminal() { return ::isatty(STDOUT_FILENO) == 1; }

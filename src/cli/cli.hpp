@@ -1,15 +1,20 @@
 // The command-line tool's shared parts. Each subcommand lives in its own
 // src/cli/cmd_<name>.cpp and registers itself with GLP_REGISTER_COMMAND; main.cpp
 // parses, runs the chosen command and maps exceptions to exit codes:
-//   0 pass, 1 parity failure, 2 bad input or usage, 3 a requested evaluator unavailable.
+//   0 pass, 1 parity failure, 2 bad input or usage, 3 a requested evaluator unavailable,
+//   4 internal error (any other exception: a bug of glparity, reported with what was being done).
 // Only this directory prints or chooses exit codes.
 #pragma once
 #include <functional>
 #include <memory>
+#include <new>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
+
+#include "errors.hpp"
 
 #include "backend.hpp"
 #include "scene.hpp"
@@ -17,7 +22,39 @@
 
 namespace glp::cli {
 
-enum ExitCode : int { kExitPass = 0, kExitFail = 1, kExitBadInput = 2, kExitUnavailable = 3 };
+enum ExitCode : int { kExitPass = 0, kExitFail = 1, kExitBadInput = 2, kExitUnavailable = 3, kExitInternal = 4 };
+
+/// An exception none of the documented outcomes covers (a bug), with what the command
+/// was doing when it came ("reading the scene file X", "writing Y"). Exit code 4.
+struct InternalError : std::runtime_error {
+  std::string doing;
+  InternalError(std::string doing_, const std::string& what) : std::runtime_error(what), doing(std::move(doing_)) {}
+};
+
+/// Runs `f`; an exception from it that is none of the documented outcomes (InputError,
+/// BackendUnavailable, BackendError, bad_alloc) becomes an InternalError naming `doing`,
+/// so that an exit 4 says what failed. The innermost `doing` wins.
+template <class F>
+decltype(auto) doing(const std::string& what, F&& f) {
+  try {
+    return f();
+  } catch (const InputError&) {
+    throw;
+  } catch (const BackendUnavailable&) {
+    throw;
+  } catch (const BackendError&) {
+    throw;
+  } catch (const InternalError&) {
+    throw;
+  } catch (const std::bad_alloc&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InternalError(what, e.what());
+  }
+}
+
+/// `path` as one word for a message (quoted when it holds spaces or other special characters).
+std::string quotedPath(const std::string& path);
 
 /// A registered subcommand: `add` creates it on `app` and returns the action to run
 /// when it was chosen (the action returns the exit code; it may throw InputError,
@@ -49,6 +86,14 @@ std::vector<Scene> loadScenes(const std::vector<std::string>& paths);
 /// Writes `content` to `path` atomically (temporary file in the same directory,
 /// then rename); creates parent directories. Throws InputError naming the path.
 void writeFileAtomic(const std::string& path, const std::string& content);
+
+/// Refuses (InputError naming the path and `option`) an output file that cannot be made
+/// where asked: a folder on its way that exists is a regular file, or the path itself is
+/// a folder. Creates nothing: a command checks its outputs so before it runs, and a bad
+/// output path writes nothing (not even the outputs written before it).
+void checkOutputFile(const std::string& path, const std::string& option);
+/// Same for an output folder: the path and the folders on its way, where they exist, are folders.
+void checkOutputDir(const std::string& path, const std::string& option);
 
 /// True when stdout is a terminal (progress lines).
 bool stdoutIsTerminal();

@@ -31,15 +31,20 @@ int explainCommand(const ExplainArgs& a) {
   // Refuse a bad pixel before rendering anything.
   std::vector<SampleSet> sets;
   std::vector<size_t> index;
-  for (const Scene& s : scenes) {
-    sets.push_back(rasterizeSamples(s.mesh, s.eyeFromObject, s.clipFromEye, s.width, s.height));
-    index.push_back(teach::findSample(sets.back(), x, y, s.name));
-  }
+  doing("finding the pixel " + a.pixel + " in " + quotedPath(path), [&] {
+    for (const Scene& s : scenes) {
+      sets.push_back(rasterizeSamples(s.mesh, s.eyeFromObject, s.clipFromEye, s.width, s.height));
+      index.push_back(teach::findSample(sets.back(), x, y, s.name));
+    }
+  });
   nlohmann::json all = nlohmann::json::array();
   bool unavailable_requested = false;
   for (size_t k = 0; k < scenes.size(); ++k) {
-    teach::Explanation e = teach::explainSample(scenes[k], sets[k], index[k]);
-    teach::addEvaluators(e, scenes[k], sets[k], index[k], backends);
+    teach::Explanation e = doing("explaining the pixel " + a.pixel + " of the scene " + scenes[k].name, [&] {
+      teach::Explanation ex = teach::explainSample(scenes[k], sets[k], index[k]);
+      teach::addEvaluators(ex, scenes[k], sets[k], index[k], backends);
+      return ex;
+    });
     for (const auto& ep : e.evaluators) unavailable_requested = unavailable_requested || (sel.explicit_request && ep.status == "unavailable");
     if (a.json) all.push_back(teach::explanationJson(e));
     else std::cout << (k ? "\n" : "") << teach::formatExplanation(e);

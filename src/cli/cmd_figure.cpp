@@ -28,13 +28,15 @@ GLP_REGISTER_COMMAND("figure", 42, [](CLI::App& app) -> std::function<int()> {
   return [a] {
     const std::string path = a->scene.empty() ? defaultScenePath() : a->scene;
     const std::vector<Scene> scenes = loadScenes({path});
+    checkOutputDir(a->out_dir, "--out");
     BackendSelection sel;
     if (!a->no_evaluators) sel = selectBackends(a->backends);
     std::vector<std::pair<std::string, std::string>> missing;
     if (sel.explicit_request) missing = unavailable(sel);
     std::vector<Backend*> backends;
     for (auto& b : sel.backends) backends.push_back(b.get());
-    const teach::FigureResult r = teach::writeFigure(scenes, backends, a->out_dir);
+    const teach::FigureResult r = doing("writing the figure of " + quotedPath(path) + " under " + quotedPath(a->out_dir),
+                                        [&] { return teach::writeFigure(scenes, backends, a->out_dir); });
     std::cout << "figure: " << r.png_path << "\n  specular columns:";
     for (const auto& c : r.columns) std::cout << " [" << c << "]";
     std::cout << "\n  evaluator rows:";

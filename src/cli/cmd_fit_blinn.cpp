@@ -29,9 +29,11 @@ GLP_REGISTER_COMMAND("fit-blinn", 43, [](CLI::App& app) -> std::function<int()> 
     const std::string path = a->scene.empty() ? defaultScenePath() : a->scene;
     std::vector<Scene> scenes = teach::pickVariants(loadScenes({path}), a->variant, path);
     const Scene& scene = scenes.front();
-    const SampleSet samples =
-        rasterizeSamples(scene.mesh, scene.eyeFromObject, scene.clipFromEye, scene.width, scene.height);
-    const teach::PhongFitReport r = teach::fitBlinnToPhong(scene, samples, a->phong);
+    const SampleSet samples = doing("rasterizing the scene " + scene.name, [&] {
+      return rasterizeSamples(scene.mesh, scene.eyeFromObject, scene.clipFromEye, scene.width, scene.height);
+    });
+    const teach::PhongFitReport r =
+        doing("fitting the scene " + scene.name, [&] { return teach::fitBlinnToPhong(scene, samples, a->phong); });
     std::cout << teach::formatFitReport(r, samples);
     return kExitPass;
   };

@@ -44,7 +44,7 @@ int listCommand(const ListArgs& a) {
   o.families = !a.no_families;
   o.random = a.random;
   o.seed = a.seed;
-  std::vector<cases::Case> all = cases::buildCatalogue(o);
+  std::vector<cases::Case> all = doing("reading the case catalogue", [&] { return cases::buildCatalogue(o); });
   std::vector<std::string> names;
   for (const cases::Case& c : all)
     if (a.glob.empty() || fnmatch(a.glob.c_str(), c.name.c_str(), 0) == 0) names.push_back(c.name);

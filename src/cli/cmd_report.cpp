@@ -25,20 +25,23 @@ GLP_REGISTER_COMMAND("report", 44, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--stability", a->stability, "Also show the stability table of this `glparity stability --json` file");
   sub->add_option("--timing", a->timing, "Also show the error-against-run-time plot of this `glparity timing --json` file");
   return [a] {
-    const nlohmann::json j = teach::readResultsJson(a->results);
+    auto read = [](const std::string& p) { return doing("reading " + quotedPath(p), [&] { return teach::readResultsJson(p); }); };
+    const nlohmann::json j = read(a->results);
     nlohmann::json st, tm;
     teach::ReportExtras extras;
     if (!a->stability.empty()) {
-      st = teach::readResultsJson(a->stability);
+      st = read(a->stability);
       extras.stability = &st;
       extras.stability_path = a->stability;
     }
     if (!a->timing.empty()) {
-      tm = teach::readResultsJson(a->timing);
+      tm = read(a->timing);
       extras.timing = &tm;
       extras.timing_path = a->timing;
     }
-    const teach::HtmlReport r = teach::writeHtmlReport(j, a->results, a->html_dir, extras);
+    checkOutputDir(a->html_dir, "--html");
+    const teach::HtmlReport r = doing("writing the HTML report into " + quotedPath(a->html_dir),
+                                      [&] { return teach::writeHtmlReport(j, a->results, a->html_dir, extras); });
     std::cout << "report: " << r.index_path << " (" << r.images_copied << " images copied";
     if (r.timing_plot) std::cout << ", error-against-run-time plot";
     if (r.stability_table) std::cout << ", stability table";

@@ -43,6 +43,7 @@ int glErrorsCommand(const RunArgs& a) {
   if (!any_ff)
     throw InputError("--backends", a.backends,
                      "--gl-errors checks legacy GL state calls and needs a fixed-function evaluator (ff-*)");
+  if (!a.json_file.empty()) checkOutputFile(a.json_file, "--json");
   const GlErrorReport rep = checkGlErrors(backends);
   if (!a.json_file.empty()) writeFileAtomic(a.json_file, toJson(rep).dump(2) + "\n");
   if (!a.quiet) {
@@ -73,6 +74,8 @@ int runCommand(const RunArgs& a) {
   for (auto& b : sel.backends) backends.push_back(b.get());
   CheckOptions opt;
   if (!a.no_images) opt.out_dir = a.out_dir;
+  if (!opt.out_dir.empty()) checkOutputDir(opt.out_dir, "--out");
+  if (!a.json_file.empty()) checkOutputFile(a.json_file, "--json");
 
   const bool samples_mode = a.mode != "mesh", mesh_mode = a.mode != "samples";
   std::vector<CaseResult> cases;
@@ -81,8 +84,10 @@ int runCommand(const RunArgs& a) {
   for (size_t i = 0; i < scenes.size(); ++i) {
     if (progress)
       std::fprintf(stderr, "\r[%zu/%zu] %s ...\x1b[K", i + 1, scenes.size(), scenes[i].name.c_str());
-    if (samples_mode) cases.push_back(checkScene(scenes[i], backends, opt));
-    if (mesh_mode) mesh_cases.push_back(checkSceneMesh(scenes[i], backends));
+    const std::string what = "checking the scene " + scenes[i].name + " of " + quotedPath(scenes[i].source_path) +
+                             (opt.out_dir.empty() ? "" : " (images under " + quotedPath(opt.out_dir) + ")");
+    if (samples_mode) cases.push_back(doing(what, [&] { return checkScene(scenes[i], backends, opt); }));
+    if (mesh_mode) mesh_cases.push_back(doing(what + " in mesh mode", [&] { return checkSceneMesh(scenes[i], backends); }));
   }
   if (progress) std::fprintf(stderr, "\r\x1b[K");
   const double wall_ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();

@@ -173,6 +173,7 @@ int stabilityCommand(const StabilityArgs& a) {
     return kExitPass;
   }
   if (!a.write_scenes.empty()) {
+    checkOutputDir(a.write_scenes, "--write-scenes");
     const fs::path dir(a.write_scenes);
     size_t n = 0;
     for (const auto& c : cases) {
@@ -189,6 +190,8 @@ int stabilityCommand(const StabilityArgs& a) {
     return kExitPass;
   }
 
+  if (!a.json_file.empty()) checkOutputFile(a.json_file, "--json");
+  if (!a.no_images) checkOutputDir((fs::path(a.out_dir) / "stability").string(), "--out");
   BackendSelection sel = selectWithRobust(a.backends);
   std::vector<Backend*> backends;
   for (auto& b : sel.backends) backends.push_back(b.get());
@@ -206,7 +209,8 @@ int stabilityCommand(const StabilityArgs& a) {
   const bool progress = stdoutIsTerminal() && !a.quiet;
   if (progress)
     opt.progress = [](const std::string& s) { std::fprintf(stderr, "\r%s\x1b[K", s.c_str()); };
-  std::vector<stability::CaseResult> results = stability::runCatalogue(cases, backends, opt);
+  std::vector<stability::CaseResult> results =
+      doing("running the stability catalogue", [&] { return stability::runCatalogue(cases, backends, opt); });
   std::vector<stability::RobustPair> robust = stability::compareRobust(results);
   if (!a.no_cost && !robust.empty()) {
     if (progress) std::fprintf(stderr, "\rmeasuring the robust variant's cost per frame ...\x1b[K");
@@ -216,7 +220,11 @@ int stabilityCommand(const StabilityArgs& a) {
   if (progress) std::fprintf(stderr, "\r\x1b[K");
 
   std::vector<std::string> plot_lines;
-  if (!a.no_images) plot_lines = stability::writePlots(results, (fs::path(a.out_dir) / "stability").string());
+  if (!a.no_images) {
+    const std::string plots = (fs::path(a.out_dir) / "stability").string();
+    plot_lines = doing("writing the plots and tables under " + quotedPath(plots),
+                       [&] { return stability::writePlots(results, plots); });
+  }
   const double wall_ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
 
   if (!a.json_file.empty()) {

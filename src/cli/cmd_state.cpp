@@ -26,7 +26,8 @@ GLP_REGISTER_COMMAND("state", 41, [](CLI::App& app) -> std::function<int()> {
   return [a] {
     const std::string path = a->scene.empty() ? defaultScenePath() : a->scene;
     const std::vector<Scene> scenes = teach::pickVariants(loadScenes({path}), a->variant, path);
-    const std::string text = teach::stateProgramText(scenes);
+    if (!a->out.empty()) checkOutputFile(a->out, "--out");
+    const std::string text = doing("writing the state calls of " + quotedPath(path), [&] { return teach::stateProgramText(scenes); });
     if (a->out.empty()) std::cout << text;
     else writeFileAtomic(a->out, text);
     return kExitPass;

@@ -96,18 +96,31 @@ int sweepCommand(const SweepArgs& a) {
       co.seed = parseCount(a.seed, "--seed");
     }
   }
-  std::vector<cases::Case> all = cases::buildCatalogue(co);
-  for (cases::Case& c : cases::sceneFileCases(a.scenes)) all.push_back(std::move(c));
+  std::vector<cases::Case> all = doing("reading the case catalogue", [&] { return cases::buildCatalogue(co); });
+  std::string scene_files;
+  for (const std::string& s : a.scenes) scene_files += (scene_files.empty() ? "" : ", ") + quotedPath(s);
+  for (cases::Case& c : doing("reading the --scene file(s) " + scene_files, [&] { return cases::sceneFileCases(a.scenes); }))
+    all.push_back(std::move(c));
   std::vector<std::string> include = splitAll(a.include);
   // Scene files given by name always run (unless excluded); alone, only they run.
   if (!a.scenes.empty()) include.push_back("file.*");
-  std::vector<cases::Case> selected = cases::selectCases(std::move(all), include, splitAll(a.exclude), a.case_list);
+  std::vector<cases::Case> selected = doing(
+      a.case_list.empty() ? std::string("selecting the cases") : "reading the case list " + quotedPath(a.case_list),
+      [&] { return cases::selectCases(std::move(all), include, splitAll(a.exclude), a.case_list); });
   const auto [shard_index, shard_count] = shardOf(a.shard);
   const size_t selected_count = selected.size();
   std::vector<cases::Case> mine = cases::shardCases(selected, shard_index, shard_count);
 
   std::vector<FailureEntry> baseline;
-  if (!a.baseline.empty()) baseline = parseFailures(readFile(a.baseline, "baseline failures file"), a.baseline);
+  if (!a.baseline.empty())
+    baseline = doing("reading the baseline " + quotedPath(a.baseline),
+                     [&] { return parseFailures(readFile(a.baseline, "baseline failures file"), a.baseline); });
+
+  const std::string failures_path = a.failures.empty() ? a.out_dir + "/failures.txt" : a.failures;
+  checkOutputDir(a.out_dir, "--out");
+  checkOutputFile(failures_path, a.failures.empty() ? "--out" : "--failures");
+  if (!a.junit.empty()) checkOutputFile(a.junit, "--junit");
+  if (!a.csv.empty()) checkOutputFile(a.csv, "--csv");
 
   // --fast-compile: gallivm (llvmpipe's shaders, and the draw module's vertex shaders
   // on both Mesa drivers) without LLVM's IR optimization passes, in every GL child.
@@ -126,7 +139,9 @@ int sweepCommand(const SweepArgs& a) {
   const bool lp_threads_off = jobs > 1 && !std::getenv("LP_NUM_THREADS");
   if (lp_threads_off) driver_env.emplace_back("LP_NUM_THREADS", "0");
   gl::setDriverEnvironment(driver_env);
-  EvaluatorSelection sel = selectSweepEvaluators(a.backends, a.user_glsl);
+  EvaluatorSelection sel = doing(a.user_glsl.empty() ? std::string("selecting the evaluators")
+                                                     : std::string("reading the --user-glsl shader(s)"),
+                                 [&] { return selectSweepEvaluators(a.backends, a.user_glsl); });
   std::vector<Backend*> evaluators;
   std::vector<std::pair<std::string, std::string>> missing;
   for (size_t k = 0; k < sel.backends.size(); ++k) {
@@ -134,7 +149,8 @@ int sweepCommand(const SweepArgs& a) {
     if (auto why = b->unavailableReason()) {
       if (sel.requested[k]) missing.emplace_back(b->id(), *why);
     } else if (auto* user = dynamic_cast<UserGlslBackend*>(b)) {
-      user->checkCompiles(a.timeout_s);  // a shader that does not compile is bad input (exit 2)
+      // a shader that does not compile is bad input (exit 2)
+      doing("compiling the user GLSL shader " + quotedPath(user->id()), [&] { user->checkCompiles(a.timeout_s); });
     }
     evaluators.push_back(b);
   }
@@ -170,10 +186,10 @@ int sweepCommand(const SweepArgs& a) {
             (a.fast_compile ? " (--fast-compile: no LLVM IR optimization passes; README \"Throughput\")" : "");
   if (!a.quiet) std::cout << head << "\n" << std::flush;
 
-  SweepResult res = runSweep(mine, evaluators, opt);
+  SweepResult res = doing("running the sweep (outputs under " + quotedPath(a.out_dir) + ")",
+                          [&] { return runSweep(mine, evaluators, opt); });
   if (progress) std::fprintf(stderr, "\r\x1b[K");
 
-  const std::string failures_path = a.failures.empty() ? a.out_dir + "/failures.txt" : a.failures;
   for (const OutputFile& f : res.files) writeFileAtomic(f.path, f.content);
   writeFileAtomic(failures_path, failuresText(res));
   if (!a.junit.empty()) writeFileAtomic(a.junit, junitXml(res));

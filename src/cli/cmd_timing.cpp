@@ -52,7 +52,7 @@ std::string perCase(const std::string& file, const std::string& scene, size_t ca
 
 /// Plots through a temporary name, renamed into place.
 void plot(const std::string& script, const std::string& tmp, const std::string& png) {
-  timing::runGnuplot(script);
+  doing("plotting " + quotedPath(png) + " with gnuplot", [&] { timing::runGnuplot(script); });
   std::error_code ec;
   fs::rename(tmp, png, ec);
   if (ec) throw InputError(png, "", "cannot rename the plot into place: " + ec.message());
@@ -67,11 +67,17 @@ int timingCommand(TimingArgs& a) {
   if (!a.no_plot && fs::path(a.plot).extension() != ".png")
     throw InputError("--plot", a.plot, "the plot is written as PNG: give a file ending in .png");
 
+  if (!a.csv.empty()) checkOutputFile(a.csv, "--csv");
+  if (!a.json.empty()) checkOutputFile(a.json, "--json");
+  if (!a.no_plot) checkOutputFile(a.plot, "--plot");
+
   // The GL children inherit the environment: with it set, Mesa compiles every program cold.
   if (a.cold) setenv("MESA_SHADER_CACHE_DISABLE", "true", 1);
   const bool progress = stdoutIsTerminal() && !a.quiet;
-  const timing::TimingReport report = timing::runTiming(scenes, a.o, [&](const std::string& line) {
-    if (progress) std::fprintf(stderr, "\r%s ...\x1b[K", line.c_str());
+  const timing::TimingReport report = doing("timing the scenes", [&] {
+    return timing::runTiming(scenes, a.o, [&](const std::string& line) {
+      if (progress) std::fprintf(stderr, "\r%s ...\x1b[K", line.c_str());
+    });
   });
   if (progress) std::fprintf(stderr, "\r\x1b[K");
 
@@ -85,7 +91,11 @@ int timingCommand(TimingArgs& a) {
     } else {
       for (const timing::CaseTiming& c : report.cases) {
         const std::string png = perCase(a.plot, c.scene, report.cases.size());
-        if (fs::path(png).has_parent_path()) fs::create_directories(fs::path(png).parent_path());
+        if (fs::path(png).has_parent_path()) {
+          std::error_code ec;
+          fs::create_directories(fs::path(png).parent_path(), ec);
+          if (ec) throw InputError(png, "", "cannot create the directory " + fs::path(png).parent_path().string() + ": " + ec.message());
+        }
         const std::string tmp = png + ".tmp." + std::to_string(::getpid()) + ".png";
         plot(timing::errorTimePlotScript(c, report.machine, tmp), tmp, png);
         written.push_back(png);

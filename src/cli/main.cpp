@@ -1,7 +1,8 @@
 // glparity: checks OpenGL fixed-function lighting against a double reference,
 // term by term. This file parses the command line, runs the chosen subcommand
 // (src/cli/cmd_*.cpp) and maps errors to the documented exit codes:
-//   0 pass · 1 parity failure · 2 bad input or usage · 3 requested evaluator unavailable.
+//   0 pass · 1 parity failure · 2 bad input or usage · 3 requested evaluator unavailable ·
+//   4 internal error (a bug of glparity: the message names the command and what it was doing).
 #include <algorithm>
 #include <cstdio>
 #include <exception>
@@ -15,7 +16,8 @@ int main(int argc, char** argv) {
   using namespace glp::cli;
   CLI::App app{"glparity: OpenGL fixed-function lighting, checked pixel by pixel and term by term\n"
                "against a double-precision reference of GL 2.1 section 2.14.1.\n"
-               "Exit codes: 0 pass, 1 parity failure, 2 bad input or usage, 3 a requested evaluator unavailable."};
+               "Exit codes: 0 pass, 1 parity failure, 2 bad input or usage, 3 a requested evaluator unavailable,\n"
+               "4 internal error (a bug: please report it)."};
   app.require_subcommand(1);
   app.set_version_flag("--version", "glparity 0.1.0");
   auto& registry = commandRegistry();
@@ -41,9 +43,13 @@ int main(int argc, char** argv) {
     app.exit(e);
     return kExitBadInput;
   }
+  std::string command = "glparity";  // for the message of an internal error
   try {
     for (auto& [sub, action] : actions)
-      if (sub && sub->parsed()) return action();
+      if (sub && sub->parsed()) {
+        command = "glparity " + sub->get_name();
+        return action();
+      }
     std::cerr << "glparity: no command given (see --help)\n";
     return kExitBadInput;
   } catch (const InputError& e) {
@@ -61,9 +67,21 @@ int main(int argc, char** argv) {
   } catch (const std::bad_alloc&) {
     std::cerr << "glparity: error: out of memory\n";
     return kExitBadInput;
+  } catch (const InternalError& e) {
+    // Not a documented outcome: a bug of glparity. Reported with what was being done, never a crash.
+    std::cout.flush();
+    std::cerr << "glparity: internal error in '" << command << "' while " << e.doing << ": " << e.what()
+              << " (a bug: please report it)\n";
+    return kExitInternal;
   } catch (const std::exception& e) {
-    // Not a documented outcome: a bug of glparity. Reported, never a crash.
-    std::cerr << "glparity: internal error: " << e.what() << "\n";
-    return 4;
+    std::cout.flush();
+    std::cerr << "glparity: internal error in '" << command << "': " << e.what()
+              << " (a bug: please report it)\n";
+    return kExitInternal;
+  } catch (...) {
+    std::cout.flush();
+    std::cerr << "glparity: internal error in '" << command << "': an exception of unknown type"
+              << " (a bug: please report it)\n";
+    return kExitInternal;
   }
 }

@@ -122,9 +122,7 @@ std::vector<Scene> parseScene(const std::string& json_text, const std::string& p
   json root = scene_detail::parseJsonText(json_text, path);
   const Reader base_rd(path);
   base_rd.expectObject(root, "");
-  const std::string scene_dir = fs::path(path).parent_path().string().empty()
-                                    ? std::string(".")
-                                    : fs::path(path).parent_path().string();
+  const std::string scene_dir = sceneDirectory(path);
   scene_detail::MeshCache cache;
   std::vector<Scene> out;
   const json* variants = field(root, "variants");
@@ -176,6 +174,17 @@ std::vector<Scene> parseScene(const std::string& json_text, const std::string& p
   }
   for (Scene& s : out) s.source_path = path;
   return out;
+}
+
+std::string sceneDirectory(const std::string& path) {
+  fs::path file(path);
+  std::error_code ec;
+  if (fs::is_symlink(file, ec)) {
+    const fs::path target = fs::canonical(file, ec);
+    if (!ec) file = target;  // a dangling link fails later, when the file is read
+  }
+  const fs::path dir = file.parent_path();
+  return dir.empty() ? std::string(".") : dir.string();
 }
 
 std::vector<Scene> loadSceneFile(const std::string& path) {

@@ -25,4 +25,9 @@ std::vector<Scene> loadSceneFile(const std::string& path);
 /// Same, from JSON text (`path` is used for messages and to resolve mesh paths).
 std::vector<Scene> parseScene(const std::string& json_text, const std::string& path);
 
+/// The folder a scene file's relative mesh paths are read from: the file's own folder
+/// ("." for a bare file name); for a symbolic link to a scene file, the folder of the file
+/// it links to, so that a scene linked from elsewhere still finds the meshes beside it.
+std::string sceneDirectory(const std::string& path);
+
 }  // namespace glp

@@ -25,14 +25,19 @@ std::string readText(const std::string& path, const std::string& what) {
 }
 
 /// A mesh file path relative to the scene file becomes absolute, so the case can be
-/// parsed (and its reproducer written) anywhere.
-void absoluteMeshPath(json& scene, const fs::path& dir) {
+/// parsed (and its reproducer written) anywhere. The folder is the one parseScene reads
+/// meshes from (sceneDirectory: "." for a bare file name, whose parent path is empty).
+void absoluteMeshPath(json& scene, const fs::path& scene_file) {
   auto m = scene.find("mesh");
   if (m == scene.end() || !m->is_object()) return;
   auto p = m->find("path");
   if (p == m->end() || !p->is_string()) return;
   const fs::path given = p->get<std::string>();
-  if (given.is_relative()) *p = (fs::absolute(dir) / given).lexically_normal().string();
+  if (given.empty() || !given.is_relative()) return;  // an empty path is refused, with its place, by parseScene
+  std::error_code ec;
+  const fs::path dir = fs::absolute(sceneDirectory(scene_file.string()), ec);
+  if (ec) throw InputError(scene_file.string(), "/mesh/path", "cannot resolve the mesh path against the current directory: " + ec.message());
+  *p = (dir / given).lexically_normal().string();
 }
 
 void addSceneFile(const fs::path& file, const std::string& prefix, bool skip_non_scenes, std::vector<Case>& out,
@@ -50,7 +55,7 @@ void addSceneFile(const fs::path& file, const std::string& prefix, bool skip_non
   std::string base = prefix + "." + nameComponent(file.stem().string());
   for (int k = 2; names.count(base); ++k) base = prefix + "." + nameComponent(file.stem().string()) + "_" + std::to_string(k);
   auto add = [&](std::string name, json scene) {
-    absoluteMeshPath(scene, file.parent_path());
+    absoluteMeshPath(scene, file);
     names.insert(name);
     out.push_back(Case{std::move(name), std::move(scene), file.string()});
   };
@@ -122,8 +127,13 @@ std::vector<Case> buildCatalogue(const CatalogueOptions& o) {
       std::error_code ec;
       if (!fs::is_directory(dir, ec)) throw InputError(dir, "", "scene corpus directory not found");
       std::vector<fs::path> files;
-      for (const auto& e : fs::directory_iterator(dir))
-        if (e.is_regular_file() && e.path().extension() == ".json") files.push_back(e.path());
+      // The error_code forms: an unreadable folder is bad input, not a filesystem_error.
+      fs::directory_iterator it(dir, ec), end;
+      for (; !ec && it != end; it.increment(ec)) {
+        std::error_code entry_ec;
+        if (it->is_regular_file(entry_ec) && it->path().extension() == ".json") files.push_back(it->path());
+      }
+      if (ec) throw InputError(dir, "", "cannot list the scene corpus directory: " + ec.message());
       std::sort(files.begin(), files.end());
       for (const fs::path& f : files) addSceneFile(f, "corpus", true, out, names);
     }
