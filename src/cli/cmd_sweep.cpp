@@ -2,6 +2,7 @@
 // summary per group, reproducers reduced to minimal states, and a baseline (issue 5).
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -116,7 +117,9 @@ int sweepCommand(const SweepArgs& a) {
     baseline = doing("reading the baseline " + quotedPath(a.baseline),
                      [&] { return parseFailures(readFile(a.baseline, "baseline failures file"), a.baseline); });
 
-  const std::string failures_path = a.failures.empty() ? a.out_dir + "/failures.txt" : a.failures;
+  // A path join, not "OUT/failures.txt": an empty --out is the current folder, not the root.
+  const std::string failures_path =
+      a.failures.empty() ? (std::filesystem::path(a.out_dir) / "failures.txt").string() : a.failures;
   checkOutputDir(a.out_dir, "--out");
   checkOutputFile(failures_path, a.failures.empty() ? "--out" : "--failures");
   if (!a.junit.empty()) checkOutputFile(a.junit, "--junit");
