@@ -3,11 +3,52 @@
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
+#include <cstdio>
+#include <iterator>
 #include <stdexcept>
 
 namespace glp {
 
 namespace {
+
+std::string num(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char b[48];
+  std::snprintf(b, sizeof b, "%.3g", v);
+  return b;
+}
+
+/// The channel that best shows how far the counted samples are from the tolerance:
+/// the largest max_abs / tolerance among the channels with samples over (or among all).
+int telltaleChannel(const TermComparison& r) {
+  int best = 0;
+  double best_q = -1;
+  for (int pass = 0; pass < 2 && best_q < 0; ++pass)
+    for (int c = 0; c < r.channel_count; ++c) {
+      const ChannelStats& st = r.channels[size_t(c)];
+      if (pass == 0 && !st.over) continue;
+      const double q = st.tolerance > 0 ? st.max_abs / st.tolerance : (st.max_abs > 0 ? INFINITY : 0);
+      if (q > best_q) { best_q = q; best = c; }
+    }
+  return best;
+}
+
+/// The failure reason of a compared term: what was non-finite, then how far the finite
+/// values are from the tolerance.
+std::string failureReason(const TermComparison& r) {
+  const ChannelStats& st = r.channels[size_t(telltaleChannel(r))];
+  size_t counted = 0;
+  for (int c = 0; c < r.channel_count; ++c) counted = std::max(counted, r.channels[size_t(c)].counted);
+  const std::string over = r.over ? " (" + std::to_string(r.over) + " sample-channels over)" : "";
+  if (r.nan_count || r.inf_count) {
+    std::string s = nonFiniteText(r.nan_count, r.inf_count) + "; ";
+    if (!counted) return s + "no finite value to compare";
+    return s + "worst finite |err| " + num(st.max_abs) + (r.over ? " > " : " within ") + "tolerance " +
+           num(st.tolerance) + over;
+  }
+  return "max |err| " + num(st.max_abs) + " > tolerance " + num(st.tolerance) + over;
+}
 
 double ulpOfReference(double r) {
   const float f = std::max(static_cast<float>(std::abs(r)), FLT_MIN);
@@ -68,6 +109,7 @@ void compareTerm(TermComparison& r, const SampleSet& s, const ref::SampleEvaluat
   const size_t n = r.samples;
   std::array<double, 4> sum2{};
   bool nonfinite = false;
+  std::vector<uint8_t> bad_sample(n, 0);
   for (int c = 0; c < r.channel_count; ++c) {
     ChannelStats& st = r.channels[c];
     for (size_t i = 0; i < n; ++i) {
@@ -77,8 +119,13 @@ void compareTerm(TermComparison& r, const SampleSet& s, const ref::SampleEvaluat
       const bool bad = !std::isfinite(v);
       // NaN or Inf is legal only where a light factor leaves the float range (GL 2.1
       // §2.1.1); next to a step either side is legal, but not a non-number.
-      if (bad && (amb[i] & kFloatRange)) { ++st.ambiguous; continue; }
+      if (bad && (amb[i] & kFloatRange)) {
+        ++st.ambiguous;
+        r.ambiguous_bits |= amb[i];
+        continue;
+      }
       if (bad) {
+        bad_sample[i] = 1;
         if (std::isnan(v)) ++st.nan_count; else ++st.inf_count;
         if (!st.worst.valid || std::isfinite(st.worst.abs_error)) {
           st.worst = WorstSample{};
@@ -91,7 +138,11 @@ void compareTerm(TermComparison& r, const SampleSet& s, const ref::SampleEvaluat
         }
         continue;
       }
-      if (amb[i]) { ++st.ambiguous; continue; }
+      if (amb[i]) {
+        ++st.ambiguous;
+        r.ambiguous_bits |= amb[i];
+        continue;
+      }
       const double err = std::abs(v - ref_v);
       ++st.counted;
       sum2[c] += err * err;
@@ -139,13 +190,11 @@ void compareTerm(TermComparison& r, const SampleSet& s, const ref::SampleEvaluat
   }
   r.rms = total_n ? std::sqrt(total2 / static_cast<double>(total_n)) : 0;
   r.max_steps8 = r.max_abs * 255;
-  if (nonfinite) {
+  for (size_t i = 0; i < n; ++i)
+    if (bad_sample[i]) r.nonfinite_samples.push_back(i);
+  if (nonfinite || r.over) {
     r.status = Status::Fail;
-    r.reason = std::to_string(r.nan_count) + " NaN, " + std::to_string(r.inf_count) +
-               " Inf where the reference is finite";
-  } else if (r.over) {
-    r.status = Status::Fail;
-    r.reason = std::to_string(r.over) + " sample-channels over tolerance";
+    r.reason = failureReason(r);
   } else {
     r.status = Status::Pass;
   }
@@ -231,6 +280,137 @@ Status overallStatus(const std::vector<TermComparison>& results, const std::stri
   if (fail) return Status::Fail;
   if (pass) return Status::Pass;
   return any && na ? Status::NotApplicable : Status::Skip;
+}
+
+}  // namespace glp
+
+namespace glp {
+
+double TermComparison::excludedFraction() const {
+  return samples ? static_cast<double>(ambiguous) / static_cast<double>(samples) : 0.0;
+}
+
+std::string nonFiniteText(size_t nan_count, size_t inf_count) {
+  if (!nan_count && !inf_count) return "";
+  std::string s = "gave ";
+  if (nan_count) s += std::to_string(nan_count) + " NaN";
+  if (nan_count && inf_count) s += " and ";
+  if (inf_count) s += std::to_string(inf_count) + " Inf";
+  return s + " where the reference is finite";
+}
+
+namespace {
+
+std::string labels(const std::vector<TermComparison>& results, const std::vector<size_t>& idx) {
+  std::string s;
+  for (size_t k : idx) s += (s.empty() ? "" : ", ") + results[k].term.label();
+  return s;
+}
+
+bool coversSamples(const TermComparison& a, const TermComparison& b) {
+  return std::includes(a.nonfinite_samples.begin(), a.nonfinite_samples.end(), b.nonfinite_samples.begin(),
+                       b.nonfinite_samples.end());
+}
+
+}  // namespace
+
+NonFiniteOrigin nonFiniteOrigin(const std::vector<TermComparison>& results, const std::string& backend_id) {
+  NonFiniteOrigin o;
+  std::vector<size_t> nf;  // the terms with NaN/Inf, report order
+  size_t compared_terms = 0;  // compared terms other than the Sum
+  for (size_t k = 0; k < results.size(); ++k) {
+    const TermComparison& r = results[k];
+    if (r.backend != backend_id || !(r.status == Status::Pass || r.status == Status::Fail)) continue;
+    if (r.term.kind != TermKind::Sum) ++compared_terms;
+    if (r.nan_count || r.inf_count) nf.push_back(k);
+  }
+  if (nf.empty()) return o;
+  o.any = true;
+  const auto is_light = [&](size_t k) { return results[k].term.light >= 0; };
+  const auto is_sum = [&](size_t k) { return results[k].term.kind == TermKind::Sum; };
+
+  // Terms whose NaN/Inf samples include every other term's (the Sum only when alone).
+  std::vector<size_t> cand;
+  for (size_t a : nf) {
+    if (is_sum(a) && nf.size() > 1) continue;
+    bool all = true;
+    for (size_t b : nf) all = all && coversSamples(results[a], results[b]);
+    if (all) cand.push_back(a);
+  }
+  // Emission and scene ambient carry a light's NaN; a light term covering them is the origin.
+  const bool light_cand = std::any_of(cand.begin(), cand.end(), is_light);
+  if (light_cand) cand.erase(std::remove_if(cand.begin(), cand.end(), [&](size_t k) { return !is_light(k); }), cand.end());
+  bool one_light = !cand.empty();
+  for (size_t k : cand) one_light = one_light && results[k].term.light == results[cand.front()].term.light;
+  if (!cand.empty() && (light_cand ? one_light : cand.size() == 1)) {
+    o.origin = cand;
+  } else if (cand.empty()) {
+    // No single term covers: the light terms together, if their samples cover the rest.
+    std::vector<size_t> lights;
+    std::vector<size_t> joined;
+    for (size_t k : nf)
+      if (is_light(k)) {
+        lights.push_back(k);
+        std::vector<size_t> u;
+        std::set_union(joined.begin(), joined.end(), results[k].nonfinite_samples.begin(),
+                       results[k].nonfinite_samples.end(), std::back_inserter(u));
+        joined.swap(u);
+      }
+    bool covered = !lights.empty();
+    for (size_t k : nf)
+      covered = covered && std::includes(joined.begin(), joined.end(), results[k].nonfinite_samples.begin(),
+                                         results[k].nonfinite_samples.end());
+    if (covered) o.origin = lights;
+  }
+  o.attributed = !o.origin.empty();
+  if (o.attributed) {
+    bool one = true;
+    for (size_t k : o.origin) one = one && results[k].term.light == results[o.origin.front()].term.light;
+    o.origin_name = o.origin.size() == 1 ? results[o.origin.front()].term.label()
+                    : one               ? "light" + std::to_string(results[o.origin.front()].term.light)
+                                        : labels(results, o.origin);
+  }
+  for (size_t k : nf)
+    if (std::find(o.origin.begin(), o.origin.end(), k) == o.origin.end()) o.carriers.push_back(k);
+
+  size_t samples_at = 0;  // the most samples any of the named terms is non-finite at
+  bool any_inf = false;
+  for (size_t k : nf) any_inf = any_inf || results[k].inf_count;
+  const char* what = any_inf ? "NaN/Inf" : "NaN";
+  if (o.attributed) {
+    size_t nan = 0, inf = 0;
+    for (size_t k : o.origin) {
+      samples_at = std::max(samples_at, results[k].nonfinite_samples.size());
+      nan = std::max(nan, results[k].nan_count);
+      inf = std::max(inf, results[k].inf_count);
+    }
+    o.text = std::string(what) + " arise" + (any_inf ? "" : "s") + " in " + labels(results, o.origin) + " (" +
+             (o.origin.size() == 1 ? nonFiniteText(nan, inf)
+                                   : "at " + std::to_string(samples_at) + " samples") +
+             ")";
+    if (!o.carriers.empty()) {
+      bool only_sum = true;
+      for (size_t k : o.carriers) only_sum = only_sum && is_sum(k);
+      o.text += "; " + labels(results, o.carriers) + (o.carriers.size() == 1 ? " carries" : " carry") + " it" +
+                (only_sum ? "" : " (every pass still evaluates the enabled lights, and 0 \u00b7 NaN = NaN)");
+    }
+    return o;
+  }
+  for (size_t k : nf) samples_at = std::max(samples_at, results[k].nonfinite_samples.size());
+  bool same = true;
+  for (size_t k : nf)
+    same = same && results[k].nonfinite_samples == results[nf.front()].nonfinite_samples;
+  size_t nf_terms = 0;
+  for (size_t k : nf) nf_terms += !is_sum(k);
+  if (same && nf_terms == compared_terms)
+    o.text = std::string("every term is ") + (any_inf ? "NaN or Inf" : "NaN") + " at the same " +
+             std::to_string(samples_at) + " samples: which light it arises in cannot be told";
+  else if (same)
+    o.text = std::string(what) + " at the same " + std::to_string(samples_at) + " samples in " + labels(results, nf) +
+             ": which light it arises in cannot be told";
+  else
+    o.text = std::string(what) + " in " + labels(results, nf) + ", which no light's terms account for";
+  return o;
 }
 
 }  // namespace glp

@@ -65,7 +65,43 @@ struct TermComparison {
   double max_abs = 0, rms = 0, max_ulp = 0, max_steps8 = 0;
   size_t over = 0, nan_count = 0, inf_count = 0, ambiguous = 0, undefined = 0;
   WorstSample worst;
+  /// The samples (ascending) where some channel is NaN or Inf while the reference is
+  /// finite: what nonFiniteOrigin compares between terms.
+  std::vector<size_t> nonfinite_samples;
+  /// The AmbiguityBits (and kMeshNearEdge) of the excluded samples, OR-ed together.
+  uint8_t ambiguous_bits = 0;
+  /// ambiguous / samples (0 without samples).
+  double excludedFraction() const;
 };
+
+/// "gave 140 NaN and 2 Inf where the reference is finite" (a zero count left out);
+/// empty when both are 0.
+std::string nonFiniteText(size_t nan_count, size_t inf_count);
+
+/// Where the NaN/Inf of one evaluator arise. A pass renders every enabled light with
+/// only one term's colours left, so a light factor that goes non-finite (a spot factor,
+/// a pow) poisons the passes of emission, scene ambient and the other terms too
+/// (0 · NaN = NaN): those terms carry the NaN, the light's own term is where it arises.
+/// A light term whose non-finite samples include those of every other non-finite term
+/// is the origin (all such terms of one light together); failing that, when the light
+/// terms' samples together include those of every other term, the light terms are.
+/// When terms of several lights each cover all others (every term non-finite at the
+/// same samples), or nothing covers, it cannot be attributed.
+struct NonFiniteOrigin {
+  bool any = false;             // some term of the evaluator has NaN/Inf where the reference is finite
+  bool attributed = false;      // `origin` names where they arise
+  std::vector<size_t> origin;   // indices into the results: the terms they arise in (report order)
+  std::vector<size_t> carriers; // the other terms with NaN/Inf (report order)
+  /// The origin in a word: its label ("light0.specular"), the light ("light0") when several
+  /// of one light's terms, else "light0.diffuse, light1.specular". Empty if not attributed.
+  std::string origin_name;
+  /// One sentence: "NaN/Inf arise in light0.specular (gave 3 NaN where the reference is
+  /// finite); emission, sum carry them", "every term is NaN at the same samples: ...".
+  std::string text;
+};
+
+/// The origin of the NaN/Inf among `results` of evaluator `backend_id` (see NonFiniteOrigin).
+NonFiniteOrigin nonFiniteOrigin(const std::vector<TermComparison>& results, const std::string& backend_id);
 
 /// Compares `out` (passes in the order of makePasses(scene.state), i.e. ev.terms)
 /// with the reference, using precomputed tolerances `tol` (deriveTolerances). An

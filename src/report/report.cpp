@@ -1,5 +1,6 @@
 #include "report.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -101,7 +102,53 @@ std::string worstText(const WorstSample& w) {
   return s;
 }
 
+std::string percent(double fraction) {
+  if (fraction <= 0) return "0%";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.2g%%", 100 * fraction);
+  return b;
+}
+
 }  // namespace
+
+std::vector<std::string> exclusionWarnings(const CaseResult& c) {
+  std::vector<std::string> out;
+  for (const TermComparison& r : c.results) {
+    if (!(r.status == Status::Pass || r.status == Status::Fail)) continue;
+    const double f = r.excludedFraction();
+    if (!(f > kExcludedWarningFraction)) continue;
+    char b[32];
+    std::snprintf(b, sizeof b, "%.2g", 100 * f);
+    out.push_back("warning: " + r.term.label() + " excludes " + b + " % of its samples on " + r.backend + " (" +
+                  std::to_string(r.ambiguous) + " of " + std::to_string(r.samples) +
+                  "; reasons: " + (r.ambiguous_bits ? ambiguityReason(r.ambiguous_bits) : "unknown") + ")");
+  }
+  return out;
+}
+
+std::vector<std::string> failureListing(const CaseResult& c, const std::string& backend_id) {
+  std::vector<size_t> failing;
+  for (size_t k = 0; k < c.results.size(); ++k)
+    if (c.results[k].backend == backend_id && c.results[k].status == Status::Fail) failing.push_back(k);
+  if (failing.empty()) return {};
+  const NonFiniteOrigin nf = nonFiniteOrigin(c.results, backend_id);
+  const auto in = [](const std::vector<size_t>& v, size_t k) { return std::find(v.begin(), v.end(), k) != v.end(); };
+  std::vector<size_t> order = nf.origin;
+  for (size_t k : failing)
+    if (!in(order, k) && !in(nf.carriers, k)) order.push_back(k);
+  for (size_t k : nf.carriers)
+    if (!in(order, k)) order.push_back(k);
+  std::vector<std::string> out;
+  if (nf.any) out.push_back(nf.text);
+  for (size_t k : order) {
+    const TermComparison& r = c.results[k];
+    std::string line = r.term.label() + ": " + r.reason;
+    if (nf.attributed && in(nf.carriers, k)) line += " [carries the NaN/Inf of " + nf.origin_name + "]";
+    if (!r.deviation.empty()) line += " [known deviation " + r.deviation + "]";
+    out.push_back(line);
+  }
+  return out;
+}
 
 std::string modelName(SpecularModel m) { return m == SpecularModel::Phong ? "phong" : "blinn"; }
 
@@ -131,10 +178,10 @@ std::string formatTextReport(const std::vector<CaseResult>& cases) {
       << " samples";
     if (c.width) o << ", " << c.width << "x" << c.height;
     o << ", reference " << num(c.reference_ms, "%.1f") << " ms: " << caseStatus(c) << "\n";
-    static const size_t w[] = {22, 6, 22, 5, 10, 10, 10, 8, 12, 8, 10};
+    static const size_t w[] = {22, 6, 22, 5, 10, 10, 10, 8, 12, 8, 8, 10};
     const char* head[] = {"term", "light", "evaluator", "stat", "max_abs", "rms", "max_ulp", "8bit",
-                          "over/ambig", "nan/inf", "tolerance"};
-    for (size_t k = 0; k < 11; ++k) o << pad(head[k], w[k]);
+                          "over/ambig", "excl", "nan/inf", "tolerance"};
+    for (size_t k = 0; k < 12; ++k) o << pad(head[k], w[k]);
     o << "worst pixel\n";
     for (const TermComparison& r : c.results) {
       const bool compared = r.status == Status::Pass || r.status == Status::Fail;
@@ -148,13 +195,21 @@ std::string formatTextReport(const std::vector<CaseResult>& cases) {
           compared ? num(r.max_ulp, "%.4g") : "-",
           compared ? num(r.max_steps8, "%.2g") : "-",
           compared ? std::to_string(r.over) + "/" + std::to_string(r.ambiguous) : "-",
+          compared ? percent(r.excludedFraction()) : "-",
           compared ? std::to_string(r.nan_count) + "/" + std::to_string(r.inf_count) : "-",
           num(r.tolerance.maxAbs()),
       };
-      for (size_t k = 0; k < 11; ++k) o << pad(cells[k], w[k]);
+      for (size_t k = 0; k < 12; ++k) o << pad(cells[k], w[k]);
       o << (compared ? worstText(r.worst) : r.reason);
       if (r.status == Status::Fail && !r.reason.empty()) o << "  [" << r.reason << "]";
       o << "\n";
+    }
+    for (const std::string& warning : exclusionWarnings(c)) o << warning << "\n";
+    for (const BackendStatus& b : c.backends) {
+      const std::vector<std::string> failures = failureListing(c, b.id);
+      if (failures.empty()) continue;
+      o << "failures on " << b.id << ":\n";
+      for (const std::string& f : failures) o << "  " << f << "\n";
     }
     o << "evaluators:\n";
     for (const BackendStatus& b : c.backends) {
@@ -176,6 +231,9 @@ json toJson(const std::vector<CaseResult>& cases) {
   root["scene"] = cases.empty() ? json(nullptr) : json(cases.front().scene_path);
   root["tolerance_model"] = toleranceModelSummary();
   root["error_scale"] = errorScaleDescription();
+  root["warnings"] = json::array();
+  for (const CaseResult& c : cases)
+    for (const std::string& w : exclusionWarnings(c)) root["warnings"].push_back(c.scene_name + ": " + w);
   root["cases"] = json::array();
   root["backends"] = json::array();
   root["results"] = json::array();
@@ -204,6 +262,8 @@ json toJson(const std::vector<CaseResult>& cases) {
       putNumber(jb, "setup_ms", b.setup_ms);
       putNumber(jb, "render_ms", b.render_ms);
       putNumber(jb, "readback_ms", b.readback_ms);
+      const NonFiniteOrigin nf = nonFiniteOrigin(c.results, b.id);
+      jb["nonfinite_origin"] = nf.any ? json(nf.text) : json(nullptr);
       root["backends"].push_back(jb);
     }
     for (const TermComparison& r : c.results) {
@@ -218,6 +278,8 @@ json toJson(const std::vector<CaseResult>& cases) {
       j["reason"] = r.reason.empty() ? json(nullptr) : json(r.reason);
       j["deviation"] = r.deviation.empty() ? json(nullptr) : json(r.deviation);
       j["samples"] = r.samples;
+      putNumber(j, "excluded_fraction", r.excludedFraction());
+      j["ambiguous_reasons"] = r.ambiguous_bits ? json(ambiguityReason(r.ambiguous_bits)) : json(nullptr);
       const bool compared = r.status == Status::Pass || r.status == Status::Fail;
       if (compared) {
         putNumber(j, "max_abs", r.max_abs);

@@ -39,15 +39,31 @@ std::string errorScaleDescription();
 /// passes, else "skip" (nothing could be compared).
 std::string overallStatusName(const std::vector<CaseResult>& cases);
 
+/// A term × evaluator that excludes more than this fraction of its samples (as
+/// ambiguous) is warned about: a rule that excludes that much hides what it should judge.
+inline constexpr double kExcludedWarningFraction = 0.01;
+
+/// One line per term × evaluator of `c` excluding more than kExcludedWarningFraction
+/// of its samples: "warning: light0.specular excludes 3.2 % of its samples on
+/// ff-osmesa-llvmpipe (reasons: ...)". Empty when none does.
+std::vector<std::string> exclusionWarnings(const CaseResult& c);
+
+/// The failing terms of evaluator `backend_id` in `c`, where the NaN/Inf arise first
+/// (nonFiniteOrigin), then the other failing terms, then those that only carry the
+/// NaN/Inf; each "label: reason". Empty when none fails.
+std::vector<std::string> failureListing(const CaseResult& c, const std::string& backend_id);
+
 /// Fixed-width text table, one row per term × evaluator, preceded by a header that
-/// states how the tolerance is derived and followed by the evaluator summary.
+/// states how the tolerance is derived and followed by the exclusion warnings, the
+/// failures per evaluator (failureListing) and the evaluator summary.
 std::string formatTextReport(const std::vector<CaseResult>& cases);
 
 /// JSON report. Top level: "status", "scene" (the first case's scene file), "tolerance_model",
-/// "error_scale", "cases" (one per case: scene, scene_path, model, samples, width,
-/// height, reference_ms, status), "backends" (one per case × evaluator) and "results"
+/// "error_scale", "warnings" (exclusionWarnings, prefixed "<scene>: "), "cases" (one per case:
+/// scene, scene_path, model, samples, width, height, reference_ms, status), "backends" (one
+/// per case × evaluator; nonfinite_origin: NonFiniteOrigin::text or null) and "results"
 /// (one per case × term × evaluator: scene, term, label, light, model, backend,
-/// status, reason, samples, max_abs, rms, max_ulp, max_steps8, over, nan_count,
+/// status, reason, samples, excluded_fraction, ambiguous_reasons, max_abs, rms, max_ulp, max_steps8, over, nan_count,
 /// inf_count, ambiguous, undefined, tolerance, tolerance_derivation, time_ms, worst,
 /// channels[]). Non-finite numbers are written as null and their key is listed in
 /// that object's "nonfinite" array. Keys are sorted (deterministic).

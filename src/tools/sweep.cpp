@@ -122,12 +122,18 @@ std::string replayCommand(const std::string& scene_file, const Backend& evaluato
 const TermFailure* headlineFailure(const EvaluatorResult& r) {
   if (r.failures.empty()) return nullptr;
   if (r.outcome == Outcome::Fail) {
-    const TermFailure* sum = nullptr;
+    const TermFailure *sum = nullptr, *carrier = nullptr;
     for (const TermFailure& f : r.failures) {
       if (!f.deviation.empty()) continue;
-      if (f.kind != TermKind::Sum) return &f;
-      if (!sum) sum = &f;
+      if (f.kind == TermKind::Sum) {
+        if (!sum) sum = &f;
+      } else if (f.carried) {
+        if (!carrier) carrier = &f;
+      } else {
+        return &f;
+      }
     }
+    if (carrier) return carrier;
     if (sum) return sum;
   }
   return &r.failures.front();
@@ -197,7 +203,17 @@ std::vector<EvaluatorResult> evaluatorResults(const CaseResult& checked) {
       r.outcome = unexplained ? Outcome::Fail : Outcome::Deviation;
       if (!unexplained)
         for (const std::string& d : deviations) r.deviation += (r.deviation.empty() ? "" : ",") + d;
+      const NonFiniteOrigin nf = nonFiniteOrigin(checked.results, bs.id);
+      if (nf.attributed)
+        for (size_t k : nf.carriers)
+          for (TermFailure& f : r.failures)
+            if (f.term == checked.results[k].term.label()) {
+              f.carried = true;
+              f.carried_from = nf.origin_name;
+            }
       r.reason = failureText(*headlineFailure(r));
+      // With NaN/Inf in several terms, say where they arise (or that it cannot be told).
+      if (nf.any && (!nf.carriers.empty() || !nf.attributed)) r.reason += "; " + nf.text;
     }
     out.push_back(std::move(r));
   }

@@ -38,12 +38,16 @@ struct TermFailure {
   size_t over = 0, nan_count = 0, inf_count = 0, counted = 0;
   WorstSample worst;
   std::string error_image;  // heat map of this term (when images were written)
+  /// Its NaN/Inf only carry those that arise in another term (nonFiniteOrigin): carried_from.
+  bool carried = false;
+  std::string carried_from;
 };
 
 struct EvaluatorResult {
   std::string evaluator;
   Outcome outcome = Outcome::Pass;
-  std::string reason;                 // skip / n/a / crash / timeout / render error, or the first failure
+  std::string reason;                 // skip / n/a / crash / timeout / render error, or the headline failure
+                                      // (and, with NaN/Inf in several terms, where they arise)
   std::vector<TermFailure> failures;  // failing terms, in report order
   std::string deviation;              // names of the deviations (Outcome::Deviation), comma-separated
   size_t terms = 0;                   // terms compared
@@ -131,8 +135,8 @@ SweepResult runSweep(const std::vector<cases::Case>& cases, const std::vector<Ba
 
 /// The failing term that names a result: for a real failure (Outcome::Fail) the first
 /// term that no known deviation explains, the first non-Sum one when there is one (a
-/// case can fail one term and show a known deviation on another); else the first failing
-/// term. nullptr when there is none (a crash, a timeout, a render error).
+/// case can fail one term and show a known deviation on another), preferring a term whose
+/// NaN/Inf are its own to one that only carries them; else the first failing term. nullptr when there is none (a crash, a timeout, a render error).
 const TermFailure* headlineFailure(const EvaluatorResult& r);
 
 /// The sweep's view of one checked case (exposed for the tests).

@@ -69,13 +69,23 @@ std::string failureText(const TermFailure& f) {
   static const char kChannels[] = "RGBA";
   std::ostringstream o;
   o << f.term << ": ";
-  if (f.nan_count || f.inf_count) o << f.nan_count << " NaN and " << f.inf_count << " Inf where the reference is finite; ";
-  o << "max |err| " << num(f.max_abs) << " > tolerance " << num(f.tolerance) << " (" << f.over
-    << " sample-channels over, " << f.counted << " samples)";
+  if (f.nan_count || f.inf_count) {
+    // The statistics below are over the finite values only: say so, or a NaN reads as "max |err| 0".
+    o << nonFiniteText(f.nan_count, f.inf_count) << "; ";
+    if (f.counted)
+      o << "worst finite |err| " << num(f.max_abs) << ", tolerance " << num(f.tolerance) << " (" << f.over
+        << " sample-channels over, " << f.counted << " samples)";
+    else
+      o << "no finite value to compare";
+  } else {
+    o << "max |err| " << num(f.max_abs) << " > tolerance " << num(f.tolerance) << " (" << f.over
+      << " sample-channels over, " << f.counted << " samples)";
+  }
   if (f.worst.valid)
     o << ", worst pixel (" << f.worst.x << ", " << f.worst.y << ") "
       << (f.worst.channel >= 0 && f.worst.channel < 4 ? kChannels[f.worst.channel] : '?') << " = "
       << num(f.worst.value, "%.6g") << ", reference " << num(f.worst.reference, "%.6g");
+  if (f.carried) o << " [carries the NaN/Inf of " << f.carried_from << "]";
   if (!f.deviation.empty()) o << " [known deviation " << f.deviation << "]";
   return o.str();
 }

@@ -10,8 +10,10 @@
 
 namespace glp::sweep {
 
-/// One line: "light0.specular: max |err| 3.2e-02 > tolerance 1.1e-06 (12 of 1987 samples
-/// over), worst pixel (12, 40) G = 0.5103, reference 0.4821".
+/// One line: "light0.specular: max |err| 3.2e-02 > tolerance 1.1e-06 (12 sample-channels
+/// over, 1987 samples), worst pixel (12, 40) G = 0.5103, reference 0.4821"; with NaN/Inf
+/// "light0.specular: gave 140 NaN and 2 Inf where the reference is finite; worst finite
+/// |err| 1e-07, tolerance 8.34e-08 (0 sample-channels over, 1987 samples), worst pixel ...".
 std::string failureText(const TermFailure& f);
 
 /// Pass / fail / deviation / crash / timeout / skip / n/a / total per group (and per

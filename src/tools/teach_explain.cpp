@@ -5,6 +5,7 @@
 
 #include "evaluate_samples.hpp"
 #include "lighting.hpp"
+#include "mesh_compare.hpp"
 #include "teach_common.hpp"
 #include "tolerance.hpp"
 
@@ -264,6 +265,17 @@ void addEvaluators(Explanation& e, const Scene& scene, const SampleSet& samples,
   }
 }
 
+std::string exclusionReason(uint8_t bits) {
+  std::string s = ambiguityReason(uint8_t(bits & ~kMeshNearEdge));
+  if (bits & kMeshNearEdge)
+    s += std::string(s.empty() ? "" : "; ") +
+         "near a triangle edge (mesh mode): a slightly moved sample point may land on another triangle, "
+         "which GL may legally show there";
+  const uint8_t known = kNearSpecularStep | kNearSpotCutoff | kIllConditioned | kFloatRange | kMeshNearEdge;
+  if (bits & ~known) s += std::string(s.empty() ? "" : "; ") + "unnamed exclusion bits " + std::to_string(bits & ~known);
+  return s;
+}
+
 std::string formatExplanation(const Explanation& e) {
   std::ostringstream o;
   o << "glparity explain: " << e.scene_name << " (" << e.scene_path << "), model " << e.model << "\n";
@@ -290,8 +302,9 @@ std::string formatExplanation(const Explanation& e) {
   for (size_t t = 0; t < e.terms.size(); ++t) {
     const bool sum = e.terms[t].kind == TermKind::Sum;
     const int nc = sum ? 4 : 3;
-    o << "  " << e.terms[t].label() << (e.ambiguous[t] ? "  (sample excluded here: near a step of the equation)" : "")
-      << "\n";
+    o << "  " << e.terms[t].label();
+    if (e.ambiguous[t]) o << "  (sample excluded here: " << exclusionReason(e.ambiguous[t]) << ")";
+    o << "\n";
     o << "    " << pad("reference", 24) << vecText(e.reference[t].data(), nc, 9) << "  tolerance "
       << num(std::max({e.tolerance[t][0], e.tolerance[t][1], e.tolerance[t][2]}), 3) << "\n";
     for (const EvaluatorAtPixel& ep : e.evaluators) {
@@ -338,7 +351,8 @@ nlohmann::json explanationJson(const Explanation& e) {
   j["terms"] = json::array();
   for (size_t t = 0; t < e.terms.size(); ++t) {
     json jt{{"label", e.terms[t].label()}, {"reference", arr(e.reference[t], 4)},
-            {"tolerance", arr(e.tolerance[t], 4)}, {"ambiguous", e.ambiguous[t] != 0}};
+            {"tolerance", arr(e.tolerance[t], 4)}, {"ambiguous", e.ambiguous[t] != 0},
+            {"excluded_because", e.ambiguous[t] ? json(exclusionReason(e.ambiguous[t])) : json(nullptr)}};
     jt["evaluators"] = json::object();
     for (const EvaluatorAtPixel& ep : e.evaluators)
       if (ep.status == "rendered") jt["evaluators"][ep.id] = arr(ep.terms[t], 4);

@@ -62,12 +62,16 @@ SampleSet singleSample(const SampleSet& samples, size_t i);
 void addEvaluators(Explanation& e, const Scene& scene, const SampleSet& samples, size_t i,
                    const std::vector<Backend*>& backends);
 
+/// Why a sample is excluded from a term, in words: ambiguityReason for the lighting
+/// rules (tolerance.hpp) and the mesh-mode near-edge rule (kMeshNearEdge), "; "-joined.
+std::string exclusionReason(uint8_t bits);
+
 /// The text `glparity explain` prints.
 std::string formatExplanation(const Explanation& e);
 
 /// The same as JSON (`glparity explain --json`): scene, pixel, sample, lines[{key,
 /// symbol, what, value[], cite, note, light}], terms[{label, reference[], tolerance[],
-/// ambiguous, evaluators{id: value[]}}], evaluators[{id, status, reason}].
+/// ambiguous, excluded_because (exclusionReason, or null), evaluators{id: value[]}}], evaluators[{id, status, reason}].
 nlohmann::json explanationJson(const Explanation& e);
 
 }  // namespace glp::teach

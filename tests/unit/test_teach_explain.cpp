@@ -9,8 +9,10 @@
 
 #include "errors.hpp"
 #include "evaluate_samples.hpp"
+#include "mesh_compare.hpp"
 #include "teach_common.hpp"
 #include "teach_explain.hpp"
+#include "tolerance.hpp"
 
 namespace glp::teach {
 namespace {
@@ -270,6 +272,68 @@ TEST(Explain, PixelWithoutSampleIsAnInputError) {
   EXPECT_EQ(x, 12);
   EXPECT_EQ(y, 34);
   for (const char* bad : {"12", "12,", "a,b", "1,2,3", "1.5,2", ""}) EXPECT_THROW(parsePixel(bad, &x, &y), InputError) << bad;
+}
+
+TEST(ExplainExclusion, EachRuleSaysItsOwnReason) {
+  const uint8_t rules[] = {kNearSpecularStep, kNearSpotCutoff, kHalfVectorShort, kFloatRange, kLightOnVertex, kZeroNormal};
+  std::vector<std::string> seen;
+  for (uint8_t bit : rules) {
+    const std::string why = exclusionReason(bit);
+    EXPECT_EQ(why, ambiguityReason(bit));
+    EXPECT_FALSE(why.empty()) << int(bit);
+    EXPECT_EQ(why.find("step of the equation"), std::string::npos) << why;
+    for (const std::string& other : seen) EXPECT_NE(why, other);  // one reason per rule
+    seen.push_back(why);
+  }
+  const std::string edge = exclusionReason(kMeshNearEdge);
+  EXPECT_NE(edge.find("triangle edge"), std::string::npos) << edge;
+  EXPECT_NE(edge.find("mesh mode"), std::string::npos) << edge;
+  EXPECT_EQ(exclusionReason(kNearSpotCutoff | kMeshNearEdge), ambiguityReason(kNearSpotCutoff) + "; " + edge);
+  EXPECT_EQ(exclusionReason(0), "");
+}
+
+TEST(ExplainExclusion, TextAndJsonNameTheRuleOfEachTerm) {
+  const Loaded l = load(testScene("spot_cutoff_15.json"));
+  Explanation e = explainSample(l.scene, l.samples, l.samples.size() / 2);
+  ASSERT_GE(e.terms.size(), 3u);
+  // Each term excluded by a different rule (the bits are what the comparison would hold).
+  e.ambiguous.assign(e.terms.size(), 0);
+  e.ambiguous[0] = kNearSpotCutoff;
+  e.ambiguous[1] = kHalfVectorShort | kFloatRange;
+  e.ambiguous.back() = kMeshNearEdge;
+  const std::string text = formatExplanation(e);
+  EXPECT_EQ(text.find("step of the equation"), std::string::npos) << text;
+  for (size_t t : {size_t(0), size_t(1), e.terms.size() - 1})
+    EXPECT_NE(text.find("  " + e.terms[t].label() + "  (sample excluded here: " + exclusionReason(e.ambiguous[t]) + ")\n"),
+              std::string::npos)
+        << e.terms[t].label() << "\n" << text;
+  const nlohmann::json j = explanationJson(e);
+  EXPECT_EQ(j["terms"][0]["excluded_because"], ambiguityReason(kNearSpotCutoff));
+  EXPECT_TRUE(j["terms"][0]["ambiguous"].get<bool>());
+  if (e.terms.size() > 3) {
+    EXPECT_TRUE(j["terms"][2]["excluded_because"].is_null());
+    EXPECT_FALSE(j["terms"][2]["ambiguous"].get<bool>());
+  }
+}
+
+TEST(ExplainExclusion, ARealExcludedSampleNamesItsRule) {
+  // The spot cone's edge in spot_cutoff_15 excludes samples near cos(cutoff).
+  const Loaded l = load(testScene("spot_cutoff_15.json"));
+  const CaseTolerance tol = deriveTolerances(l.scene, l.samples, l.ev);
+  size_t at = l.samples.size(), term = 0;
+  for (size_t i = 0; i < l.samples.size() && at == l.samples.size(); ++i)
+    for (size_t t = 0; t < tol.ambiguous.size(); ++t)
+      if (tol.ambiguous[t][i]) {
+        at = i;
+        term = t;
+        break;
+      }
+  ASSERT_LT(at, l.samples.size()) << "no excluded sample in spot_cutoff_15";
+  const Explanation e = explainSample(l.scene, l.samples, at);
+  ASSERT_EQ(e.ambiguous[term], tol.ambiguous[term][at]);
+  const std::string text = formatExplanation(e);
+  EXPECT_NE(text.find("(sample excluded here: " + ambiguityReason(tol.ambiguous[term][at]) + ")"), std::string::npos)
+      << text;
 }
 
 }  // namespace
