@@ -102,6 +102,10 @@ int runCommand(const RunArgs& a) {
     j["gl_evaluator_ms"] = gl_ms;
     writeFileAtomic(a.json_file, j.dump(2) + "\n");
   }
+  if (a.quiet && samples_mode)
+    // The text report holds them otherwise; a rule that excludes this much must not go unseen.
+    for (const CaseResult& c : cases)
+      for (const std::string& w : exclusionWarnings(c)) std::cerr << "glparity: " << c.scene_name << ": " << w << "\n";
   if (!a.quiet) {
     if (samples_mode) std::cout << formatTextReport(cases);
     if (mesh_mode) std::cout << (samples_mode ? "\nmesh mode (the real triangles):\n" : "") << formatMeshText(mesh_cases);
@@ -141,7 +145,7 @@ GLP_REGISTER_COMMAND("run", 10, [](CLI::App& app) -> std::function<int()> {
                   "the same kind, coverage counted apart; both")
       ->check(CLI::IsMember({"samples", "mesh", "both"}))
       ->capture_default_str();
-  sub->add_flag("-q,--quiet", a->quiet, "Print nothing but errors");
+  sub->add_flag("-q,--quiet", a->quiet, "Print nothing but errors (and warnings of terms that exclude over 1 % of their samples)");
   sub->add_flag("--gl-errors", a->gl_errors,
                 "GL error parity: send the values GL refuses (and the valid boundary values) to the fixed-function "
                 "evaluators (default ff-*) and check each raises the error GL 2.1 names and leaves the state "

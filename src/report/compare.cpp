@@ -342,9 +342,9 @@ NonFiniteOrigin nonFiniteOrigin(const std::vector<TermComparison>& results, cons
   if (light_cand) cand.erase(std::remove_if(cand.begin(), cand.end(), [&](size_t k) { return !is_light(k); }), cand.end());
   bool one_light = !cand.empty();
   for (size_t k : cand) one_light = one_light && results[k].term.light == results[cand.front()].term.light;
-  if (!cand.empty() && (light_cand ? one_light : cand.size() == 1)) {
+  if (light_cand && one_light) {
     o.origin = cand;
-  } else if (cand.empty()) {
+  } else if (!light_cand) {
     // No single term covers: the light terms together, if their samples cover the rest.
     std::vector<size_t> lights;
     std::vector<size_t> joined;
@@ -361,6 +361,8 @@ NonFiniteOrigin nonFiniteOrigin(const std::vector<TermComparison>& results, cons
       covered = covered && std::includes(joined.begin(), joined.end(), results[k].nonfinite_samples.begin(),
                                          results[k].nonfinite_samples.end());
     if (covered) o.origin = lights;
+    // No light term has NaN/Inf at all: a term that covers the rest is where they arise.
+    else if (lights.empty() && cand.size() == 1) o.origin = cand;
   }
   o.attributed = !o.origin.empty();
   if (o.attributed) {

@@ -84,9 +84,10 @@ std::string nonFiniteText(size_t nan_count, size_t inf_count);
 /// (0 · NaN = NaN): those terms carry the NaN, the light's own term is where it arises.
 /// A light term whose non-finite samples include those of every other non-finite term
 /// is the origin (all such terms of one light together); failing that, when the light
-/// terms' samples together include those of every other term, the light terms are.
-/// When terms of several lights each cover all others (every term non-finite at the
-/// same samples), or nothing covers, it cannot be attributed.
+/// terms' samples together include those of every other term, the light terms are;
+/// without any light term non-finite, a term covering the others is. When terms of
+/// several lights each cover all others (every term non-finite at the same samples),
+/// or nothing covers, it cannot be attributed.
 struct NonFiniteOrigin {
   bool any = false;             // some term of the evaluator has NaN/Inf where the reference is finite
   bool attributed = false;      // `origin` names where they arise

@@ -112,14 +112,30 @@ std::string percent(double fraction) {
 }  // namespace
 
 std::vector<std::string> exclusionWarnings(const CaseResult& c) {
-  std::vector<std::string> out;
+  // The exclusion comes from the reference's geometry, so evaluators share it: one line per
+  // term and (count, reasons), naming every evaluator it holds for.
+  struct Group {
+    const TermComparison* first;
+    std::string evaluators;
+  };
+  std::vector<Group> groups;
   for (const TermComparison& r : c.results) {
     if (!(r.status == Status::Pass || r.status == Status::Fail)) continue;
-    const double f = r.excludedFraction();
-    if (!(f > kExcludedWarningFraction)) continue;
+    if (!(r.excludedFraction() > kExcludedWarningFraction)) continue;
+    Group* g = nullptr;
+    for (Group& x : groups)
+      if (x.first->term == r.term && x.first->ambiguous == r.ambiguous && x.first->samples == r.samples &&
+          x.first->ambiguous_bits == r.ambiguous_bits)
+        g = &x;
+    if (g) g->evaluators += ", " + r.backend;
+    else groups.push_back({&r, r.backend});
+  }
+  std::vector<std::string> out;
+  for (const Group& g : groups) {
+    const TermComparison& r = *g.first;
     char b[32];
-    std::snprintf(b, sizeof b, "%.2g", 100 * f);
-    out.push_back("warning: " + r.term.label() + " excludes " + b + " % of its samples on " + r.backend + " (" +
+    std::snprintf(b, sizeof b, "%.2g", 100 * r.excludedFraction());
+    out.push_back("warning: " + r.term.label() + " excludes " + b + " % of its samples on " + g.evaluators + " (" +
                   std::to_string(r.ambiguous) + " of " + std::to_string(r.samples) +
                   "; reasons: " + (r.ambiguous_bits ? ambiguityReason(r.ambiguous_bits) : "unknown") + ")");
   }

@@ -43,9 +43,10 @@ std::string overallStatusName(const std::vector<CaseResult>& cases);
 /// ambiguous) is warned about: a rule that excludes that much hides what it should judge.
 inline constexpr double kExcludedWarningFraction = 0.01;
 
-/// One line per term × evaluator of `c` excluding more than kExcludedWarningFraction
-/// of its samples: "warning: light0.specular excludes 3.2 % of its samples on
-/// ff-osmesa-llvmpipe (reasons: ...)". Empty when none does.
+/// One line per term of `c` excluding more than kExcludedWarningFraction of its samples
+/// on some evaluator: "warning: light0.specular excludes 3.2 % of its samples on
+/// ff-osmesa-llvmpipe, ff-egl-llvmpipe (64 of 2000; reasons: ...)" (evaluators with the
+/// same count and reasons share a line). Empty when none does.
 std::vector<std::string> exclusionWarnings(const CaseResult& c);
 
 /// The failing terms of evaluator `backend_id` in `c`, where the NaN/Inf arise first

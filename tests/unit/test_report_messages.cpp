@@ -310,6 +310,13 @@ TEST(ExclusionWarning, TwoPercentWarnsHalfAPercentDoesNot) {
   EXPECT_FALSE(has(formatTextReport({half}), "warning:"));
   EXPECT_TRUE(has(formatTextReport({half}), " 0.5% "));
   EXPECT_TRUE(toJson({half})["warnings"].empty());
+  // Two evaluators with the same exclusion share one line.
+  CaseResult both = two;
+  both.results.push_back(two.results[0]);
+  both.results.back().backend = "ev2";
+  const std::vector<std::string> w2 = exclusionWarnings(both);
+  ASSERT_EQ(w2.size(), 1u);
+  EXPECT_TRUE(has(w2[0], " of its samples on ev, ev2 (20 of 1000;")) << w2[0];
   // Exactly 1 % is not more than 1 %.
   EXPECT_TRUE(exclusionWarnings(excluding(1000, 10, kNearSpecularStep)).empty());
 }

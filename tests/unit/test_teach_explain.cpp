@@ -317,18 +317,25 @@ TEST(ExplainExclusion, TextAndJsonNameTheRuleOfEachTerm) {
 }
 
 TEST(ExplainExclusion, ARealExcludedSampleNamesItsRule) {
-  // The spot cone's edge in spot_cutoff_15 excludes samples near cos(cutoff).
-  const Loaded l = load(testScene("spot_cutoff_15.json"));
-  const CaseTolerance tol = deriveTolerances(l.scene, l.samples, l.ev);
-  size_t at = l.samples.size(), term = 0;
-  for (size_t i = 0; i < l.samples.size() && at == l.samples.size(); ++i)
-    for (size_t t = 0; t < tol.ambiguous.size(); ++t)
-      if (tol.ambiguous[t][i]) {
-        at = i;
-        term = t;
-        break;
-      }
-  ASSERT_LT(at, l.samples.size()) << "no excluded sample in spot_cutoff_15";
+  // The first corpus scene of these with an excluded sample (a step, a cone's edge, float range).
+  Loaded l;
+  CaseTolerance tol;
+  size_t at = 0, term = 0;
+  bool found = false;
+  for (const char* name : {"spot_cutoff_15.json", "spot_cutoff_90.json", "shininess_0.json", "two_side_hemisphere.json",
+                           "positional.json", "float_range_zero_light_rescale.json", "float_range_spot_underflow.json"}) {
+    l = load(testScene(name));
+    tol = deriveTolerances(l.scene, l.samples, l.ev);
+    for (size_t i = 0; i < l.samples.size() && !found; ++i)
+      for (size_t t = 0; t < tol.ambiguous.size() && !found; ++t)
+        if (tol.ambiguous[t][i]) {
+          at = i;
+          term = t;
+          found = true;
+        }
+    if (found) break;
+  }
+  ASSERT_TRUE(found) << "no excluded sample in the scenes tried";
   const Explanation e = explainSample(l.scene, l.samples, at);
   ASSERT_EQ(e.ambiguous[term], tol.ambiguous[term][at]);
   const std::string text = formatExplanation(e);
