@@ -158,9 +158,9 @@ std::vector<std::string> failureListing(const CaseResult& c, const std::string& 
   if (nf.any) out.push_back(nf.text);
   for (size_t k : order) {
     const TermComparison& r = c.results[k];
-    std::string line = r.term.label() + ": " + r.reason;
+    // A known deviation's reason is its whole description (in the table row): its name suffices here.
+    std::string line = r.term.label() + ": " + (r.deviation.empty() ? r.reason : "known deviation " + r.deviation);
     if (nf.attributed && in(nf.carriers, k)) line += " [carries the NaN/Inf of " + nf.origin_name + "]";
-    if (!r.deviation.empty()) line += " [known deviation " + r.deviation + "]";
     out.push_back(line);
   }
   return out;

@@ -168,6 +168,16 @@ TEST(FailureListing, TheOriginComesBeforeSceneAmbient) {
   EXPECT_EQ(toJson({c})["backends"][0]["nonfinite_origin"], nonFiniteOrigin(c.results, "ev").text);
 }
 
+TEST(FailureListing, AKnownDeviationIsNamedNotRepeated) {
+  std::vector<TermComparison> r = {term(TermKind::Specular, 0, {}), term(TermKind::Sum, -1, {})};
+  r[0].status = Status::Fail;
+  r[0].deviation = "some-deviation";
+  r[0].reason = "known deviation some-deviation explains all 3 failing sample-channels: a long description";
+  const std::vector<std::string> l = failureListing(caseOf(r), "ev");
+  ASSERT_EQ(l.size(), 1u);
+  EXPECT_EQ(l[0], "light0.specular: known deviation some-deviation");
+}
+
 TEST(FailureListing, NoneWhenNothingFails) {
   const CaseResult c = caseOf({term(TermKind::Diffuse, 0, {}), term(TermKind::Sum, -1, {})});
   EXPECT_TRUE(failureListing(c, "ev").empty());
