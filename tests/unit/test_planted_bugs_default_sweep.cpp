@@ -9,11 +9,14 @@
 //
 // All evaluators run through the library's runSweep (no reductions, no images, no
 // files written), a few at a time so that the persistent GL workers (one per evaluator
-// and case thread) stay few.
+// and case thread) stay few, with `glparity sweep --fast-compile`'s driver settings
+// (renders bit-identical to the defaults: FastCompile.RendersAreBitIdentical): every
+// case compiles a new program per user shader, and LLVM's passes are most of that.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -24,6 +27,7 @@
 
 #include "backend_user_glsl.hpp"
 #include "cases.hpp"
+#include "common_isolate.hpp"
 #include "gl_skip.hpp"
 #include "selection.hpp"
 #include "sweep.hpp"
@@ -110,7 +114,7 @@ std::string userShaderPath(const std::string& stem) {
 struct Verdict {
   std::vector<std::string> caught;  // "case: term" for failures of the expected kind, no deviation
   std::map<std::string, std::string> not_passing;  // case -> outcome: reason (any outcome but pass)
-  size_t cases = 0;
+  size_t cases = 0, phong_not_applicable = 0;       // n/a on a Phong-model case: no GL counterpart
 };
 
 struct DefaultSweep {
@@ -134,13 +138,21 @@ std::optional<TermKind> expectedKind(const std::string& evaluator) {
   return std::nullopt;
 }
 
-void record(const sweep::SweepResult& res, DefaultSweep& out) {
-  for (const sweep::CaseOutcome& c : res.cases) {
+void record(const std::vector<cases::Case>& cases, const sweep::SweepResult& res, DefaultSweep& out) {
+  for (size_t k = 0; k < res.cases.size(); ++k) {
+    const sweep::CaseOutcome& c = res.cases[k];
     for (const sweep::EvaluatorResult& r : c.evaluators) {
       Verdict& v = out.by_evaluator[r.evaluator];
       ++v.cases;
       if (!c.error.empty()) {
         v.not_passing[c.name] = "case error: " + c.error;
+        continue;
+      }
+      // The Phong R.V model has no fixed-function counterpart: the GL evaluators (a
+      // user's shader among them) are n/a there, as in the corpus test.
+      if (r.outcome == sweep::Outcome::NotApplicable &&
+          cases::materialize(cases[k]).state.specular_model == SpecularModel::Phong) {
+        ++v.phong_not_applicable;
         continue;
       }
       if (r.outcome != sweep::Outcome::Pass)
@@ -186,6 +198,18 @@ const DefaultSweep& defaultSweep() {
       }
       if (!d.unavailable.empty()) return d;
 
+      // As `glparity sweep --fast-compile` with several case threads sets them; the
+      // other tests of this process get the environment back.
+      const std::vector<std::pair<std::string, std::string>> saved = gl::driverEnvironment();
+      std::vector<std::pair<std::string, std::string>> env = saved;
+      env.emplace_back("GALLIVM_PERF", "nopt");
+      if (!std::getenv("LP_NUM_THREADS")) env.emplace_back("LP_NUM_THREADS", "0");
+      gl::setDriverEnvironment(env);
+      struct Restore {
+        const std::vector<std::pair<std::string, std::string>>& env;
+        ~Restore() { gl::setDriverEnvironment(env); }
+      } restore{saved};
+
       sweep::SweepOptions o;
       o.out_dir = (fs::temp_directory_path() / "glparity-planted-default-sweep").string();  // nothing is written
       o.reduce = "none";
@@ -194,7 +218,7 @@ const DefaultSweep& defaultSweep() {
       constexpr size_t kBatch = 8;
       for (size_t from = 0; from < all.size(); from += kBatch) {
         const std::vector<Backend*> batch(all.begin() + long(from), all.begin() + long(std::min(all.size(), from + kBatch)));
-        record(sweep::runSweep(cases, batch, o), d);
+        record(cases, sweep::runSweep(cases, batch, o), d);
       }
     } catch (const std::exception& e) {
       d.error = e.what();
@@ -289,13 +313,14 @@ INSTANTIATE_TEST_SUITE_P(Planted, GlslPlantedBug, ::testing::ValuesIn(plantedBug
 // The controls: without the bugs, the same default sweep flags nothing.
 TEST(PlantedBugControls, CorrectShaderAndCleanGlslPassEveryDefaultCase) {
   GLP_REQUIRE_DEFAULT_SWEEP(d);
-  for (const std::string id : {userId("correct"), std::string(kCleanGlsl)}) {
+  for (const std::string& id : {userId("correct"), std::string(kCleanGlsl)}) {
     const auto it = d.by_evaluator.find(id);
     ASSERT_NE(it, d.by_evaluator.end()) << id << " did not run";
     EXPECT_EQ(it->second.cases, d.cases) << id;
     EXPECT_TRUE(it->second.not_passing.empty())
         << id << ": " << it->second.not_passing.size() << " of " << d.cases
         << " default cases do not pass:" << listed(it->second.not_passing);
+    EXPECT_LT(it->second.phong_not_applicable, d.cases) << id << " was compared on no case";
   }
   std::printf("  default sweep: %zu cases, %zu evaluators, %.1f s\n", d.cases, d.by_evaluator.size(), d.seconds);
 }
