@@ -63,6 +63,7 @@ const std::map<std::string, TermKind>& expectedUserShaderKinds() {
       {"half_vector_unnormalized", TermKind::Specular},
       {"phong_reflection", TermKind::Specular},
       {"specular_base_unclamped", TermKind::Specular},
+      {"half_vector_zero_leak", TermKind::Specular},
       {"pow_zero_zero", TermKind::Specular},
       // colour sum, emission, scene ambient, alpha
       {"separate_specular_ignored", TermKind::Sum},

@@ -114,6 +114,20 @@ INSTANTIATE_TEST_SUITE_P(
                       Planted{"two_side_front_normal", "lighting.two_side.on", "light0.diffuse", 1}),
     [](const ::testing::TestParamInfo<Planted>& i) { return std::string(i.param.shader); });
 
+// A highlight where the half vector vanishes while the light is behind the surface: f_i = 0
+// decides the specular term (exactly 0), so the |h| = 0 rule must not hide the leak.
+TEST_F(UserGlsl, AHighlightWhereTheHalfVectorVanishesBehindTheSurfaceIsCaught) {
+  const CliRun bad = glparity("sweep --user-glsl '" + userGlsl("half_vector_zero_leak") +
+                              "' --include 'corpus.half_vector_zero_behind' --reduce none --out '" + path("out") + "'");
+  ASSERT_EQ(bad.code, 1) << bad.out;
+  EXPECT_NE(bad.out.find("corpus.half_vector_zero_behind [user-glsl:half_vector_zero_leak] fail: light0.specular"),
+            std::string::npos)
+      << bad.out;
+  const CliRun good = glparity("sweep --user-glsl '" + userGlsl("correct") +
+                               "' --include 'corpus.half_vector_zero_behind' --reduce none --out '" + path("out2") + "'");
+  EXPECT_EQ(good.code, 0) << good.out;
+}
+
 TEST_F(UserGlsl, TheCorrectShaderPassesEveryFamilyCase) {
   const CliRun r = glparity("sweep --user-glsl '" + userGlsl("correct") +
                             "' --include 'lighting.*,corpus.spot_directional,corpus.normals_*' --out '" + path("out") + "'");
