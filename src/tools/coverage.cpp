@@ -142,6 +142,14 @@ Counts countDecisions(const Scene& scene, const SampleSet& s) {
   for (Material* m : {&ones.state.front, &ones.state.back}) m->ambient = m->diffuse = m->specular = one;
   const ref::SampleEvaluation<double> ev = ref::evaluateSamples<double>(ones.state, ones.eyeFromObject, s);
   const CaseTolerance tol = deriveTolerances(ones, s, ev);
+  // The n·VP = 0 band as geometry: the model marks the specular term only where the
+  // switch can change its value, so the band is read where nothing else decides it
+  // (shininess 0: (n·ĥ)^0 = 1; no cone: spot = 1).
+  Scene open = ones;
+  for (Light& L : open.state.lights) L.spot_cutoff = 180;
+  for (Material* m : {&open.state.front, &open.state.back}) m->shininess = 0;
+  const ref::SampleEvaluation<double> ev_open = ref::evaluateSamples<double>(open.state, open.eyeFromObject, s);
+  const CaseTolerance tol_open = deriveTolerances(open, s, ev_open);
 
   struct LightBands {
     const std::vector<uint8_t>* edge = nullptr;  // kNearSpotCutoff of the light's terms
@@ -152,7 +160,7 @@ Counts countDecisions(const Scene& scene, const SampleSet& s) {
     const int a = termIndex(ev.terms, TermKind::Ambient, plan.lights[l].index);
     const int sp = termIndex(ev.terms, TermKind::Specular, plan.lights[l].index);
     if (a >= 0) bands[l].edge = &tol.ambiguous[size_t(a)];
-    if (sp >= 0) bands[l].step = &tol.ambiguous[size_t(sp)];
+    if (sp >= 0) bands[l].step = &tol_open.ambiguous[size_t(sp)];
   }
 
   const int normals = plan.normalize ? (plan.rescale ? 3 : 1) : (plan.rescale ? 2 : 0);

@@ -23,7 +23,8 @@ using namespace html;
 namespace {
 
 const std::set<std::string> kStandardKeys = {"status", "scene",  "tolerance_model", "error_scale", "cases",
-                                             "backends", "results", "wall_ms",        "gl_evaluator_ms", "command"};
+                                             "backends", "results", "wall_ms",        "gl_evaluator_ms", "command",
+                                             "warnings"};
 
 /// Largest error / tolerance over a result's channels (NaN when not compared).
 double worstRatio(const json& r) {

@@ -323,7 +323,7 @@ TEST(ExplainExclusion, ARealExcludedSampleNamesItsRule) {
   size_t at = 0, term = 0;
   bool found = false;
   for (const char* name : {"spot_cutoff_15.json", "spot_cutoff_90.json", "shininess_0.json", "two_side_hemisphere.json",
-                           "positional.json", "float_range_zero_light_rescale.json", "float_range_spot_underflow.json"}) {
+                           "positional.json", "hazards/float_range_zero_light_rescale.json", "hazards/float_range_spot_underflow.json"}) {
     l = load(testScene(name));
     tol = deriveTolerances(l.scene, l.samples, l.ev);
     for (size_t i = 0; i < l.samples.size() && !found; ++i)
