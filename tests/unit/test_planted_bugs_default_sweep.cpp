@@ -250,24 +250,6 @@ std::string listed(const std::map<std::string, std::string>& m, size_t at_most =
   ASSERT_TRUE(d.error.empty()) << d.error;                                                          \
   ASSERT_GT(d.cases, 0u)
 
-class UserShader : public ::testing::TestWithParam<std::string> {};
-
-TEST_P(UserShader, IsCaughtByTheDefaultSweep) {
-  const std::string& stem = GetParam();
-  ASSERT_TRUE(expectedUserShaderKinds().count(stem)) << stem << ".vert has no expected term kind in this test";
-  GLP_REQUIRE_DEFAULT_SWEEP(d);
-  const auto it = d.by_evaluator.find(userId(stem));
-  ASSERT_NE(it, d.by_evaluator.end()) << userId(stem) << " did not run";
-  EXPECT_EQ(it->second.cases, d.cases);
-  const std::string kind = TermId{expectedUserShaderKinds().at(stem), 0}.kindName();
-  EXPECT_FALSE(it->second.caught.empty())
-      << userId(stem) << " fails no case of the default sweep on a " << kind
-      << " term (with no known deviation); what did not pass:" << listed(it->second.not_passing);
-  if (!it->second.caught.empty())
-    std::printf("  %s: caught in %zu of %zu cases, first %s\n", userId(stem).c_str(), it->second.caught.size(),
-                d.cases, it->second.caught.front().c_str());
-}
-
 std::vector<std::string> plantedShaderStems() {
   std::vector<std::string> v;
   for (const std::string& s : userShaderStems())
@@ -275,45 +257,36 @@ std::vector<std::string> plantedShaderStems() {
   return v;
 }
 
-INSTANTIATE_TEST_SUITE_P(Planted, UserShader, ::testing::ValuesIn(plantedShaderStems()),
-                         [](const ::testing::TestParamInfo<std::string>& i) { return i.param; });
-
-TEST(UserShaderList, EveryExpectedKindHasItsShader) {
-  const std::vector<std::string> stems = userShaderStems();
-  for (auto& [stem, kind] : expectedUserShaderKinds())
-    EXPECT_TRUE(std::count(stems.begin(), stems.end(), stem)) << "no tests/user_glsl/" << stem << ".vert";
-  EXPECT_GE(plantedShaderStems().size(), expectedUserShaderKinds().size());
-}
-
-class GlslPlantedBug : public ::testing::TestWithParam<std::string> {};
-
-TEST_P(GlslPlantedBug, IsCaughtByTheDefaultSweep) {
-  const std::string& name = GetParam();
-  ASSERT_TRUE(expectedGlslBugKinds().count(name)) << "planted bug " << name << " has no expected term kind in this test";
-  GLP_REQUIRE_DEFAULT_SWEEP(d);
-  const auto it = d.by_evaluator.find(bugId(name));
-  ASSERT_NE(it, d.by_evaluator.end()) << bugId(name) << " did not run";
-  EXPECT_EQ(it->second.cases, d.cases);
-  const std::string kind = TermId{expectedGlslBugKinds().at(name), 0}.kindName();
+/// Whether `id`'s verdict catches its bug (a failure of the expected kind, no deviation).
+void expectCaught(const DefaultSweep& d, const std::string& id, TermKind expected) {
+  const auto it = d.by_evaluator.find(id);
+  ASSERT_NE(it, d.by_evaluator.end()) << id << " did not run";
+  EXPECT_EQ(it->second.cases, d.cases) << id;
   EXPECT_FALSE(it->second.caught.empty())
-      << bugId(name) << " fails no case of the default sweep on a " << kind
+      << id << " fails no case of the default sweep on a " << TermId{expected, 0}.kindName()
       << " term (with no known deviation); what did not pass:" << listed(it->second.not_passing);
   if (!it->second.caught.empty())
-    std::printf("  %s: caught in %zu of %zu cases, first %s\n", bugId(name).c_str(), it->second.caught.size(),
-                d.cases, it->second.caught.front().c_str());
+    std::printf("  %s: caught in %zu of %zu cases, first %s\n", id.c_str(), it->second.caught.size(), d.cases,
+                it->second.caught.front().c_str());
 }
 
-INSTANTIATE_TEST_SUITE_P(Planted, GlslPlantedBug, ::testing::ValuesIn(plantedBugNames()),
-                         [](const ::testing::TestParamInfo<std::string>& i) {
-                           std::string n = i.param;
-                           for (char& c : n)
-                             if (c == '-') c = '_';
-                           return n;
-                         });
-
-// The controls: without the bugs, the same default sweep flags nothing.
-TEST(PlantedBugControls, CorrectShaderAndCleanGlslPassEveryDefaultCase) {
+// One test, one sweep: every planted bug (each user shader of tests/user_glsl/ but the
+// controls, and each planted bug of the project's GLSL) goes through the default case set
+// and is caught; without the bugs (correct.vert, the clean GLSL) the same sweep flags
+// nothing. A single test so that ctest, which runs each test in a process of its own,
+// runs the sweep once.
+TEST(PlantedBugsDefaultSweep, EveryPlantedBugIsCaughtAndTheControlsPass) {
   GLP_REQUIRE_DEFAULT_SWEEP(d);
+  for (const std::string& stem : plantedShaderStems()) {
+    SCOPED_TRACE(stem + ".vert");
+    ASSERT_TRUE(expectedUserShaderKinds().count(stem)) << stem << ".vert has no expected term kind in this test";
+    expectCaught(d, userId(stem), expectedUserShaderKinds().at(stem));
+  }
+  for (const std::string& name : plantedBugNames()) {
+    SCOPED_TRACE(name);
+    ASSERT_TRUE(expectedGlslBugKinds().count(name)) << "planted bug " << name << " has no expected term kind in this test";
+    expectCaught(d, bugId(name), expectedGlslBugKinds().at(name));
+  }
   for (const std::string& id : {userId("correct"), std::string(kCleanGlsl)}) {
     const auto it = d.by_evaluator.find(id);
     ASSERT_NE(it, d.by_evaluator.end()) << id << " did not run";
@@ -324,6 +297,13 @@ TEST(PlantedBugControls, CorrectShaderAndCleanGlslPassEveryDefaultCase) {
     EXPECT_LT(it->second.phong_not_applicable, d.cases) << id << " was compared on no case";
   }
   std::printf("  default sweep: %zu cases, %zu evaluators, %.1f s\n", d.cases, d.by_evaluator.size(), d.seconds);
+}
+
+TEST(UserShaderList, EveryExpectedKindHasItsShader) {
+  const std::vector<std::string> stems = userShaderStems();
+  for (auto& [stem, kind] : expectedUserShaderKinds())
+    EXPECT_TRUE(std::count(stems.begin(), stems.end(), stem)) << "no tests/user_glsl/" << stem << ".vert";
+  EXPECT_GE(plantedShaderStems().size(), expectedUserShaderKinds().size());
 }
 
 }  // namespace
