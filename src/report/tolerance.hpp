@@ -1,5 +1,5 @@
 // Derived per-term, per-channel tolerances, and the samples that lie too close to a
-// step of the lighting equation to be judged ("ambiguous", GL-LIGHTING.md §7).
+// step of the lighting equation to be judged ("ambiguous", docs/exclusion-rules.md).
 //
 // The model (all bounds are first-order forward-error bounds for a correct float
 // implementation that lights the same float inputs; u = 2^-24, one float ULP ≤ 2u):
@@ -10,7 +10,7 @@
 //  * Products and sums round: |C| gets kBase[kind]·u relative; attenuation adds
 //    2·ε_d + kAttPoly·u (d² doubles the distance error, the polynomial and the
 //    2.5-ULP division round). pow = exp2(a·log2 x) adds kPowPolyRel (llvmpipe's
-//    polynomials, 18–20 correct bits, GL-LIGHTING.md §5) plus the log2 error
+//    polynomials, 18–20 correct bits, docs/exclusion-rules.md) plus the log2 error
 //    (absolute 2^-21 in [0.5,2], 3 ULP outside, GLSL 4.50 §4.7.1) times the condition
 //    number a, plus exp2's (3+2|a·log2 x|) ULP.
 //  * The dot products n·VP, n·ĥ, −VP·ŝ of float-normalized vectors have an absolute
@@ -89,7 +89,7 @@ inline constexpr double kBaseEmission = 1, kBaseSceneAmbient = 2, kBaseAmbient =
                         kBaseDiffuse = 5, kBaseSpecular = 5;
 /// One rounding per term added into the Sum, relative to Σ of the term peaks.
 inline constexpr double kSumAdd = 1;
-/// llvmpipe's exp2/log2 polynomials give 18–20 correct bits (GL-LIGHTING.md §5).
+/// llvmpipe's exp2/log2 polynomials give 18–20 correct bits (docs/exclusion-rules.md).
 inline constexpr double kPowPolyRel = 0x1p-18;
 /// GLSL log2 absolute error inside [0.5, 2] (GLSL 4.50 §4.7.1).
 inline constexpr double kLog2Abs = 0x1p-21;
