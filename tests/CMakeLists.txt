@@ -23,3 +23,13 @@ if(GLP_WITH_OSMESA)
     set_tests_properties(Repro.${repro} PROPERTIES SKIP_RETURN_CODE 2 TIMEOUT 120)
   endforeach()
 endif()
+
+# The pinned outputs (tests/pinned/): the corpus run's JSON and a 300-state random sweep's
+# CSV, failures file and reproducers, compared, timings aside, with copies made before the
+# code was last reorganized (.ci/pinned.py). 77 = no GL context here (skipped).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME Pinned.RunAndSweepOutputs
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/.ci/pinned.py check ${PROJECT_BINARY_DIR})
+  set_tests_properties(Pinned.RunAndSweepOutputs PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+endif()
