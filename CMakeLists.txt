@@ -38,13 +38,35 @@ endif()
 
 add_compile_options(-Wall -Wextra)
 
-# --- reference: the lighting equation, templated on the scalar type -----------
-file(GLOB GLP_REFERENCE_SOURCES CONFIGURE_DEPENDS reference/*.cpp)
-add_library(glparity_reference STATIC ${GLP_REFERENCE_SOURCES})
-target_include_directories(glparity_reference PUBLIC reference)
+# --- layers -------------------------------------------------------------------------
+# Each folder is a library, and an include names its folder ("judge/compare.hpp"). A
+# library's include root holds its own folder only (build/layers/<target>/<folder> is a
+# link to it), so a header resolves only in the targets that link its layer: an include
+# that points up or sideways fails to compile. docs/architecture.md draws the layers;
+# .ci/check-layers.py checks the rules that a compiler cannot (ctest Layers.*).
+function(glp_layer target folder)
+  cmake_parse_arguments(L "" "" "SOURCES" ${ARGN})
+  set(root ${CMAKE_BINARY_DIR}/layers/${target})
+  get_filename_component(parent ${root}/${folder} DIRECTORY)
+  file(MAKE_DIRECTORY ${parent})
+  if(folder MATCHES "^(reference|glsl)$")
+    set(dir ${folder})
+  else()
+    set(dir src/${folder})
+  endif()
+  file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/${dir} ${root}/${folder} SYMBOLIC)
+  if(NOT L_SOURCES)
+    file(GLOB L_SOURCES CONFIGURE_DEPENDS ${dir}/*.cpp)
+  endif()
+  add_library(${target} STATIC ${L_SOURCES})
+  target_include_directories(${target} PUBLIC ${root})
+endfunction()
+
+# reference: the lighting equation, templated on the scalar type.
+glp_layer(glparity_reference reference)
 target_link_libraries(glparity_reference PUBLIC glm::glm Threads::Threads)
 
-# --- glsl: shader generation (pure text, no GL needed) -------------------------
+# glsl: the GLSL twin of the reference, generated as text (no GL needed).
 file(GLOB GLP_GLSL_SOURCES CONFIGURE_DEPENDS glsl/*.cpp)
 file(GLOB GLP_GLSL_FILES CONFIGURE_DEPENDS glsl/*.glsl)
 set(GLP_GLSL_EMBED ${CMAKE_CURRENT_BINARY_DIR}/generated/glsl_sources.hpp)
@@ -53,34 +75,32 @@ add_custom_command(OUTPUT ${GLP_GLSL_EMBED}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/EmbedGlsl.cmake
   DEPENDS ${GLP_GLSL_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/EmbedGlsl.cmake
   COMMENT "Embedding glsl/*.glsl")
-add_library(glparity_glsl STATIC ${GLP_GLSL_SOURCES} ${GLP_GLSL_EMBED})
-target_include_directories(glparity_glsl PUBLIC glsl ${CMAKE_CURRENT_BINARY_DIR}/generated)
+glp_layer(glparity_glsl glsl SOURCES ${GLP_GLSL_SOURCES} ${GLP_GLSL_EMBED})
+target_include_directories(glparity_glsl PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(glparity_glsl PUBLIC glparity_reference)
 
-# --- core: scenes, meshes, samples, comparison, report --------------------------
-file(GLOB GLP_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp src/report/*.cpp)
-add_library(glparity_core STATIC ${GLP_CORE_SOURCES})
-target_include_directories(glparity_core PUBLIC src/core src/report)
-target_link_libraries(glparity_core PUBLIC glparity_reference nlohmann_json::nlohmann_json
-                      PkgConfig::OIIO)
+# core: the scene model, its reader and writer, the evaluator interface, number text.
+glp_layer(glparity_core core)
+target_link_libraries(glparity_core PUBLIC glparity_reference nlohmann_json::nlohmann_json)
 target_compile_definitions(glparity_core PUBLIC
   GLP_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   $<$<BOOL:${GLP_WITH_OSMESA}>:GLP_HAVE_OSMESA=1>
   $<$<BOOL:${GLP_WITH_EGL}>:GLP_HAVE_EGL=1>)
 
-# --- gl: the GL evaluators (each runs in an isolated child process) -------------
-file(GLOB GLP_GL_COMMON CONFIGURE_DEPENDS src/gl/common_*.cpp src/gl/backend_*.cpp)
-set(GLP_GL_SOURCES ${GLP_GL_COMMON})
-if(GLP_WITH_OSMESA)
-  file(GLOB GLP_GL_OSMESA CONFIGURE_DEPENDS src/gl/osmesa_*.cpp)
-  list(APPEND GLP_GL_SOURCES ${GLP_GL_OSMESA})
+# judge: tolerances, comparison, deviations, the evaluator loop. Knows no evaluator.
+glp_layer(glparity_judge judge)
+target_link_libraries(glparity_judge PUBLIC glparity_core)
+
+# gl: the evaluators (each GL one in an isolated child process), their selection and
+# the state -> GL call list.
+file(GLOB GLP_GL_SOURCES CONFIGURE_DEPENDS src/gl/*.cpp)
+if(NOT GLP_WITH_OSMESA)
+  list(FILTER GLP_GL_SOURCES EXCLUDE REGEX "/osmesa_[^/]*$")
 endif()
-if(GLP_WITH_EGL)
-  file(GLOB GLP_GL_EGL CONFIGURE_DEPENDS src/gl/egl_*.cpp)
-  list(APPEND GLP_GL_SOURCES ${GLP_GL_EGL})
+if(NOT GLP_WITH_EGL)
+  list(FILTER GLP_GL_SOURCES EXCLUDE REGEX "/egl_[^/]*$")
 endif()
-add_library(glparity_gl STATIC ${GLP_GL_SOURCES})
-target_include_directories(glparity_gl PUBLIC src/gl)
+glp_layer(glparity_gl gl SOURCES ${GLP_GL_SOURCES})
 target_link_libraries(glparity_gl PUBLIC glparity_core glparity_glsl)
 if(GLP_WITH_OSMESA)
   target_link_libraries(glparity_gl PUBLIC OSMesa::OSMesa)
@@ -89,18 +109,26 @@ if(GLP_WITH_EGL)
   target_link_libraries(glparity_gl PUBLIC EGL::EGL)
 endif()
 
-# --- tools: the analyses behind the subcommands (stability, timing, teaching, sweeps)
-file(GLOB GLP_TOOLS_SOURCES CONFIGURE_DEPENDS src/tools/*.cpp)
-add_library(glparity_tools STATIC ${GLP_TOOLS_SOURCES})
-target_include_directories(glparity_tools PUBLIC src/tools)
-target_link_libraries(glparity_tools PUBLIC glparity_gl)
+# report: text, JSON, images. Renders nothing.
+glp_layer(glparity_report report)
+target_link_libraries(glparity_report PUBLIC glparity_judge PkgConfig::OIIO)
 
-# --- the tool -------------------------------------------------------------------
+# tools: one library per analysis; none includes another.
+foreach(tool sweep stability timing teach gl_errors)
+  glp_layer(glparity_${tool} tools/${tool})
+  target_link_libraries(glparity_${tool} PUBLIC glparity_judge glparity_report glparity_gl)
+endforeach()
+set(GLP_TOOL_LIBS glparity_sweep glparity_stability glparity_timing glparity_teach glparity_gl_errors)
+
+# cli: the tool.
 find_package(CLI11 CONFIG REQUIRED)
 file(GLOB GLP_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(glparity ${GLP_CLI_SOURCES})
-target_include_directories(glparity PRIVATE src/cli)
-target_link_libraries(glparity PRIVATE glparity_tools CLI11::CLI11)
+set(GLP_CLI_ROOT ${CMAKE_BINARY_DIR}/layers/glparity)
+file(MAKE_DIRECTORY ${GLP_CLI_ROOT})
+file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/src/cli ${GLP_CLI_ROOT}/cli SYMBOLIC)
+target_include_directories(glparity PRIVATE ${GLP_CLI_ROOT})
+target_link_libraries(glparity PRIVATE ${GLP_TOOL_LIBS} CLI11::CLI11)
 
 option(GLP_BUILD_BENCH "Build the Google Benchmark target 'bench'" ON)
 if(GLP_BUILD_TESTS)

@@ -7,7 +7,7 @@ in tests/pinned/ and compared after any change that must not change behaviour.
 
 The commands (run from the repository root):
   glparity run tests/scenes/*.json scenes/default.json --no-images --json J
-  glparity sweep --random 300 --seed 1 --csv C --out D     (D/failures.txt, D/repro/)
+  glparity sweep --random 300 --seed 1 --jobs 1 --csv C --out D  (D/failures.txt, D/repro/)
 
 What is compared: the run's JSON with every timing field (a key ending in "_ms") removed;
 the sweep's CSV without its timing columns; the failures file; every reproducer the sweep
@@ -75,8 +75,11 @@ def produce(build, tmp):
     out["run.json"] = json.dumps(doc, indent=1, sort_keys=True) + "\n"
     sdir = os.path.join(tmp, "sweep")
     cpath = os.path.join(tmp, "sweep.csv")
+    # One case at a time: a persistent worker's context carries state from case to case,
+    # and where Mesa deviates (colour material on the back face only) the wrong values it
+    # gives depend on the case that worker ran before; in order, that case is always the same.
     rc = run([exe, "sweep", "--random", "300", "--seed", "1", "--csv", cpath, "--out", sdir,
-              "--images", "0", "-q"])
+              "--images", "0", "--jobs", "1", "-q"])
     out["sweep.exit"] = "%d\n" % rc
     with open(cpath) as f:
         out["sweep.csv"] = normalize_csv(f.read())

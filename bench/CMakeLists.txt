@@ -1,4 +1,4 @@
-# Google Benchmark micro-benchmarks (issue 4): the reference evaluator's throughput on the
+# Google Benchmark micro-benchmarks: the reference evaluator's throughput on the
 # default scene, in float, double and long double, on one thread and on all cores, and the
 # fixed-function llvmpipe per-frame time on the same samples.
 #   cmake --build build --target bench          builds glparity_bench and runs it
@@ -9,7 +9,7 @@ if(NOT benchmark_FOUND)
   return()
 endif()
 add_executable(glparity_bench bench_reference.cpp)
-target_link_libraries(glparity_bench PRIVATE glparity_tools benchmark::benchmark)
+target_link_libraries(glparity_bench PRIVATE ${GLP_TOOL_LIBS} benchmark::benchmark)
 target_compile_features(glparity_bench PRIVATE cxx_std_20)
 add_custom_target(bench
   COMMAND glparity_bench --benchmark_counters_tabular=true

@@ -1,4 +1,4 @@
-// glparity benchmarks (issue 4). See bench/CMakeLists.txt.
+// glparity benchmarks. See bench/CMakeLists.txt.
 //
 //   BM_Reference<T>/case/threads   the reference evaluator on the default scene's cases
 //                                  (wall time; threads 0 = every core): items_per_second
@@ -12,7 +12,7 @@
 //                                  timed inside the GL child, after a warm-up)
 //   BM_RatioFixedFunctionOverReference   both measured in one run, interleaved: the
 //                                  counters give the medians and their ratio
-//   BM_SweepNewStates/config       issue 5's throughput target: `glparity sweep` on 300
+//   BM_SweepNewStates/config       the throughput target: `glparity sweep` on 300
 //                                  random states never seen before (a new seed and an
 //                                  empty Mesa shader cache per round, the GL workers
 //                                  stopped after each, so nothing compiled is kept), 64x64,
@@ -35,14 +35,14 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "backend_fixed.hpp"
-#include "cases.hpp"
-#include "common_isolate.hpp"
-#include "common_worker.hpp"
-#include "evaluate_samples_detail.hpp"
-#include "scene.hpp"
-#include "sweep.hpp"
-#include "sweep_backends.hpp"
+#include "gl/backend_fixed.hpp"
+#include "tools/sweep/cases.hpp"
+#include "gl/common_isolate.hpp"
+#include "gl/common_worker.hpp"
+#include "reference/evaluate_samples_detail.hpp"
+#include "core/scene.hpp"
+#include "tools/sweep/sweep.hpp"
+#include "tools/sweep/sweep_backends.hpp"
 
 namespace {
 

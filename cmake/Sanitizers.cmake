@@ -1,4 +1,4 @@
-# Sanitizer builds (issue 7): -DGLP_SANITIZE=address,undefined builds every target
+# Sanitizer builds: -DGLP_SANITIZE=address,undefined builds every target
 # with those sanitizers (include this file before any target is defined).
 #   address    AddressSanitizer (+ LeakSanitizer)
 #   undefined  UndefinedBehaviorSanitizer, strict: the first report aborts

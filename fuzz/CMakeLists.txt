@@ -1,4 +1,4 @@
-# libFuzzer harnesses (issue 7): the scene parser, the mesh loaders and the
+# libFuzzer harnesses: the scene parser, the mesh loaders and the
 # reference evaluator. Needs clang. Either stand-alone (what .ci/fuzz does):
 #   cmake -S fuzz -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ && cmake --build build-fuzz
 #   build-fuzz/fuzz_scene -max_total_time=60 -dict=fuzz/scene.dict NEW_DIR fuzz/corpus/fuzz_scene
@@ -44,7 +44,7 @@ add_library(glparity_fuzz_code STATIC
   ${GLP_ROOT}/src/core/scene_lighting.cpp
   ${GLP_ROOT}/src/core/scene_mesh.cpp
   ${GLP_ROOT}/src/core/mesh_io.cpp)
-target_include_directories(glparity_fuzz_code PUBLIC ${GLP_ROOT}/reference ${GLP_ROOT}/src/core)
+target_include_directories(glparity_fuzz_code PUBLIC ${GLP_ROOT} ${GLP_ROOT}/src)
 target_link_libraries(glparity_fuzz_code PUBLIC glm::glm nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(glparity_fuzz_code PUBLIC GLP_SOURCE_DIR="${GLP_ROOT}")
 target_compile_options(glparity_fuzz_code PUBLIC ${GLP_FUZZ_COMPILE})

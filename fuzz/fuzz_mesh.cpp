@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <cstdlib>
 #include <string>
-#include "errors.hpp"
-#include "scene_json.hpp"
+#include "core/errors.hpp"
+#include "core/scene_json.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size == 0) return 0;

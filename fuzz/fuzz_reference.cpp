@@ -23,9 +23,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include "evaluate_samples.hpp"
-#include "lighting.hpp"
-#include "terms.hpp"
+#include "reference/evaluate_samples.hpp"
+#include "reference/lighting.hpp"
+#include "reference/terms.hpp"
 
 namespace {
 

@@ -1,5 +1,5 @@
 // Generates the GLSL lighting program from a lighting state (see glsl_generator.hpp).
-#include "glsl_generator.hpp"
+#include "glsl/glsl_generator.hpp"
 
 #include <cstdint>
 #include <cstdio>
@@ -8,7 +8,7 @@
 #include <stdexcept>
 
 #include "glsl_sources.hpp"
-#include "lighting.hpp"
+#include "reference/lighting.hpp"
 
 namespace glp {
 

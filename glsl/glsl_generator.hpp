@@ -12,7 +12,7 @@
 #include <array>
 #include <string>
 #include <vector>
-#include "gl_state.hpp"
+#include "reference/gl_state.hpp"
 
 namespace glp {
 

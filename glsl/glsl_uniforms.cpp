@@ -3,9 +3,9 @@
 #include <map>
 #include <stdexcept>
 
-#include "glsl_generator.hpp"
-#include "lighting.hpp"
-#include "terms.hpp"
+#include "glsl/glsl_generator.hpp"
+#include "reference/lighting.hpp"
+#include "reference/terms.hpp"
 
 namespace glp {
 
@@ -106,7 +106,7 @@ Values allValues(const LightingState& s, const dmat4& eyeFromObject, const dmat4
   // packed. A light is left out when disabled, or when its colours are all zero in this
   // pass (every other light of a term pass): its terms are 0 * factor = 0 then, except
   // where a factor exceeds FLT_MAX (0 * Inf), and such samples are ambiguous
-  // (kFloatRange, src/report/tolerance.hpp), where any value is accepted. Unused slots
+  // (kFloatRange, src/judge/tolerance.hpp), where any value is accepted. Unused slots
   // repeat slot 0's values (never read).
   int slot = 0;
   const auto fill = [&](int s_index, int light) {

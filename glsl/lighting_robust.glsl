@@ -2,7 +2,7 @@
 // A block here replaces the lighting.glsl block of the same name; blocks whose names
 // lighting.glsl lacks are helpers and are emitted first. (ASCII only.)
 //
-// What changes, and why (GL-LIGHTING.md section 7):
+// What changes, and why (docs/lighting-facts.md §7):
 //  * Norms are scaled: v is divided by its largest |component| m before v.v is formed,
 //    so |v|^2 neither overflows in float (|v| > ~1.8e19) nor flushes to zero
 //    (|v| < ~1e-19); |v| = m * |v/m|.

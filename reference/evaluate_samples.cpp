@@ -1,7 +1,7 @@
 // The kernel's loops have run-time trip counts (the last block is short): -O2's
 // "very cheap" cost model would leave them scalar.
 #pragma GCC optimize("vect-cost-model=dynamic")
-#include "evaluate_samples.hpp"
+#include "reference/evaluate_samples.hpp"
 
 #if defined(__x86_64__)
 #include <immintrin.h>
@@ -14,7 +14,7 @@
 #include <mutex>
 #include <thread>
 
-#include "evaluate_samples_detail.hpp"
+#include "reference/evaluate_samples_detail.hpp"
 
 namespace glp::ref {
 

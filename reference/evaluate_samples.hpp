@@ -1,9 +1,9 @@
 // The reference evaluator over a whole SampleSet, term by term, multithreaded.
 #pragma once
 #include <vector>
-#include "lighting.hpp"
-#include "samples.hpp"
-#include "terms.hpp"
+#include "reference/lighting.hpp"
+#include "reference/samples.hpp"
+#include "reference/terms.hpp"
 
 namespace glp::ref {
 

@@ -11,7 +11,7 @@
 // stays a scalar libm call per sample, as in evaluate(). The blocks are shared out to
 // a pool of worker threads that lives as long as the process.
 #pragma once
-#include "evaluate_samples.hpp"
+#include "reference/evaluate_samples.hpp"
 
 namespace glp::ref {
 

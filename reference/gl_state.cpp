@@ -1,4 +1,4 @@
-#include "gl_state.hpp"
+#include "reference/gl_state.hpp"
 
 namespace glp {
 

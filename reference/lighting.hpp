@@ -10,7 +10,7 @@
 #include <cmath>
 #include <vector>
 #include <glm/glm.hpp>
-#include "gl_state.hpp"
+#include "reference/gl_state.hpp"
 
 namespace glp::ref {
 
@@ -185,4 +185,4 @@ Lit<T> evaluate(const Plan<T>& plan, const vec3<T>& pos_obj, const vec3<T>& nrm_
 
 }  // namespace glp::ref
 
-#include "lighting_impl.hpp"
+#include "reference/lighting_impl.hpp"

@@ -1,5 +1,5 @@
 // Built-in meshes and vertex normals.
-#include "mesh.hpp"
+#include "reference/mesh.hpp"
 
 #include <cmath>
 #include <numbers>

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <limits>
 
-#include "samples.hpp"
+#include "reference/samples.hpp"
 
 namespace glp {
 

@@ -16,7 +16,7 @@
 #include <cstdint>
 #include <vector>
 #include <glm/glm.hpp>
-#include "mesh.hpp"
+#include "reference/mesh.hpp"
 
 namespace glp {
 

@@ -1,6 +1,6 @@
-#include "terms.hpp"
+#include "reference/terms.hpp"
 
-#include "lighting.hpp"
+#include "reference/lighting.hpp"
 
 namespace glp {
 

@@ -10,7 +10,7 @@
 #pragma once
 #include <string>
 #include <vector>
-#include "gl_state.hpp"
+#include "reference/gl_state.hpp"
 
 namespace glp {
 

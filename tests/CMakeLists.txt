@@ -2,10 +2,11 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 file(GLOB GLP_TEST_SOURCES CONFIGURE_DEPENDS unit/*.cpp)
 add_executable(glparity_tests ${GLP_TEST_SOURCES})
-target_link_libraries(glparity_tests PRIVATE glparity_tools GTest::gtest GTest::gtest_main)
+target_link_libraries(glparity_tests PRIVATE ${GLP_TOOL_LIBS} GTest::gtest GTest::gtest_main)
 target_compile_definitions(glparity_tests PRIVATE
   GLP_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   GLP_CLI_PATH="$<TARGET_FILE:glparity>")
+target_include_directories(glparity_tests PRIVATE ${PROJECT_BINARY_DIR}/generated)  # glsl_sources.hpp
 add_dependencies(glparity_tests glparity)
 gtest_discover_tests(glparity_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
@@ -32,4 +33,12 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME Pinned.RunAndSweepOutputs
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/.ci/pinned.py check ${PROJECT_BINARY_DIR})
   set_tests_properties(Pinned.RunAndSweepOutputs PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+endif()
+
+# The layer rules (docs/architecture.md): every include points down, no evaluator kind
+# read from an id or a concrete type outside src/gl/, no status read from a message or
+# compared as a string; and each rule refuses a breach planted in a copy of the tree.
+if(Python3_Interpreter_FOUND)
+  add_test(NAME Layers.IncludeRules COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/.ci/check-layers.py)
+  add_test(NAME Layers.PlantedEdgesRefused COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/.ci/check-layers.py --self-test)
 endif()

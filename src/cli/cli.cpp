@@ -1,4 +1,4 @@
-#include "cli.hpp"
+#include "cli/cli.hpp"
 
 #include <unistd.h>
 
@@ -8,8 +8,8 @@
 #include <fstream>
 #include <random>
 
-#include "errors.hpp"
-#include "shell_word.hpp"
+#include "core/errors.hpp"
+#include "core/shell_word.hpp"
 
 namespace glp::cli {
 

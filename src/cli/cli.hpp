@@ -14,11 +14,11 @@
 
 #include <CLI/CLI.hpp>
 
-#include "errors.hpp"
+#include "core/errors.hpp"
 
-#include "backend.hpp"
-#include "scene.hpp"
-#include "selection.hpp"
+#include "core/backend.hpp"
+#include "core/scene.hpp"
+#include "gl/selection.hpp"
 
 namespace glp::cli {
 

@@ -1,14 +1,14 @@
 // glparity devices: the EGL devices the fixed-function evaluator can run on
-// ("ff-egl-device:<name>"), each probed for a compatibility context (issue 5).
+// ("ff-egl-device:<name>"), each probed for a compatibility context.
 #include <cstdio>
 #include <iostream>
 #include <sstream>
 
-#include "cli.hpp"
-#include "common_context.hpp"
-#include "common_devices.hpp"
-#include "common_worker.hpp"
-#include "errors.hpp"
+#include "cli/cli.hpp"
+#include "gl/common_context.hpp"
+#include "gl/common_devices.hpp"
+#include "gl/common_worker.hpp"
+#include "core/errors.hpp"
 
 namespace glp::cli {
 namespace {

@@ -1,11 +1,11 @@
 // glparity explain SCENE --pixel X,Y: the whole GL 2.1 §2.14.1 equation at one
-// sample, and what each evaluator produced there (issue 6).
+// sample, and what each evaluator produced there.
 #include <iostream>
 
-#include "cli.hpp"
-#include "errors.hpp"
-#include "teach_common.hpp"
-#include "teach_explain.hpp"
+#include "cli/cli.hpp"
+#include "core/errors.hpp"
+#include "tools/teach/teach_common.hpp"
+#include "tools/teach/teach_explain.hpp"
 
 namespace glp::cli {
 namespace {

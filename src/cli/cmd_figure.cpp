@@ -1,11 +1,11 @@
 // glparity figure [--out DIR]: the seed article's Figure 2 as one labelled contact
-// sheet, with each GL evaluator's render and error heat map (issue 6).
+// sheet, with each GL evaluator's render and error heat map.
 #include <iostream>
 
-#include "cli.hpp"
-#include "errors.hpp"
-#include "teach_common.hpp"
-#include "teach_figure.hpp"
+#include "cli/cli.hpp"
+#include "core/errors.hpp"
+#include "tools/teach/teach_common.hpp"
+#include "tools/teach/teach_figure.hpp"
 
 namespace glp::cli {
 namespace {

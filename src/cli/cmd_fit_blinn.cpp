@@ -1,11 +1,11 @@
 // glparity fit-blinn --phong N [SCENE]: the Blinn exponent that best matches Phong's
-// highlight with exponent N, by least squares over the scene's samples (issue 6).
+// highlight with exponent N, by least squares over the scene's samples.
 #include <iostream>
 
-#include "cli.hpp"
-#include "errors.hpp"
-#include "teach_common.hpp"
-#include "teach_fit.hpp"
+#include "cli/cli.hpp"
+#include "core/errors.hpp"
+#include "tools/teach/teach_common.hpp"
+#include "tools/teach/teach_fit.hpp"
 
 namespace glp::cli {
 namespace {

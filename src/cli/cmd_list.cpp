@@ -1,13 +1,13 @@
-// glparity list [GLOB]: the case tree that `glparity sweep` runs (issue 5).
+// glparity list [GLOB]: the case tree that `glparity sweep` runs.
 #include <fnmatch.h>
 
 #include <cstdio>
 #include <iostream>
 #include <map>
 
-#include "cases.hpp"
-#include "cli.hpp"
-#include "errors.hpp"
+#include "tools/sweep/cases.hpp"
+#include "cli/cli.hpp"
+#include "core/errors.hpp"
 
 namespace glp::cli {
 namespace {

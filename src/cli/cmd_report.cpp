@@ -1,10 +1,10 @@
 // glparity report RESULTS.json --html DIR: a self-contained static HTML page of a run
-// (issue 6).
+//.
 #include <iostream>
 
-#include "cli.hpp"
-#include "errors.hpp"
-#include "teach_html.hpp"
+#include "cli/cli.hpp"
+#include "core/errors.hpp"
+#include "tools/teach/teach_html.hpp"
 
 namespace glp::cli {
 namespace {

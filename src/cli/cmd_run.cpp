@@ -1,15 +1,17 @@
-// glparity run [SCENE...]: the core check (issue 2).
+// glparity run [SCENE...]: the core check.
 #include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <set>
 
-#include "check.hpp"
-#include "cli.hpp"
-#include "errors.hpp"
-#include "gl_errors.hpp"
-#include "mesh_compare.hpp"
-#include "report.hpp"
+#include "judge/check.hpp"
+#include "cli/cli.hpp"
+#include "core/errors.hpp"
+#include "tools/gl_errors/gl_errors.hpp"
+#include "judge/mesh_compare.hpp"
+#include "report/mesh_report.hpp"
+#include "report/report.hpp"
+#include "report/images.hpp"
 
 namespace glp::cli {
 namespace {
@@ -38,7 +40,7 @@ int glErrorsCommand(const RunArgs& a) {
   bool any_ff = false;
   for (auto& b : sel.backends) {
     backends.push_back(b.get());
-    any_ff = any_ff || dynamic_cast<FixedFunctionBackend*>(b.get()) != nullptr;
+    any_ff = any_ff || b->kind() == EvaluatorKind::FixedFunction;
   }
   if (!any_ff)
     throw InputError("--backends", a.backends,
@@ -73,8 +75,10 @@ int runCommand(const RunArgs& a) {
   std::vector<Backend*> backends;
   for (auto& b : sel.backends) backends.push_back(b.get());
   CheckOptions opt;
-  if (!a.no_images) opt.out_dir = a.out_dir;
-  if (!opt.out_dir.empty()) checkOutputDir(opt.out_dir, "--out");
+  const std::string images_dir = a.no_images ? std::string() : a.out_dir;
+  ImageWriter image_writer(images_dir);
+  if (!images_dir.empty()) opt.observer = &image_writer;
+  if (!images_dir.empty()) checkOutputDir(images_dir, "--out");
   if (!a.json_file.empty()) checkOutputFile(a.json_file, "--json");
 
   const bool samples_mode = a.mode != "mesh", mesh_mode = a.mode != "samples";
@@ -85,7 +89,7 @@ int runCommand(const RunArgs& a) {
     if (progress)
       std::fprintf(stderr, "\r[%zu/%zu] %s ...\x1b[K", i + 1, scenes.size(), scenes[i].name.c_str());
     const std::string what = "checking the scene " + scenes[i].name + " of " + quotedPath(scenes[i].source_path) +
-                             (opt.out_dir.empty() ? "" : " (images under " + quotedPath(opt.out_dir) + ")");
+                             (images_dir.empty() ? "" : " (images under " + quotedPath(images_dir) + ")");
     if (samples_mode) cases.push_back(doing(what, [&] { return checkScene(scenes[i], backends, opt); }));
     if (mesh_mode) mesh_cases.push_back(doing(what + " in mesh mode", [&] { return checkSceneMesh(scenes[i], backends); }));
   }
@@ -95,7 +99,7 @@ int runCommand(const RunArgs& a) {
   double gl_ms = 0, gl_draw_ms = 0;
   for (const CaseResult& c : cases)
     for (const BackendStatus& b : c.backends)
-      if (b.id.rfind("reference", 0) != 0) {
+      if (b.kind != EvaluatorKind::Reference) {
         gl_ms += b.setup_ms + b.render_ms + b.readback_ms;
         gl_draw_ms += b.render_ms + b.readback_ms;
       }
@@ -114,7 +118,7 @@ int runCommand(const RunArgs& a) {
   if (!a.quiet) {
     if (samples_mode) std::cout << formatTextReport(cases);
     if (mesh_mode) std::cout << (samples_mode ? "\nmesh mode (the real triangles):\n" : "") << formatMeshText(mesh_cases);
-    if (!opt.out_dir.empty()) std::cout << "images: " << opt.out_dir << "/<scene>/<evaluator>/<term>.{png,exr}, error maps <term>.error.{png,exr}\n";
+    if (!images_dir.empty()) std::cout << "images: " << images_dir << "/<scene>/<evaluator>/<term>.{png,exr}, error maps <term>.error.{png,exr}\n";
     if (!a.json_file.empty()) std::cout << "json: " << a.json_file << "\n";
     char line[256];
     std::snprintf(line, sizeof line,
@@ -128,8 +132,8 @@ int runCommand(const RunArgs& a) {
       std::cerr << "glparity: requested evaluator " << id << " is unavailable: " << why << "\n";
     return kExitUnavailable;
   }
-  const bool failed = (samples_mode && overallStatusName(cases) == "fail") ||
-                      (mesh_mode && meshOverallStatusName(mesh_cases) == "fail");
+  const bool failed = (samples_mode && overallOutcome(cases) == Outcome::Fail) ||
+                      (mesh_mode && meshOverallOutcome(mesh_cases) == Outcome::Fail);
   return failed ? kExitFail : kExitPass;
 }
 

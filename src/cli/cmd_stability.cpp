@@ -1,4 +1,4 @@
-// glparity stability: the catalogue of stiff and extreme cases (issue 3).
+// glparity stability: the catalogue of stiff and extreme cases.
 #include <fnmatch.h>
 
 #include <algorithm>
@@ -8,12 +8,12 @@
 #include <iostream>
 #include <set>
 
-#include "backend_glsl.hpp"
-#include "cli.hpp"
-#include "common_worker.hpp"
-#include "errors.hpp"
-#include "selection.hpp"
-#include "stability.hpp"
+#include "gl/backend_glsl.hpp"
+#include "cli/cli.hpp"
+#include "gl/common_worker.hpp"
+#include "core/errors.hpp"
+#include "gl/selection.hpp"
+#include "tools/stability/stability.hpp"
 
 namespace glp::cli {
 namespace {
@@ -49,42 +49,6 @@ std::vector<std::string> split(const std::string& s) {
 }
 
 bool matches(const std::string& glob, const std::string& id) { return fnmatch(glob.c_str(), id.c_str(), 0) == 0; }
-
-/// A GLSL evaluator with a planted bug that `run`'s selection may not know
-/// ("glsl-vertex-llvmpipe+bug-unguarded-pow", also on the robust variant), or null.
-std::unique_ptr<Backend> plantedGlsl(const std::string& item) {
-  const size_t plus = item.find("+bug-");
-  if (plus == std::string::npos) return nullptr;
-  const std::string base = item.substr(0, plus), name = item.substr(plus + 5);
-  GlslOptions o;
-  bool found = false;
-  for (int b = 1; b <= int(GlslBug::UnguardedPow); ++b)
-    if (glslBugName(GlslBug(b)) == name) {
-      o.bug = GlslBug(b);
-      found = true;
-    }
-  if (!found) return nullptr;
-  std::string rest;
-  if (base.rfind("glsl-vertex-", 0) == 0) {
-    o.stage = GlslOptions::Stage::PerVertex;
-    rest = base.substr(12);
-  } else if (base.rfind("glsl-fragment-", 0) == 0) {
-    o.stage = GlslOptions::Stage::PerFragment;
-    rest = base.substr(14);
-  } else {
-    return nullptr;
-  }
-  if (rest.rfind("robust-", 0) == 0) {
-    o.robust = true;
-    rest = rest.substr(7);
-  }
-  if (rest != "llvmpipe" && rest != "softpipe") return nullptr;
-#ifndef GLP_HAVE_EGL
-  return nullptr;
-#else
-  return std::make_unique<GlslBackend>(o, rest);
-#endif
-}
 
 /// `--backends representative`: one evaluator per distinct implementation (OSMesa and EGL
 /// reach the same Mesa fixed-function code; the GLSL stages compile the same math):
@@ -128,7 +92,7 @@ BackendSelection selectWithRobust(const std::string& spec) {
   for (const auto& b : robust) robust_ids.push_back(b->id());
   std::vector<bool> robust_taken(robust.size(), false);
   for (const std::string& item : items) {
-    if (auto planted = plantedGlsl(item)) {
+    if (auto planted = gl::plantedGlsl(item)) {
       if (have.insert(planted->id()).second) sel.backends.push_back(std::move(planted));
       continue;
     }

@@ -1,11 +1,11 @@
 // glparity state SCENE: the exact legacy GL calls (C) that set the scene's lighting
-// state, and the GL defaults it relies on (issue 6).
+// state, and the GL defaults it relies on.
 #include <iostream>
 
-#include "cli.hpp"
-#include "errors.hpp"
-#include "teach_common.hpp"
-#include "teach_state.hpp"
+#include "cli/cli.hpp"
+#include "core/errors.hpp"
+#include "tools/teach/teach_common.hpp"
+#include "gl/gl_calls.hpp"
 
 namespace glp::cli {
 namespace {
@@ -27,7 +27,7 @@ GLP_REGISTER_COMMAND("state", 41, [](CLI::App& app) -> std::function<int()> {
     const std::string path = a->scene.empty() ? defaultScenePath() : a->scene;
     const std::vector<Scene> scenes = teach::pickVariants(loadScenes({path}), a->variant, path);
     if (!a->out.empty()) checkOutputFile(a->out, "--out");
-    const std::string text = doing("writing the state calls of " + quotedPath(path), [&] { return teach::stateProgramText(scenes); });
+    const std::string text = doing("writing the state calls of " + quotedPath(path), [&] { return gl::stateProgramText(scenes); });
     if (a->out.empty()) std::cout << text;
     else writeFileAtomic(a->out, text);
     return kExitPass;

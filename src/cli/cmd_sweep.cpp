@@ -1,5 +1,5 @@
 // glparity sweep: many cases against the evaluators, sharded, with JUnit, CSV, a
-// summary per group, reproducers reduced to minimal states, and a baseline (issue 5).
+// summary per group, reproducers reduced to minimal states, and a baseline.
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -9,14 +9,14 @@
 #include <random>
 #include <sstream>
 
-#include "backend_user_glsl.hpp"
-#include "cases.hpp"
-#include "cli.hpp"
-#include "common_isolate.hpp"
-#include "errors.hpp"
-#include "sweep.hpp"
-#include "sweep_backends.hpp"
-#include "sweep_output.hpp"
+#include "gl/backend_user_glsl.hpp"
+#include "tools/sweep/cases.hpp"
+#include "cli/cli.hpp"
+#include "gl/common_isolate.hpp"
+#include "core/errors.hpp"
+#include "tools/sweep/sweep.hpp"
+#include "tools/sweep/sweep_backends.hpp"
+#include "tools/sweep/sweep_output.hpp"
 
 namespace glp::cli {
 namespace {
@@ -153,9 +153,9 @@ int sweepCommand(const SweepArgs& a) {
     Backend* b = sel.backends[k].get();
     if (auto why = b->unavailableReason()) {
       if (sel.requested[k]) missing.emplace_back(b->id(), *why);
-    } else if (auto* user = dynamic_cast<UserGlslBackend*>(b)) {
+    } else if (b->kind() == EvaluatorKind::UserGlsl) {
       // a shader that does not compile is bad input (exit 2)
-      doing("compiling the user GLSL shader " + quotedPath(user->id()), [&] { user->checkCompiles(a.timeout_s); });
+      doing("compiling the user GLSL shader " + quotedPath(b->id()), [&] { b->checkUsable(a.timeout_s); });
     }
     evaluators.push_back(b);
   }

@@ -1,4 +1,4 @@
-// glparity timing [SCENE...]: every evaluator and variant, error against run time (issue 4).
+// glparity timing [SCENE...]: every evaluator and variant, error against run time.
 #include <unistd.h>
 
 #include <cstdio>
@@ -6,9 +6,9 @@
 #include <filesystem>
 #include <iostream>
 
-#include "cli.hpp"
-#include "errors.hpp"
-#include "timing.hpp"
+#include "cli/cli.hpp"
+#include "core/errors.hpp"
+#include "tools/timing/timing.hpp"
 
 namespace glp::cli {
 namespace {

@@ -8,8 +8,8 @@
 #include <exception>
 #include <iostream>
 
-#include "cli.hpp"
-#include "errors.hpp"
+#include "cli/cli.hpp"
+#include "core/errors.hpp"
 
 int main(int argc, char** argv) {
   using namespace glp;

@@ -1,20 +1,33 @@
 // The evaluator interface. Every evaluator (the reference in some precision,
 // fixed-function GL through OSMesa or EGL, the project's GLSL through EGL) takes
 // the same scene, the same aligned samples and the same passes, and returns one
-// RGBA value per sample per pass. Adding a backend never touches the comparison
-// or the report.
+// RGBA value per sample per pass. An evaluator says what it is and what it can do
+// through this interface (kind, per-fragment lighting, timeouts, how to replay a case
+// on it); nobody above src/gl/ reads that from its id or its concrete type, so adding
+// an evaluator touches src/gl/ and its registration only.
 #pragma once
 #include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
-#include "errors.hpp"
-#include "samples.hpp"
-#include "scene.hpp"
-#include "terms.hpp"
+#include "core/errors.hpp"
+#include "reference/samples.hpp"
+#include "core/scene.hpp"
+#include "reference/terms.hpp"
 
 namespace glp {
+
+/// What an evaluator is.
+enum class EvaluatorKind {
+  Reference,      // the C++ reference in some precision (reference-*)
+  FixedFunction,  // GL's legacy lighting (ff-*)
+  Glsl,           // the project's GLSL twin of the reference (glsl-*)
+  UserGlsl,       // a user's GLSL vertex shader (user-glsl:*)
+};
+
+/// "reference", "fixed-function", "glsl", "user-glsl".
+std::string kindName(EvaluatorKind k);
 
 struct RenderOutput {
   /// passes[p] holds 4 floats (RGBA) per sample, in SampleSet order.
@@ -62,6 +75,19 @@ class Backend {
   virtual std::string id() const = 0;
   /// Short human description.
   virtual std::string description() const = 0;
+  /// What the evaluator is.
+  virtual EvaluatorKind kind() const = 0;
+  /// The group `glparity timing` reports the evaluator in: kindName(kind()), or a finer
+  /// one ("glsl-uber" for the uber-shader variants).
+  virtual std::string timingGroup() const { return kindName(kind()); }
+  /// An evaluator that renders in a child process kills a render that runs longer than
+  /// this; the others ignore it.
+  virtual void setTimeout(double seconds) { (void)seconds; }
+  /// Checks, before any case runs, that what the user gave can work at all (a user's
+  /// shader compiles). Throws InputError naming what is wrong; the others do nothing.
+  virtual void checkUsable(double timeout_s) { (void)timeout_s; }
+  /// The command that replays the scene file `scene_file` on this evaluator alone.
+  virtual std::string replayCommand(const std::string& scene_file) const;
   /// Why this backend cannot evaluate `scene` at all (e.g. the Phong model has no
   /// fixed-function counterpart), or nullopt. Reported as status "n/a".
   virtual std::optional<std::string> notApplicable(const Scene&) const { return std::nullopt; }

@@ -1,6 +1,7 @@
 // Typed errors. Library code throws these; only the CLI maps them to messages
 // and exit codes (see README "Exit codes").
 #pragma once
+#include "core/outcome.hpp"
 #include <stdexcept>
 #include <string>
 
@@ -26,8 +27,12 @@ struct BackendUnavailable : std::runtime_error {
 /// crash or timeout of the isolated worker).
 struct BackendError : std::runtime_error {
   std::string backend;
-  BackendError(std::string backend_, const std::string& reason)
-      : std::runtime_error(backend_ + ": " + reason), backend(std::move(backend_)) {}
+  /// Fail (an error the evaluator reported), Crash (its process died of a signal or
+  /// before reporting a result) or Timeout (killed at the deadline): set where the
+  /// process's exit status is known, so nobody reads it out of the message.
+  Outcome outcome = Outcome::Fail;
+  BackendError(std::string backend_, const std::string& reason, Outcome outcome_ = Outcome::Fail)
+      : std::runtime_error(backend_ + ": " + reason), backend(std::move(backend_)), outcome(outcome_) {}
 };
 
 }  // namespace glp

@@ -1,5 +1,5 @@
 // Mesh files: the npm `bunny` JSON layout and a strict Wavefront .obj subset.
-#include "mesh_io.hpp"
+#include "core/mesh_io.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -7,8 +7,8 @@
 #include <fstream>
 #include <sstream>
 #include <unordered_map>
-#include "errors.hpp"
-#include "scene_json.hpp"
+#include "core/errors.hpp"
+#include "core/scene_json.hpp"
 
 namespace glp {
 

@@ -1,7 +1,7 @@
 // Mesh files.
 #pragma once
 #include <string>
-#include "mesh.hpp"
+#include "reference/mesh.hpp"
 
 namespace glp {
 

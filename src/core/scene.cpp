@@ -1,5 +1,5 @@
 // Scene files: top level, image size and variants (format: docs/scene-format.md).
-#include "scene.hpp"
+#include "core/scene.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,8 +8,8 @@
 #include <fstream>
 #include <set>
 #include <sstream>
-#include "errors.hpp"
-#include "scene_parts.hpp"
+#include "core/errors.hpp"
+#include "core/scene_parts.hpp"
 
 namespace glp {
 
@@ -189,6 +189,11 @@ std::string sceneDirectory(const std::string& path) {
 
 std::vector<Scene> loadSceneFile(const std::string& path) {
   return parseScene(scene_detail::readFileCapped(path, scene_detail::kMaxSceneFileBytes, "scene"), path);
+}
+
+std::string variantName(const Scene& scene) {
+  const size_t slash = scene.name.rfind('/');
+  return slash == std::string::npos ? std::string() : scene.name.substr(slash + 1);
 }
 
 }  // namespace glp

@@ -3,9 +3,9 @@
 #pragma once
 #include <string>
 #include <vector>
-#include "gl_state.hpp"
-#include "mesh.hpp"
-#include "mesh_io.hpp"
+#include "reference/gl_state.hpp"
+#include "reference/mesh.hpp"
+#include "core/mesh_io.hpp"
 
 namespace glp {
 
@@ -29,5 +29,8 @@ std::vector<Scene> parseScene(const std::string& json_text, const std::string& p
 /// ("." for a bare file name); for a symbolic link to a scene file, the folder of the file
 /// it links to, so that a scene linked from elsewhere still finds the meshes beside it.
 std::string sceneDirectory(const std::string& path);
+
+/// The variant part of a scene name ("default/blinn-23" -> "blinn-23"; "" if none).
+std::string variantName(const Scene& scene);
 
 }  // namespace glp

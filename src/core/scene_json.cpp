@@ -1,4 +1,4 @@
-#include "scene_json.hpp"
+#include "core/scene_json.hpp"
 
 #include <algorithm>
 #include <charconv>

@@ -10,8 +10,8 @@
 #include <vector>
 #include <glm/glm.hpp>
 #include <nlohmann/json.hpp>
-#include "errors.hpp"
-#include "mesh.hpp"
+#include "core/errors.hpp"
+#include "reference/mesh.hpp"
 
 namespace glp::scene_detail {
 

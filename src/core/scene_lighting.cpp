@@ -1,7 +1,7 @@
 // Scene file: the GL lighting state (GL 2.1 §2.14.2 validation rules).
 #include <cmath>
 #include <optional>
-#include "scene_parts.hpp"
+#include "core/scene_parts.hpp"
 
 namespace glp::scene_detail {
 

@@ -2,8 +2,8 @@
 #include <cmath>
 #include <filesystem>
 #include <glm/gtc/matrix_transform.hpp>
-#include "mesh_io.hpp"
-#include "scene_parts.hpp"
+#include "core/mesh_io.hpp"
+#include "core/scene_parts.hpp"
 
 namespace glp::scene_detail {
 

@@ -3,9 +3,9 @@
 #pragma once
 #include <map>
 #include <string>
-#include "gl_state.hpp"
-#include "mesh.hpp"
-#include "scene_json.hpp"
+#include "reference/gl_state.hpp"
+#include "reference/mesh.hpp"
+#include "core/scene_json.hpp"
 
 namespace glp::scene_detail {
 

@@ -1,4 +1,4 @@
-#include "backend_fixed.hpp"
+#include "gl/backend_fixed.hpp"
 
 #include <unistd.h>
 
@@ -8,13 +8,13 @@
 #include <optional>
 #include <glm/gtc/type_ptr.hpp>
 
-#include "common_context.hpp"
-#include "common_devices.hpp"
-#include "common_draw.hpp"
-#include "common_isolate.hpp"
-#include "common_mesh.hpp"
-#include "common_worker.hpp"
-#include "errors.hpp"
+#include "gl/common_context.hpp"
+#include "gl/common_devices.hpp"
+#include "gl/common_draw.hpp"
+#include "gl/common_isolate.hpp"
+#include "gl/common_mesh.hpp"
+#include "gl/common_worker.hpp"
+#include "core/errors.hpp"
 
 namespace glp {
 namespace {
@@ -520,5 +520,12 @@ std::vector<std::unique_ptr<Backend>> makeFixedFunctionBackends() {
 #endif
   return v;
 }
+
+namespace gl {
+FixedFunctionBackend* legacyStateProbe(Backend* b) {
+  // A user's shader replaces the lighting, not the legacy state it is given.
+  return dynamic_cast<FixedFunctionBackend*>(b);
+}
+}  // namespace gl
 
 }  // namespace glp

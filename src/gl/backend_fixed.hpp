@@ -8,7 +8,7 @@
 #include <optional>
 #include <string>
 #include <vector>
-#include "backend.hpp"
+#include "core/backend.hpp"
 
 namespace glp {
 namespace gl {
@@ -55,6 +55,7 @@ class FixedFunctionBackend : public Backend {
   /// on an EGL device "ff-egl-device:<name>".
   std::string id() const override;
   std::string description() const override;
+  EvaluatorKind kind() const override { return EvaluatorKind::FixedFunction; }
   /// The article's Phong R·V specular has no fixed-function counterpart: n/a when the
   /// scene uses it and has a specular term.
   std::optional<std::string> notApplicable(const Scene& scene) const override;
@@ -78,7 +79,7 @@ class FixedFunctionBackend : public Backend {
   std::vector<GlCallObservation> probeCalls(const std::vector<GlCallProbe>& probes, std::string* renderer = nullptr);
 
   /// Wall-clock limit for one render's child process (default 300 s).
-  void setTimeout(double seconds) { timeout_s_ = seconds; }
+  void setTimeout(double seconds) override { timeout_s_ = seconds; }
 
  protected:
   /// Called in the rendering process after each pass's legacy state and matrices are
@@ -99,5 +100,11 @@ class FixedFunctionBackend : public Backend {
 /// The fixed-function backends compiled into this build (OSMesa ones only with
 /// OSMesa, EGL ones only with EGL), llvmpipe before softpipe.
 std::vector<std::unique_ptr<Backend>> makeFixedFunctionBackends();
+
+namespace gl {
+/// The evaluator's legacy GL state, for `run --gl-errors` to send it calls and read it
+/// back: the fixed-function evaluators have one; any other evaluator gives nullptr.
+FixedFunctionBackend* legacyStateProbe(Backend* b);
+}  // namespace gl
 
 }  // namespace glp

@@ -1,4 +1,4 @@
-#include "backend_glsl.hpp"
+#include "gl/backend_glsl.hpp"
 
 #include <unistd.h>
 
@@ -8,14 +8,14 @@
 #include <map>
 #include <optional>
 
-#include "errors.hpp"
+#include "core/errors.hpp"
 
 #ifdef GLP_HAVE_EGL
-#include "common_context.hpp"
-#include "common_draw.hpp"
-#include "common_isolate.hpp"
-#include "common_mesh.hpp"
-#include "common_worker.hpp"
+#include "gl/common_context.hpp"
+#include "gl/common_draw.hpp"
+#include "gl/common_isolate.hpp"
+#include "gl/common_mesh.hpp"
+#include "gl/common_worker.hpp"
 #endif
 
 namespace glp {

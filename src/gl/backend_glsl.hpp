@@ -10,8 +10,8 @@
 #include <optional>
 #include <string>
 #include <vector>
-#include "backend.hpp"
-#include "glsl_generator.hpp"
+#include "core/backend.hpp"
+#include "glsl/glsl_generator.hpp"
 
 namespace glp {
 
@@ -28,6 +28,8 @@ class GlslBackend : public Backend {
   /// the robust variant is "glsl-vertex-robust-llvmpipe", ...
   std::string id() const override;
   std::string description() const override;
+  EvaluatorKind kind() const override { return EvaluatorKind::Glsl; }
+  std::string timingGroup() const override { return id().find("-uber-") != std::string::npos ? "glsl-uber" : "glsl"; }
   /// Probes once, in an isolated child, whether a core 3.3 EGL context can be made
   /// with the requested driver; the answer is cached.
   std::optional<std::string> unavailableReason() override;
@@ -44,7 +46,7 @@ class GlslBackend : public Backend {
   MeshRenderOutput renderMesh(const Scene& scene, const std::vector<Pass>& passes) override;
 
   /// Wall-clock limit for one render's child process (default 300 s).
-  void setTimeout(double seconds) { timeout_s_ = seconds; }
+  void setTimeout(double seconds) override { timeout_s_ = seconds; }
 
  private:
   GlslOptions options_;

@@ -1,8 +1,8 @@
 // Every evaluator compiled into this build, in report order.
-#include "backend.hpp"
-#include "backend_fixed.hpp"
-#include "backend_glsl.hpp"
-#include "backend_reference.hpp"
+#include "core/backend.hpp"
+#include "gl/backend_fixed.hpp"
+#include "gl/backend_glsl.hpp"
+#include "gl/backend_reference.hpp"
 
 namespace glp {
 

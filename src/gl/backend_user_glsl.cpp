@@ -1,13 +1,14 @@
-#include "backend_user_glsl.hpp"
+#include "gl/backend_user_glsl.hpp"
+#include "core/shell_word.hpp"
 
 #include <map>
 #include <sstream>
 
-#include "common_worker.hpp"
-#include "errors.hpp"
-#include "gl_api.hpp"
-#include "samples.hpp"
-#include "scene.hpp"
+#include "gl/common_worker.hpp"
+#include "core/errors.hpp"
+#include "gl/gl_api.hpp"
+#include "reference/samples.hpp"
+#include "core/scene.hpp"
 
 namespace glp {
 namespace {
@@ -176,6 +177,11 @@ void UserGlslBackend::checkCompiles(double timeout_s) {
     if (what.find(kCompileFailure) != std::string::npos) throw InputError(path_, "", what);
     // A crash or a hang at draw time: the sweep records it on every case.
   }
+}
+
+std::string UserGlslBackend::replayCommand(const std::string& scene_file) const {
+  return "glparity sweep --scene " + shellWord(scene_file) + " --user-glsl " + shellWord(name() + "=" + path()) +
+         " --reduce none";
 }
 
 }  // namespace glp

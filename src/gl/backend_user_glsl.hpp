@@ -33,7 +33,7 @@
 // when GL_COLOR_SUM is on and picks the back colours only under that enable).
 #pragma once
 #include <string>
-#include "backend_fixed.hpp"
+#include "gl/backend_fixed.hpp"
 
 namespace glp {
 
@@ -45,6 +45,10 @@ class UserGlslBackend : public FixedFunctionBackend {
 
   std::string id() const override;
   std::string description() const override;
+  EvaluatorKind kind() const override { return EvaluatorKind::UserGlsl; }
+  void checkUsable(double timeout_s) override { checkCompiles(timeout_s); }
+  /// A user's shader is given to `sweep` by path, so the replay is a sweep of the scene.
+  std::string replayCommand(const std::string& scene_file) const override;
   /// The name (id "user-glsl:<name>") and the file, as --user-glsl NAME=FILE gives them.
   const std::string& name() const { return name_; }
   const std::string& path() const { return path_; }

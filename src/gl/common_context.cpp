@@ -1,7 +1,7 @@
 // Stand-ins for the context factories whose library was left out at configure time.
-#include "common_context.hpp"
+#include "gl/common_context.hpp"
 
-#include "errors.hpp"
+#include "core/errors.hpp"
 
 namespace glp::gl {
 

@@ -6,7 +6,7 @@
 #include <memory>
 #include <string>
 #include <vector>
-#include "gl_api.hpp"
+#include "gl/gl_api.hpp"
 
 namespace glp::gl {
 

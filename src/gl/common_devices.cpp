@@ -1,10 +1,10 @@
-#include "common_devices.hpp"
+#include "gl/common_devices.hpp"
 
 #include <filesystem>
 #include <set>
 
-#include "common_context.hpp"
-#include "errors.hpp"
+#include "gl/common_context.hpp"
+#include "core/errors.hpp"
 
 namespace glp::gl {
 

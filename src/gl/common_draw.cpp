@@ -1,4 +1,4 @@
-#include "common_draw.hpp"
+#include "gl/common_draw.hpp"
 
 #include <stdexcept>
 #include <string>

@@ -10,7 +10,7 @@
 #pragma once
 #include <cstddef>
 #include <vector>
-#include "samples.hpp"
+#include "reference/samples.hpp"
 
 namespace glp::gl {
 

@@ -1,4 +1,4 @@
-#include "common_isolate.hpp"
+#include "gl/common_isolate.hpp"
 
 #include <signal.h>
 #include <sys/mman.h>
@@ -17,7 +17,7 @@
 #include <new>
 #include <thread>
 
-#include "errors.hpp"
+#include "core/errors.hpp"
 
 namespace glp::gl {
 namespace {
@@ -156,7 +156,7 @@ IsolatedResult runIsolated(const IsolateOptions& options, size_t float_count,
       }
       char buf[64];
       std::snprintf(buf, sizeof buf, "timeout after %g s (worker killed)", o.timeout_s);
-      throw BackendError(o.backend, buf);
+      throw BackendError(o.backend, buf, Outcome::Timeout);
     }
     std::this_thread::sleep_for(nap);
     nap = std::min(nap * 2, std::chrono::microseconds(20000));
@@ -166,13 +166,13 @@ IsolatedResult runIsolated(const IsolateOptions& options, size_t float_count,
     const int sig = WTERMSIG(status);
     const char* name = strsignal(sig);
     throw BackendError(o.backend, "crashed with signal " + std::to_string(sig) + " (" +
-                                      (name ? name : "?") + ")");
+                                      (name ? name : "?") + ")", Outcome::Crash);
   }
   const int state = h->state.load(std::memory_order_acquire);
   if (state == kRunning)
     throw BackendError(o.backend, "exited with status " +
                                       std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
-                                      " before reporting a result");
+                                      " before reporting a result", Outcome::Crash);
   if (state == kUnavailable) throw BackendUnavailable(o.backend, h->error);
   if (state == kError) throw BackendError(o.backend, h->error);
 

@@ -1,11 +1,11 @@
-#include "common_mesh.hpp"
+#include "gl/common_mesh.hpp"
 
 #include <cstdio>
 #include <string>
 
-#include "common_context.hpp"
-#include "common_draw.hpp"
-#include "errors.hpp"
+#include "gl/common_context.hpp"
+#include "gl/common_draw.hpp"
+#include "core/errors.hpp"
 
 namespace glp::gl {
 

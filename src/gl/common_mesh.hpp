@@ -5,10 +5,10 @@
 #include <cstddef>
 #include <cstdint>
 #include <vector>
-#include "backend.hpp"
-#include "common_isolate.hpp"
-#include "gl_api.hpp"
-#include "mesh.hpp"
+#include "core/backend.hpp"
+#include "gl/common_isolate.hpp"
+#include "gl/gl_api.hpp"
+#include "reference/mesh.hpp"
 
 namespace glp::gl {
 

@@ -1,4 +1,4 @@
-#include "common_worker.hpp"
+#include "gl/common_worker.hpp"
 
 #include <fcntl.h>
 #include <poll.h>
@@ -22,7 +22,7 @@
 #include <type_traits>
 #include <typeindex>
 
-#include "errors.hpp"
+#include "core/errors.hpp"
 
 namespace glp::gl {
 namespace {
@@ -408,7 +408,7 @@ IsolatedResult runInWorker(const IsolateOptions& o, const Scene& scene, const Sa
     }
     char buf[64];
     std::snprintf(buf, sizeof buf, "timeout after %g s (worker killed)", o.timeout_s);
-    throw BackendError(o.backend, buf);
+    throw BackendError(o.backend, buf, Outcome::Timeout);
   }
   if (rr == ReadResult::Closed) {
     ::close(w.fd);
@@ -417,7 +417,7 @@ IsolatedResult runInWorker(const IsolateOptions& o, const Scene& scene, const Sa
       std::lock_guard<std::mutex> lk(g_pool_mutex);
       ++g_stats.crashed;
     }
-    throw BackendError(o.backend, signalText(status));
+    throw BackendError(o.backend, signalText(status), Outcome::Crash);
   }
 
   Reader r{reply.data(), reply.data() + reply.size()};
@@ -518,14 +518,6 @@ WorkerStats workerStats() {
   return g_stats;
 }
 
-FailureKind classifyFailure(const std::string& message) {
-  if (message.find("timeout after") != std::string::npos) return FailureKind::Timeout;
-  if (message.find("crashed with signal") != std::string::npos ||
-      message.find("before reporting a result") != std::string::npos)
-    return FailureKind::Crash;
-  return FailureKind::Error;
-}
-
 std::string runIsolatedText(const IsolateOptions& options, const std::function<std::string()>& body) {
   const IsolateOptions o = withDriverEnvironment(options);
   int fds[2];
@@ -588,9 +580,9 @@ std::string runIsolatedText(const IsolateOptions& options, const std::function<s
   if (timed_out) {
     char msg[64];
     std::snprintf(msg, sizeof msg, "timeout after %g s (worker killed)", o.timeout_s);
-    throw BackendError(o.backend, msg);
+    throw BackendError(o.backend, msg, Outcome::Timeout);
   }
-  if (text.empty()) throw BackendError(o.backend, signalText(status));
+  if (text.empty()) throw BackendError(o.backend, signalText(status), Outcome::Crash);
   const char tag = text[0];
   text.erase(text.begin());
   if (tag == 'U') throw BackendUnavailable(o.backend, text);

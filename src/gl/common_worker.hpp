@@ -21,12 +21,12 @@
 #include <typeinfo>
 #include <vector>
 
-#include "backend.hpp"
-#include "common_context.hpp"
-#include "common_isolate.hpp"
-#include "samples.hpp"
-#include "scene.hpp"
-#include "terms.hpp"
+#include "core/backend.hpp"
+#include "gl/common_context.hpp"
+#include "gl/common_isolate.hpp"
+#include "reference/samples.hpp"
+#include "core/scene.hpp"
+#include "reference/terms.hpp"
 
 namespace glp::gl {
 
@@ -91,10 +91,6 @@ struct WorkerStats {
   size_t started = 0, jobs = 0, crashed = 0, timed_out = 0, recycled = 0;
 };
 WorkerStats workerStats();
-
-/// How an evaluator failed, from the BackendError message runIsolated / runInWorker give.
-enum class FailureKind { Error, Crash, Timeout };
-FailureKind classifyFailure(const std::string& message);
 
 /// Runs `body` in a forked child (environment from `options`, deadline
 /// options.timeout_s) and returns the text it returns: for queries that must not

@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <cstring>
 
-#include "common_context.hpp"
-#include "errors.hpp"
+#include "gl/common_context.hpp"
+#include "core/errors.hpp"
 
 namespace glp::gl {
 namespace {

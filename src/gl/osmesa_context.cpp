@@ -3,8 +3,8 @@
 
 #include <vector>
 
-#include "common_context.hpp"
-#include "errors.hpp"
+#include "gl/common_context.hpp"
+#include "core/errors.hpp"
 
 namespace glp::gl {
 namespace {

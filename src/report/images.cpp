@@ -1,4 +1,4 @@
-#include "images.hpp"
+#include "report/images.hpp"
 
 #include <unistd.h>
 
@@ -13,7 +13,7 @@
 #include <stdexcept>
 #include <system_error>
 
-#include "report.hpp"
+#include "report/report.hpp"
 
 namespace glp {
 

@@ -13,9 +13,10 @@
 #pragma once
 #include <string>
 #include <vector>
-#include "backend.hpp"
-#include "evaluate_samples.hpp"
-#include "tolerance.hpp"
+#include "core/backend.hpp"
+#include "reference/evaluate_samples.hpp"
+#include "judge/tolerance.hpp"
+#include "judge/check.hpp"
 
 namespace glp {
 
@@ -42,5 +43,26 @@ std::vector<std::string> writeEvaluatorImages(const std::string& dir, const Scen
                                               const ref::SampleEvaluation<double>& ev,
                                               const CaseTolerance& tol, const RenderOutput& out,
                                               const std::string& backend_id);
+
+/// The check's observer that writes the images of every case under one directory:
+/// DIR/<scene>/reference/..., DIR/<scene>/<evaluator>/... (caseImageDir).
+class ImageWriter : public CheckObserver {
+ public:
+  explicit ImageWriter(std::string dir) : dir_(std::move(dir)) {}
+  std::string reference(const Scene& scene, const SampleSet& samples,
+                        const ref::SampleEvaluation<double>& ev) override {
+    writeReferenceImages(dir_, scene, samples, ev);
+    return caseImageDir(dir_, scene);
+  }
+  void evaluator(const Scene& scene, const SampleSet& samples,
+                 const ref::SampleEvaluation<double>& ev, const CaseTolerance& tol,
+                 const RenderOutput& out, const std::string& id) override {
+    writeEvaluatorImages(dir_, scene, samples, ev, tol, out, id);
+  }
+  const std::string& dir() const { return dir_; }
+
+ private:
+  std::string dir_;
+};
 
 }  // namespace glp

@@ -1,4 +1,5 @@
-#include "report.hpp"
+#include "report/report.hpp"
+#include "report/json_number.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -17,17 +18,6 @@ std::string num(double v, const char* f = "%.3g") {
   char b[48];
   std::snprintf(b, sizeof b, f, v);
   return b;
-}
-
-/// Sets obj[key] = v, or null with key listed in obj["nonfinite"].
-void putNumber(json& obj, const std::string& key, double v) {
-  if (std::isfinite(v)) {
-    obj[key] = v;
-  } else {
-    obj[key] = nullptr;
-    if (!obj.contains("nonfinite")) obj["nonfinite"] = json::array();
-    obj["nonfinite"].push_back(key);
-  }
 }
 
 const char* kChannelNames = "RGBA";
@@ -80,15 +70,6 @@ const BackendStatus* findBackend(const CaseResult& c, const std::string& id) {
   return nullptr;
 }
 
-std::string caseStatus(const CaseResult& c) {
-  bool pass = false;
-  for (const TermComparison& r : c.results) {
-    if (r.status == Status::Fail) return "fail";
-    pass = pass || r.status == Status::Pass;
-  }
-  return pass ? "pass" : "skip";
-}
-
 std::string pad(const std::string& s, size_t w) {
   return s.size() >= w ? s + " " : s + std::string(w - s.size(), ' ');
 }
@@ -120,7 +101,7 @@ std::vector<std::string> exclusionWarnings(const CaseResult& c) {
   };
   std::vector<Group> groups;
   for (const TermComparison& r : c.results) {
-    if (!(r.status == Status::Pass || r.status == Status::Fail)) continue;
+    if (!(r.status == Outcome::Pass || r.status == Outcome::Fail)) continue;
     if (!(r.excludedFraction() > kExcludedWarningFraction)) continue;
     Group* g = nullptr;
     for (Group& x : groups)
@@ -145,7 +126,7 @@ std::vector<std::string> exclusionWarnings(const CaseResult& c) {
 std::vector<std::string> failureListing(const CaseResult& c, const std::string& backend_id) {
   std::vector<size_t> failing;
   for (size_t k = 0; k < c.results.size(); ++k)
-    if (c.results[k].backend == backend_id && c.results[k].status == Status::Fail) failing.push_back(k);
+    if (c.results[k].backend == backend_id && c.results[k].status == Outcome::Fail) failing.push_back(k);
   if (failing.empty()) return {};
   const NonFiniteOrigin nf = nonFiniteOrigin(c.results, backend_id);
   const auto in = [](const std::vector<size_t>& v, size_t k) { return std::find(v.begin(), v.end(), k) != v.end(); };
@@ -166,23 +147,11 @@ std::vector<std::string> failureListing(const CaseResult& c, const std::string& 
   return out;
 }
 
-std::string modelName(SpecularModel m) { return m == SpecularModel::Phong ? "phong" : "blinn"; }
-
 std::string errorScaleDescription() {
   return "error heat map: e = max over RGB |evaluator - reference| / tolerance of that channel;"
          " black (e = 0) -> yellow (e = 1, at tolerance) linear; yellow -> red (e = 10) log10;"
          " red for e >= 10; magenta: NaN/Inf; blue: ambiguous sample (excluded);"
          " transparent: no sample";
-}
-
-std::string overallStatusName(const std::vector<CaseResult>& cases) {
-  bool pass = false;
-  for (const CaseResult& c : cases) {
-    const std::string s = caseStatus(c);
-    if (s == "fail") return "fail";
-    pass = pass || s == "pass";
-  }
-  return pass ? "pass" : "skip";
 }
 
 std::string formatTextReport(const std::vector<CaseResult>& cases) {
@@ -193,19 +162,19 @@ std::string formatTextReport(const std::vector<CaseResult>& cases) {
     o << "\nscene " << c.scene_name << " (" << c.scene_path << "), model " << c.model << ", " << c.samples
       << " samples";
     if (c.width) o << ", " << c.width << "x" << c.height;
-    o << ", reference " << num(c.reference_ms, "%.1f") << " ms: " << caseStatus(c) << "\n";
+    o << ", reference " << num(c.reference_ms, "%.1f") << " ms: " << caseStatusName(c) << "\n";
     static const size_t w[] = {22, 6, 22, 5, 10, 10, 10, 8, 12, 8, 8, 10};
     const char* head[] = {"term", "light", "evaluator", "stat", "max_abs", "rms", "max_ulp", "8bit",
                           "over/ambig", "excl", "nan/inf", "tolerance"};
     for (size_t k = 0; k < 12; ++k) o << pad(head[k], w[k]);
     o << "worst pixel\n";
     for (const TermComparison& r : c.results) {
-      const bool compared = r.status == Status::Pass || r.status == Status::Fail;
+      const bool compared = r.status == Outcome::Pass || r.status == Outcome::Fail;
       const std::string cells[] = {
           r.term.label(),
           r.term.light >= 0 ? std::to_string(r.term.light) : "-",
           r.backend,
-          statusName(r.status),
+          outcomeName(r.status),
           compared ? num(r.max_abs) : "-",
           compared ? num(r.rms) : "-",
           compared ? num(r.max_ulp, "%.4g") : "-",
@@ -217,7 +186,7 @@ std::string formatTextReport(const std::vector<CaseResult>& cases) {
       };
       for (size_t k = 0; k < 12; ++k) o << pad(cells[k], w[k]);
       o << (compared ? worstText(r.worst) : r.reason);
-      if (r.status == Status::Fail && !r.reason.empty()) o << "  [" << r.reason << "]";
+      if (r.status == Outcome::Fail && !r.reason.empty()) o << "  [" << r.reason << "]";
       o << "\n";
     }
     for (const std::string& warning : exclusionWarnings(c)) o << warning << "\n";
@@ -229,8 +198,8 @@ std::string formatTextReport(const std::vector<CaseResult>& cases) {
     }
     o << "evaluators:\n";
     for (const BackendStatus& b : c.backends) {
-      o << "  " << pad(b.id, 22) << pad(b.status, 5);
-      if (b.available && (b.status == "pass" || b.status == "fail"))
+      o << "  " << pad(b.id, 22) << pad(outcomeName(b.status), 5);
+      if (b.available && (b.status == Outcome::Pass || b.status == Outcome::Fail))
         o << b.renderer << (b.version.empty() ? "" : " / " + b.version) << "; setup " << num(b.setup_ms, "%.1f")
           << " ms, render " << num(b.render_ms, "%.1f") << " ms, readback " << num(b.readback_ms, "%.1f") << " ms";
       if (!b.reason.empty()) o << (b.available ? "; " : "") << b.reason;
@@ -262,7 +231,7 @@ json toJson(const std::vector<CaseResult>& cases) {
     jc["width"] = c.width;
     jc["height"] = c.height;
     putNumber(jc, "reference_ms", c.reference_ms);
-    jc["status"] = caseStatus(c);
+    jc["status"] = caseStatusName(c);
     jc["images_dir"] = c.images_dir.empty() ? json(nullptr) : json(c.images_dir);
     root["cases"].push_back(jc);
     for (const BackendStatus& b : c.backends) {
@@ -274,7 +243,7 @@ json toJson(const std::vector<CaseResult>& cases) {
       jb["version"] = b.version;
       jb["available"] = b.available;
       jb["reason"] = b.reason.empty() ? json(nullptr) : json(b.reason);
-      jb["status"] = b.status;
+      jb["status"] = outcomeName(b.status);
       putNumber(jb, "setup_ms", b.setup_ms);
       putNumber(jb, "render_ms", b.render_ms);
       putNumber(jb, "readback_ms", b.readback_ms);
@@ -290,13 +259,13 @@ json toJson(const std::vector<CaseResult>& cases) {
       j["light"] = r.term.light >= 0 ? json(r.term.light) : json(nullptr);
       j["model"] = c.model;
       j["backend"] = r.backend;
-      j["status"] = statusName(r.status);
+      j["status"] = outcomeName(r.status);
       j["reason"] = r.reason.empty() ? json(nullptr) : json(r.reason);
       j["deviation"] = r.deviation.empty() ? json(nullptr) : json(r.deviation);
       j["samples"] = r.samples;
       putNumber(j, "excluded_fraction", r.excludedFraction());
       j["ambiguous_reasons"] = r.ambiguous_bits ? json(ambiguityReason(r.ambiguous_bits)) : json(nullptr);
-      const bool compared = r.status == Status::Pass || r.status == Status::Fail;
+      const bool compared = r.status == Outcome::Pass || r.status == Outcome::Fail;
       if (compared) {
         putNumber(j, "max_abs", r.max_abs);
         putNumber(j, "rms", r.rms);

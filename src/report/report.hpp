@@ -4,40 +4,12 @@
 #include <string>
 #include <vector>
 #include <nlohmann/json.hpp>
-#include "compare.hpp"
+#include "judge/result.hpp"
 
 namespace glp {
 
-/// One evaluator in one case.
-struct BackendStatus {
-  std::string id, description, renderer, version;
-  bool available = false;
-  std::string reason;              // why unavailable / n/a / failed to render
-  std::string status;              // pass | fail | skip | n/a
-  double setup_ms = 0, render_ms = 0, readback_ms = 0;
-};
-
-/// One scene (or scene variant) checked against every evaluator.
-struct CaseResult {
-  std::string scene_name, scene_path;
-  std::string model;               // blinn | phong
-  size_t samples = 0;
-  int width = 0, height = 0;
-  std::vector<BackendStatus> backends;
-  std::vector<TermComparison> results;  // term × evaluator, evaluators in backends order
-  double reference_ms = 0;         // the double reference over all samples
-  std::string images_dir;          // where images went ("" = none)
-};
-
-/// "blinn" or "phong".
-std::string modelName(SpecularModel m);
-
 /// The heat-map colour scale written into error images and the JSON.
 std::string errorScaleDescription();
-
-/// Overall status of a run: "fail" if any result fails, else "pass" if any result
-/// passes, else "skip" (nothing could be compared).
-std::string overallStatusName(const std::vector<CaseResult>& cases);
 
 /// A term × evaluator that excludes more than this fraction of its samples (as
 /// ambiguous) is warned about: a rule that excludes that much hides what it should judge.

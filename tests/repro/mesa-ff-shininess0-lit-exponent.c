@@ -1,5 +1,5 @@
 /* Stand-alone reproducer of the known deviation mesa-ff-shininess0-lit-exponent
- * (src/report/deviations.cpp), without glparity.
+ * (src/judge/deviations.cpp), without glparity.
  *
  *   cc tests/repro/mesa-ff-shininess0-lit-exponent.c -o repro -lOSMesa && ./repro
  *

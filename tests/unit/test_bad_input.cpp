@@ -1,4 +1,4 @@
-// Bad input (issue 7): every file of tests/bad_scenes/ must be refused with an
+// Bad input: every file of tests/bad_scenes/ must be refused with an
 // InputError whose message names the file, the place and the reason listed in
 // tests/bad_scenes/expected.json; plus the limits that are too big to keep as files.
 #include <gtest/gtest.h>
@@ -9,10 +9,10 @@
 #include <sstream>
 #include <string>
 #include <nlohmann/json.hpp>
-#include "errors.hpp"
-#include "mesh_io.hpp"
-#include "scene.hpp"
-#include "scene_json.hpp"
+#include "core/errors.hpp"
+#include "core/mesh_io.hpp"
+#include "core/scene.hpp"
+#include "core/scene_json.hpp"
 
 namespace glp {
 namespace {

@@ -14,7 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "gl_skip.hpp"
-#include "selection.hpp"
+#include "gl/selection.hpp"
 
 namespace glp {
 namespace {

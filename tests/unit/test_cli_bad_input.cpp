@@ -1,4 +1,4 @@
-// Bad input end to end (issue 7): every file of tests/bad_scenes/expected.json given to
+// Bad input end to end: every file of tests/bad_scenes/expected.json given to
 // the glparity executable ends with its documented exit code and a message on stderr
 // naming the file, the place and the reason, writes no report and leaves an existing
 // report alone. test_bad_input.cpp checks the same files through the library.
@@ -17,7 +17,7 @@
 #include <gtest/gtest.h>
 
 #include "cli_run.hpp"
-#include "shell_word.hpp"
+#include "core/shell_word.hpp"
 #include <nlohmann/json.hpp>
 
 namespace glp {

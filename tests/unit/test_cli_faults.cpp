@@ -1,4 +1,4 @@
-// Environment faults end to end (issue 7): with no usable EGL, the EGL evaluators are
+// Environment faults end to end: with no usable EGL, the EGL evaluators are
 // skipped with the reason (exit 0 when nobody asked for them), and naming one is exit 3
 // with a message naming it; the other evaluators still run.
 #include <sys/wait.h>
@@ -16,7 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "gl_skip.hpp"
-#include "selection.hpp"
+#include "gl/selection.hpp"
 
 namespace glp {
 namespace {

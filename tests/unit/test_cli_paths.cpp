@@ -18,10 +18,10 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "cases.hpp"
+#include "tools/sweep/cases.hpp"
 #include "cli_run.hpp"
 #include "gl_skip.hpp"
-#include "shell_word.hpp"
+#include "core/shell_word.hpp"
 
 namespace glp {
 namespace {

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-#include "compare.hpp"
+#include "judge/compare.hpp"
 
 namespace glp {
 namespace {
@@ -59,7 +59,7 @@ TEST(Compare, ExactOutputPassesWithZeroError) {
   const auto r = k.compare(k.exact());
   ASSERT_EQ(r.size(), 3u);
   for (size_t t = 0; t < r.size(); ++t) {
-    EXPECT_EQ(r[t].status, Status::Pass) << r[t].term.label() << ": " << r[t].reason;
+    EXPECT_EQ(r[t].status, Outcome::Pass) << r[t].term.label() << ": " << r[t].reason;
     EXPECT_EQ(r[t].term, k.ev.terms[t]);
     EXPECT_EQ(r[t].backend, "test-backend");
     EXPECT_EQ(r[t].samples, 4u);
@@ -76,7 +76,7 @@ TEST(Compare, ExactOutputPassesWithZeroError) {
   }
   EXPECT_EQ(r[0].channel_count, 3);
   EXPECT_EQ(r[2].channel_count, 4);
-  EXPECT_EQ(overallStatus(r, "test-backend"), Status::Pass);
+  EXPECT_EQ(overallStatus(r, "test-backend"), Outcome::Pass);
 }
 
 TEST(Compare, PerturbationAboveToleranceFailsThatTermWithTheWorstPixel) {
@@ -88,7 +88,7 @@ TEST(Compare, PerturbationAboveToleranceFailsThatTermWithTheWorstPixel) {
   // A smaller error elsewhere in the same term, within tolerance.
   out.passes[0][4 * 3 + 0] = static_cast<float>(1 - Case::kTol / 2);
   const auto r = k.compare(out);
-  EXPECT_EQ(r[0].status, Status::Fail);
+  EXPECT_EQ(r[0].status, Outcome::Fail);
   EXPECT_FALSE(r[0].reason.empty());
   EXPECT_EQ(r[0].over, 1u);
   EXPECT_EQ(r[0].channels[1].over, 1u);
@@ -114,9 +114,9 @@ TEST(Compare, PerturbationAboveToleranceFailsThatTermWithTheWorstPixel) {
   EXPECT_EQ(w.n_dot_vp, 0.8);
   EXPECT_EQ(w.n_dot_h, 0.85);
   // The other terms pass.
-  EXPECT_EQ(r[1].status, Status::Pass);
-  EXPECT_EQ(r[2].status, Status::Pass);
-  EXPECT_EQ(overallStatus(r, "test-backend"), Status::Fail);
+  EXPECT_EQ(r[1].status, Outcome::Pass);
+  EXPECT_EQ(r[2].status, Outcome::Pass);
+  EXPECT_EQ(overallStatus(r, "test-backend"), Outcome::Fail);
 }
 
 TEST(Compare, ErrorEqualToTheToleranceIsAPass) {
@@ -124,7 +124,7 @@ TEST(Compare, ErrorEqualToTheToleranceIsAPass) {
   RenderOutput out = k.exact();
   out.passes[1][4 * 2 + 2] = static_cast<float>(0.0625 + Case::kTol);  // exact in float
   const auto r = k.compare(out);
-  EXPECT_EQ(r[1].status, Status::Pass) << r[1].reason;
+  EXPECT_EQ(r[1].status, Outcome::Pass) << r[1].reason;
   EXPECT_EQ(r[1].max_abs, Case::kTol);
   EXPECT_EQ(r[1].over, 0u);
 }
@@ -134,13 +134,13 @@ TEST(Compare, SumAlphaIsCompared) {
   RenderOutput out = k.exact();
   out.passes[2][4 * 0 + 3] = 0.5f;
   const auto r = k.compare(out);
-  EXPECT_EQ(r[2].status, Status::Fail);
+  EXPECT_EQ(r[2].status, Outcome::Fail);
   EXPECT_EQ(r[2].worst.channel, 3);
   EXPECT_EQ(r[2].channels[3].over, 1u);
   // Terms compare only RGB: their alpha is not judged.
   out = k.exact();
   out.passes[0][3] = 0.5f;
-  EXPECT_EQ(k.compare(out)[0].status, Status::Pass);
+  EXPECT_EQ(k.compare(out)[0].status, Outcome::Pass);
 }
 
 TEST(Compare, NanWhereTheReferenceIsFiniteFails) {
@@ -149,7 +149,7 @@ TEST(Compare, NanWhereTheReferenceIsFiniteFails) {
   out.passes[1][4 * 2 + 0] = std::numeric_limits<float>::quiet_NaN();
   out.passes[1][4 * 3 + 2] = std::numeric_limits<float>::infinity();
   const auto r = k.compare(out);
-  EXPECT_EQ(r[1].status, Status::Fail);
+  EXPECT_EQ(r[1].status, Outcome::Fail);
   EXPECT_EQ(r[1].nan_count, 1u);
   EXPECT_EQ(r[1].inf_count, 1u);
   EXPECT_NE(r[1].reason.find("NaN"), std::string::npos) << r[1].reason;
@@ -158,7 +158,7 @@ TEST(Compare, NanWhereTheReferenceIsFiniteFails) {
   // The finite statistics are over the finite samples only.
   EXPECT_EQ(r[1].max_abs, 0);
   EXPECT_EQ(r[1].channels[0].counted, 3u);
-  EXPECT_EQ(r[0].status, Status::Pass);
+  EXPECT_EQ(r[0].status, Outcome::Pass);
 }
 
 TEST(Compare, NanOnAnAmbiguousSampleStillFails) {
@@ -167,7 +167,7 @@ TEST(Compare, NanOnAnAmbiguousSampleStillFails) {
   RenderOutput out = k.exact();
   out.passes[0][4 * 2 + 1] = std::numeric_limits<float>::quiet_NaN();
   const auto r = k.compare(out);
-  EXPECT_EQ(r[0].status, Status::Fail);
+  EXPECT_EQ(r[0].status, Outcome::Fail);
   EXPECT_EQ(r[0].nan_count, 1u);
 }
 
@@ -179,7 +179,7 @@ TEST(Compare, UndefinedReferenceIsExcludedAndCounted) {
   out.passes[0][4 * 1 + 0] = std::numeric_limits<float>::quiet_NaN();
   out.passes[0][4 * 1 + 1] = 0.f;
   const auto r = k.compare(out);
-  EXPECT_EQ(r[0].status, Status::Pass) << r[0].reason;
+  EXPECT_EQ(r[0].status, Outcome::Pass) << r[0].reason;
   EXPECT_EQ(r[0].undefined, 1u);
   EXPECT_EQ(r[0].channels[0].undefined, 1u);
   EXPECT_EQ(r[0].channels[1].undefined, 1u);
@@ -196,7 +196,7 @@ TEST(Compare, AmbiguousSamplesAreExcludedAndCounted) {
   out.passes[0][0] = 100.f;      // far off, but ambiguous
   out.passes[0][4 * 3 + 2] = -5.f;
   const auto r = k.compare(out);
-  EXPECT_EQ(r[0].status, Status::Pass) << r[0].reason;
+  EXPECT_EQ(r[0].status, Outcome::Pass) << r[0].reason;
   EXPECT_EQ(r[0].ambiguous, 2u);
   EXPECT_EQ(r[0].channels[0].ambiguous, 2u);
   EXPECT_EQ(r[0].channels[0].counted, 2u);
@@ -211,13 +211,13 @@ TEST(Compare, WrongPassCountFailsEveryTermWithTheReason) {
   const auto r = k.compare(out);
   ASSERT_EQ(r.size(), 3u);
   for (const auto& t : r) {
-    EXPECT_EQ(t.status, Status::Fail);
+    EXPECT_EQ(t.status, Outcome::Fail);
     EXPECT_NE(t.reason.find("2 passes"), std::string::npos) << t.reason;
     EXPECT_NE(t.reason.find("expected 3"), std::string::npos) << t.reason;
   }
   out = k.exact();
   out.passes.emplace_back(16, 0.f);
-  for (const auto& t : k.compare(out)) EXPECT_EQ(t.status, Status::Fail);
+  for (const auto& t : k.compare(out)) EXPECT_EQ(t.status, Outcome::Fail);
 }
 
 TEST(Compare, WrongPassSizeFailsEveryTermWithTheReason) {
@@ -226,7 +226,7 @@ TEST(Compare, WrongPassSizeFailsEveryTermWithTheReason) {
   out.passes[1].resize(12);
   const auto r = k.compare(out);
   for (const auto& t : r) {
-    EXPECT_EQ(t.status, Status::Fail) << t.term.label();
+    EXPECT_EQ(t.status, Outcome::Fail) << t.term.label();
     EXPECT_NE(t.reason.find("12 floats"), std::string::npos) << t.reason;
   }
 }
@@ -252,21 +252,21 @@ TEST(Compare, MaxUlpIsErrorOverTheUlpOfTheFloatReference) {
 
 TEST(Compare, NotComparedAndOverallStatus) {
   Case k;
-  const auto skip = notCompared(k.ev, k.tol, "b", Status::Skip, "no context");
+  const auto skip = notCompared(k.ev, k.tol, "b", Outcome::Skip, "no context");
   ASSERT_EQ(skip.size(), 3u);
   for (const auto& t : skip) {
-    EXPECT_EQ(t.status, Status::Skip);
+    EXPECT_EQ(t.status, Outcome::Skip);
     EXPECT_EQ(t.reason, "no context");
     EXPECT_EQ(t.backend, "b");
   }
-  EXPECT_EQ(overallStatus(skip, "b"), Status::Skip);
-  const auto na = notCompared(k.ev, k.tol, "c", Status::NotApplicable, "phong");
-  EXPECT_EQ(overallStatus(na, "c"), Status::NotApplicable);
-  EXPECT_EQ(overallStatus(na, "other"), Status::Skip);
-  EXPECT_EQ(statusName(Status::Pass), "pass");
-  EXPECT_EQ(statusName(Status::Fail), "fail");
-  EXPECT_EQ(statusName(Status::Skip), "skip");
-  EXPECT_EQ(statusName(Status::NotApplicable), "n/a");
+  EXPECT_EQ(overallStatus(skip, "b"), Outcome::Skip);
+  const auto na = notCompared(k.ev, k.tol, "c", Outcome::NotApplicable, "phong");
+  EXPECT_EQ(overallStatus(na, "c"), Outcome::NotApplicable);
+  EXPECT_EQ(overallStatus(na, "other"), Outcome::Skip);
+  EXPECT_EQ(outcomeName(Outcome::Pass), "pass");
+  EXPECT_EQ(outcomeName(Outcome::Fail), "fail");
+  EXPECT_EQ(outcomeName(Outcome::Skip), "skip");
+  EXPECT_EQ(outcomeName(Outcome::NotApplicable), "n/a");
 }
 
 }  // namespace

@@ -13,9 +13,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "check.hpp"
+#include "judge/check.hpp"
 #include "gl_skip.hpp"
-#include "scene.hpp"
+#include "core/scene.hpp"
 
 namespace glp {
 namespace {
@@ -70,16 +70,16 @@ TEST_P(Corpus, EveryEvaluatorPassesOrShowsAPinnedDeviation) {
     size_t compared = 0;
     for (const TermComparison& r : cr.results) {
       SCOPED_TRACE(scene.name + " " + r.backend + " " + r.term.label());
-      if (r.status == Status::Pass) {
+      if (r.status == Outcome::Pass) {
         ++compared;
         continue;
       }
-      if (r.status == Status::NotApplicable) {
+      if (r.status == Outcome::NotApplicable) {
         EXPECT_EQ(cr.model, "phong") << "n/a is only expected for the Phong model: " << r.reason;
         EXPECT_EQ(r.backend.rfind("ff-", 0), 0u) << r.reason;
         continue;
       }
-      ASSERT_EQ(r.status, Status::Fail) << "unexpected status for an available evaluator: " << r.reason;
+      ASSERT_EQ(r.status, Outcome::Fail) << "unexpected status for an available evaluator: " << r.reason;
       ++compared;
       bool pinned = false;
       for (const Pin& p : all_pins)

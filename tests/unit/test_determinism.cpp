@@ -1,4 +1,4 @@
-// Determinism (issue 7): the same scene and evaluators give byte-identical JSON except
+// Determinism: the same scene and evaluators give byte-identical JSON except
 // the timing fields, run after run.
 #include <sys/wait.h>
 #include <unistd.h>
@@ -13,7 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "gl_skip.hpp"
-#include "selection.hpp"
+#include "gl/selection.hpp"
 
 namespace glp {
 namespace {

@@ -12,11 +12,11 @@
 #include <string>
 #include <vector>
 
-#include "compare.hpp"
-#include "mesh_compare.hpp"
-#include "evaluate_samples.hpp"
-#include "scene.hpp"
-#include "tolerance.hpp"
+#include "judge/compare.hpp"
+#include "judge/mesh_compare.hpp"
+#include "reference/evaluate_samples.hpp"
+#include "core/scene.hpp"
+#include "judge/tolerance.hpp"
 
 namespace glp {
 namespace {
@@ -95,7 +95,7 @@ TEST(ExclusionRules, ShortHalfVectorHidesNothingWhereTheLightIsBehind) {
   EXPECT_NE(ambiguityReason(kHalfVectorShort).find("|h|"), std::string::npos);
   rig.plant("light0.specular", {0, 1}, 0.5f);
   const TermComparison r = rig.result("light0.specular");
-  EXPECT_EQ(r.status, Status::Fail) << "the highlight where the light is behind is caught";
+  EXPECT_EQ(r.status, Outcome::Fail) << "the highlight where the light is behind is caught";
   EXPECT_EQ(r.over, 3u) << "sample 0's three channels, not sample 1's";
   EXPECT_EQ(r.ambiguous + r.undefined, 1u) << "sample 1: excluded (the reference itself has no ĥ at |h| = 0)";
   EXPECT_EQ(r.worst.sample, 0u);
@@ -111,7 +111,7 @@ TEST(ExclusionRules, HalfVectorAboveTheThresholdIsJudged) {
   Rig rig(lm, {{kP, {0, 0, 1}}});
   EXPECT_EQ(rig.bits("light0.specular", 0), 0);
   rig.plant("light0.specular", {0}, 0.5f);
-  EXPECT_EQ(rig.result("light0.specular").status, Status::Fail);
+  EXPECT_EQ(rig.result("light0.specular").status, Outcome::Fail);
 }
 
 // n·VP = 0 exactly (the specular switch f_i): with n·ĥ decisively < 0 and s > 0 the term
@@ -127,11 +127,11 @@ TEST(ExclusionRules, SpecularStepHidesNothingWhereBothSidesAreZero) {
   EXPECT_EQ(rig.bits("light0.diffuse", 1), 0);
   rig.plant("light0.specular", {0, 1}, 0.25f);
   const TermComparison r = rig.result("light0.specular");
-  EXPECT_EQ(r.status, Status::Fail);
+  EXPECT_EQ(r.status, Outcome::Fail);
   EXPECT_EQ(r.over, 3u);
   EXPECT_EQ(r.worst.sample, 0u);
   rig.plant("light0.diffuse", {1}, 0.25f);
-  EXPECT_EQ(rig.result("light0.diffuse").status, Status::Fail) << "diffuse is judged at n·VP = 0";
+  EXPECT_EQ(rig.result("light0.diffuse").status, Outcome::Fail) << "diffuse is judged at n·VP = 0";
 }
 
 // The spot cone's edge (−VP·ŝ = cos cutoff): every term of the light is 0 outside and
@@ -151,7 +151,7 @@ TEST(ExclusionRules, ConeEdgeHidesNothingWhereTheTermIsZeroOnBothSides) {
     EXPECT_TRUE(rig.bits(t, 1) & kNearSpotCutoff) << t;
     rig.plant(t, {0, 1}, 0.25f);
     const TermComparison r = rig.result(t);
-    EXPECT_EQ(r.status, Status::Fail) << t;
+    EXPECT_EQ(r.status, Outcome::Fail) << t;
     EXPECT_EQ(r.over, 3u) << t;
     EXPECT_EQ(r.ambiguous, 1u) << t;
   }
@@ -171,10 +171,10 @@ TEST(ExclusionRules, LightOnTheVertexHidesNothingFromTheAmbientTerm) {
   EXPECT_TRUE(rig.bits("light0.diffuse", 0) & kLightOnVertex);
   EXPECT_NE(ambiguityReason(kLightOnVertex).find("|VP|"), std::string::npos);
   rig.plant("light0.ambient", {0}, 0.25f);
-  EXPECT_EQ(rig.result("light0.ambient").status, Status::Fail);
+  EXPECT_EQ(rig.result("light0.ambient").status, Outcome::Fail);
   rig.plant("light0.diffuse", {0}, 0.25f);
   const TermComparison d = rig.result("light0.diffuse");
-  EXPECT_EQ(d.status, Status::Pass) << "undefined direction: either value is legal";
+  EXPECT_EQ(d.status, Outcome::Pass) << "undefined direction: either value is legal";
   EXPECT_EQ(d.ambiguous, 1u);
 }
 
@@ -189,8 +189,8 @@ TEST(ExclusionRules, ZeroNormalHidesNothingFromTermsThatDoNotNeedItsDirection) {
     EXPECT_EQ(rig.bits("light0.diffuse", 0), 0);
     rig.plant("light0.ambient", {0}, 0.1f);
     rig.plant("light0.diffuse", {0}, 0.1f);
-    EXPECT_EQ(rig.result("light0.ambient").status, Status::Fail);
-    EXPECT_EQ(rig.result("light0.diffuse").status, Status::Fail);
+    EXPECT_EQ(rig.result("light0.ambient").status, Outcome::Fail);
+    EXPECT_EQ(rig.result("light0.diffuse").status, Outcome::Fail);
   }
   {
     // With GL_NORMALIZE a tiny normal (|n|² underflows in float) has no float direction;
@@ -200,7 +200,7 @@ TEST(ExclusionRules, ZeroNormalHidesNothingFromTermsThatDoNotNeedItsDirection) {
     EXPECT_TRUE(rig.bits("light0.diffuse", 0) & kZeroNormal);
     EXPECT_TRUE(rig.bits("light0.ambient", 0) & kZeroNormal);
     rig.plant("light0.diffuse", {0}, 0.1f);
-    EXPECT_EQ(rig.result("light0.diffuse").status, Status::Pass);
+    EXPECT_EQ(rig.result("light0.diffuse").status, Outcome::Pass);
   }
 }
 
@@ -213,7 +213,7 @@ TEST(ExclusionRules, NoConeNoEdge) {
   for (const char* t : {"light0.ambient", "light0.diffuse", "light0.specular", "sum"}) {
     EXPECT_EQ(rig.bits(t, 0), 0) << t;
     rig.plant(t, {0}, 0.01f);
-    EXPECT_EQ(rig.result(t).status, Status::Fail) << t;
+    EXPECT_EQ(rig.result(t).status, Outcome::Fail) << t;
   }
 }
 
@@ -227,7 +227,7 @@ TEST(ExclusionRules, SumIsExcludedOnlyWhereATermIs) {
   EXPECT_NE(rig.bits("sum", 1), 0);
   rig.plant("sum", {0, 1}, 0.9f);
   const TermComparison r = rig.result("sum");
-  EXPECT_EQ(r.status, Status::Fail);
+  EXPECT_EQ(r.status, Outcome::Fail);
   EXPECT_EQ(r.worst.sample, 0u);
 }
 
@@ -246,12 +246,12 @@ TEST(ExclusionRules, FloatRangeAllowsNonNumbersOnlyWhereAFactorOverflows) {
   Rig over(rangeLights("1e-40"), {{kP, {0, 0, 1}}});  // attenuation 1e40 > FLT_MAX
   EXPECT_TRUE(over.bits("light1.diffuse", 0) & kFloatRange);
   over.plant("light1.diffuse", {0}, NAN);
-  EXPECT_EQ(over.result("light1.diffuse").status, Status::Pass);
+  EXPECT_EQ(over.result("light1.diffuse").status, Outcome::Pass);
   Rig in(rangeLights("1e-30"), {{kP, {0, 0, 1}}});  // 1e30 is a float
   EXPECT_EQ(in.bits("light1.diffuse", 0), 0);
   in.plant("light1.diffuse", {0}, NAN);
   const TermComparison r = in.result("light1.diffuse");
-  EXPECT_EQ(r.status, Status::Fail);
+  EXPECT_EQ(r.status, Outcome::Fail);
   EXPECT_EQ(r.nan_count, 3u);
 }
 
@@ -317,9 +317,9 @@ TEST(ExclusionRulesMesh, NearEdgeHidesNothingFromATermConstantOverTheMesh) {
   }
   const MeshComparison mc = compareMesh(ref, out, "planted");
   ASSERT_EQ(mc.terms.size(), ref.terms.size());
-  EXPECT_EQ(mc.terms[te].status, Status::Fail) << "a wrong emission on the silhouette is caught";
+  EXPECT_EQ(mc.terms[te].status, Outcome::Fail) << "a wrong emission on the silhouette is caught";
   EXPECT_EQ(mc.terms[te].judged_error.over, edge.size());
-  EXPECT_EQ(mc.terms[td].status, Status::Pass) << "diffuse near an edge: another triangle is legal";
+  EXPECT_EQ(mc.terms[td].status, Outcome::Pass) << "diffuse near an edge: another triangle is legal";
   EXPECT_GE(mc.terms[td].ambiguous_edge, edge.size());
 }
 
@@ -337,7 +337,7 @@ TEST(ExclusionRulesMesh, NonNumbersOnExcludedPixelsFail) {
     }
   ASSERT_EQ(planted, 3u);
   const MeshComparison mc = compareMesh(ref, out, "planted");
-  EXPECT_EQ(mc.terms[td].status, Status::Fail);
+  EXPECT_EQ(mc.terms[td].status, Outcome::Fail);
   EXPECT_EQ(mc.terms[td].judged_error.nan_count, 3u);
 }
 
@@ -356,7 +356,7 @@ TEST(ExclusionRulesMesh, CoverageDifferencesFailAwayFromEdges) {
   MeshRenderOutput out = exactMeshOutput(ref);
   out.coverage[interior_px] = 0;
   const MeshComparison mc = compareMesh(ref, out, "planted");
-  EXPECT_EQ(mc.coverage_status, Status::Fail);
+  EXPECT_EQ(mc.coverage_status, Outcome::Fail);
   EXPECT_EQ(mc.unexplained, 1u);
 }
 

@@ -12,16 +12,16 @@
 
 #include <gtest/gtest.h>
 
-#include "backend_fixed.hpp"
-#include "backend_glsl.hpp"
-#include "cases.hpp"
-#include "common_isolate.hpp"
-#include "common_worker.hpp"
-#include "errors.hpp"
+#include "gl/backend_fixed.hpp"
+#include "gl/backend_glsl.hpp"
+#include "tools/sweep/cases.hpp"
+#include "gl/common_isolate.hpp"
+#include "gl/common_worker.hpp"
+#include "core/errors.hpp"
 #include "gl_skip.hpp"
-#include "scene.hpp"
-#include "selection.hpp"
-#include "sweep.hpp"
+#include "core/scene.hpp"
+#include "gl/selection.hpp"
+#include "tools/sweep/sweep.hpp"
 #include "test_sweep_util.hpp"
 
 namespace glp {

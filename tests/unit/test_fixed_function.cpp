@@ -7,9 +7,9 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "backend_fixed.hpp"
-#include "evaluate_samples.hpp"
-#include "errors.hpp"
+#include "gl/backend_fixed.hpp"
+#include "reference/evaluate_samples.hpp"
+#include "core/errors.hpp"
 
 namespace glp {
 namespace {

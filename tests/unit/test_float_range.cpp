@@ -9,12 +9,12 @@
 
 #include <gtest/gtest.h>
 
-#include "backend_fixed.hpp"
-#include "check.hpp"
-#include "evaluate_samples.hpp"
+#include "gl/backend_fixed.hpp"
+#include "judge/check.hpp"
+#include "reference/evaluate_samples.hpp"
 #include "gl_skip.hpp"
-#include "scene.hpp"
-#include "tolerance.hpp"
+#include "core/scene.hpp"
+#include "judge/tolerance.hpp"
 
 namespace glp {
 namespace {
@@ -82,7 +82,7 @@ TEST(FloatRange, FixedFunctionNaNsLieExactlyOnFlaggedSamples) {
   EXPECT_GT(nan_samples, 0u) << "fixed function no longer produces NaN here";
   // With the overflowing samples excluded, every term passes.
   for (const TermComparison& r : cr.results)
-    EXPECT_EQ(r.status, Status::Pass) << r.term.label() << ": " << r.reason;
+    EXPECT_EQ(r.status, Outcome::Pass) << r.term.label() << ": " << r.reason;
 }
 
 // random.s20261213.01952, reduced: the spot factor (about 1e-39) is below FLT_MIN while
@@ -112,7 +112,7 @@ TEST(FloatRange, ZerosFromAFlushedPartialProductLieOnFlaggedSamples) {
   }
   EXPECT_GT(zeros, 0u) << "llvmpipe no longer flushes the partial product here";
   EXPECT_LT(flagged, data.samples.size());
-  for (const TermComparison& r : cr.results) EXPECT_EQ(r.status, Status::Pass) << r.term.label() << ": " << r.reason;
+  for (const TermComparison& r : cr.results) EXPECT_EQ(r.status, Outcome::Pass) << r.term.label() << ": " << r.reason;
   // The flagged samples are judged against [0, reference], not excluded: a value above
   // the reference there is caught.
   RenderOutput planted = out;
@@ -124,7 +124,7 @@ TEST(FloatRange, ZerosFromAFlushedPartialProductLieOnFlaggedSamples) {
     }
   ASSERT_GT(planted_samples, 0u);
   const auto again = compareEvaluator(scene, data.samples, data.reference, tol, planted, ff.id());
-  EXPECT_EQ(again[t].status, Status::Fail) << "twice the value is outside [0, value]";
+  EXPECT_EQ(again[t].status, Outcome::Fail) << "twice the value is outside [0, value]";
   EXPECT_EQ(again[t].over, planted_samples);
 }
 

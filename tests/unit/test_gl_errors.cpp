@@ -1,4 +1,4 @@
-// GL error parity (`glparity run --gl-errors`, issue 7): the catalogue of values GL
+// GL error parity (`glparity run --gl-errors`): the catalogue of values GL
 // refuses, the reference's validation of the same values, and each fixed-function
 // evaluator raising the error GL 2.1 names while leaving its state unchanged.
 #include <GL/gl.h>
@@ -19,9 +19,9 @@
 #include "cli_run.hpp"
 #include <nlohmann/json.hpp>
 
-#include "gl_errors.hpp"
+#include "tools/gl_errors/gl_errors.hpp"
 #include "gl_skip.hpp"
-#include "selection.hpp"
+#include "gl/selection.hpp"
 
 namespace glp {
 namespace {
@@ -109,7 +109,7 @@ TEST_F(GlErrorsGl, EveryEvaluatorRaisesTheNamedErrorAndKeepsItsState) {
       const GlErrorCase& c = rep.cases[k];
       const GlErrorResult& r = rep.results[i * rep.cases.size() + k];
       SCOPED_TRACE(r.backend + " " + c.name);
-      EXPECT_EQ(r.status, "pass") << r.reason;
+      EXPECT_EQ(r.status, Outcome::Pass) << r.reason;
       EXPECT_EQ(r.setup_error, unsigned(GL_NO_ERROR));
       EXPECT_EQ(r.error, c.expected) << glErrorName(r.error);
       EXPECT_EQ(r.further_errors, 0u);
@@ -135,11 +135,11 @@ TEST_F(GlErrorsGl, AWrongExpectationIsReportedAsAFailure) {
   valid.expected = GL_INVALID_VALUE;
   const GlErrorReport rep = checkGlErrors({available_.front()}, {refused, valid});
   ASSERT_EQ(rep.results.size(), 2u);
-  EXPECT_EQ(rep.results[0].status, "fail");
+  EXPECT_EQ(rep.results[0].status, Outcome::Fail);
   EXPECT_NE(rep.results[0].reason.find("raised GL_INVALID_VALUE, expected GL_NO_ERROR"), std::string::npos)
       << rep.results[0].reason;
   EXPECT_NE(rep.results[0].reason.find("the state is 45"), std::string::npos) << rep.results[0].reason;
-  EXPECT_EQ(rep.results[1].status, "fail");
+  EXPECT_EQ(rep.results[1].status, Outcome::Fail);
   EXPECT_NE(rep.results[1].reason.find("raised GL_NO_ERROR, expected GL_INVALID_VALUE"), std::string::npos)
       << rep.results[1].reason;
   EXPECT_NE(rep.results[1].reason.find("the state changed from 45 to 90"), std::string::npos)

@@ -8,10 +8,10 @@
 #include <stdexcept>
 #include <thread>
 
-#include "common_context.hpp"
-#include "common_draw.hpp"
-#include "common_isolate.hpp"
-#include "errors.hpp"
+#include "gl/common_context.hpp"
+#include "gl/common_draw.hpp"
+#include "gl/common_isolate.hpp"
+#include "core/errors.hpp"
 
 namespace glp::gl {
 namespace {

@@ -4,7 +4,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "glsl_generator.hpp"
+#include "glsl/glsl_generator.hpp"
 #include "glsl_sources.hpp"
 
 namespace glp {

@@ -12,8 +12,8 @@
 #include <set>
 #include <unistd.h>
 
-#include "images.hpp"
-#include "report.hpp"
+#include "report/images.hpp"
+#include "report/report.hpp"
 
 namespace glp {
 namespace {

@@ -1,4 +1,4 @@
-// Known deviations (src/report/deviations.cpp) on synthetic outputs, without GL: a rule
+// Known deviations (src/judge/deviations.cpp) on synthetic outputs, without GL: a rule
 // names a failure only when it explains every failing sample, only on the evaluators it
 // is about, and only in the state that triggers it. Also the spot cone edge at 90°:
 // the reference takes cos(90°) = 0 exactly and the comparison counts a sample on the
@@ -10,14 +10,14 @@
 #include <filesystem>
 #include <functional>
 
-#include "check.hpp"
-#include "compare.hpp"
-#include "deviations.hpp"
-#include "evaluate_samples.hpp"
-#include "lighting.hpp"
-#include "scene.hpp"
-#include "stability.hpp"
-#include "tolerance.hpp"
+#include "judge/check.hpp"
+#include "judge/compare.hpp"
+#include "judge/deviations.hpp"
+#include "reference/evaluate_samples.hpp"
+#include "reference/lighting.hpp"
+#include "core/scene.hpp"
+#include "tools/stability/stability.hpp"
+#include "judge/tolerance.hpp"
 
 namespace glp {
 namespace {
@@ -39,6 +39,8 @@ class ModelBackend : public Backend {
       : id_(std::move(id)), scaled_(std::move(scaled)), factor_(std::move(factor)) {}
   std::string id() const override { return id_; }
   std::string description() const override { return "model of a deviating implementation"; }
+  // The model stands in for the evaluator its id names (ff-*: Mesa's fixed function).
+  EvaluatorKind kind() const override { return id_.rfind("ff-", 0) == 0 ? EvaluatorKind::FixedFunction : EvaluatorKind::Glsl; }
   RenderOutput render(const Scene& scene, const SampleSet& samples, const std::vector<Pass>&) override {
     const auto ev = ref::evaluateSamples<double>(scene.state, scene.eyeFromObject, samples, 1);
     std::vector<std::vector<double>> v = ev.values;
@@ -83,7 +85,7 @@ std::vector<TermComparison> failures(const Scene& scene, Backend& b) {
   const CaseResult cr = checkScene(scene, {&b}, CheckOptions{});
   std::vector<TermComparison> f;
   for (const TermComparison& r : cr.results)
-    if (r.status == Status::Fail) f.push_back(r);
+    if (r.status == Outcome::Fail) f.push_back(r);
   return f;
 }
 
@@ -96,6 +98,7 @@ class GarbageBackend : public Backend {
       : id_(std::move(id)), where_(std::move(where)), garbage_(garbage) {}
   std::string id() const override { return id_; }
   std::string description() const override { return "model of an implementation reading garbage"; }
+  EvaluatorKind kind() const override { return id_.rfind("ff-", 0) == 0 ? EvaluatorKind::FixedFunction : EvaluatorKind::Glsl; }
   RenderOutput render(const Scene& scene, const SampleSet& samples, const std::vector<Pass>&) override {
     const auto ev = ref::evaluateSamples<double>(scene.state, scene.eyeFromObject, samples, 1);
     RenderOutput o;
@@ -313,7 +316,7 @@ TEST(SpotCutoffEdge, EitherSideOfThe90DegreeEdgeIsAccepted) {
     const std::vector<TermComparison> r = compareEvaluator(scene, e.c.samples, e.ev, tol, o, "edge");
     for (const TermComparison& t : r) {
       if (t.term.kind == TermKind::Emission || t.term.kind == TermKind::SceneAmbient) continue;
-      EXPECT_EQ(t.status, Status::Pass) << t.term.label() << (inside ? " inside" : " outside") << ": " << t.reason;
+      EXPECT_EQ(t.status, Outcome::Pass) << t.term.label() << (inside ? " inside" : " outside") << ": " << t.reason;
       EXPECT_GE(t.ambiguous, 1u) << t.term.label();
     }
   }

@@ -2,7 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include "mesh.hpp"
+#include "reference/mesh.hpp"
 
 namespace glp {
 namespace {

@@ -7,11 +7,12 @@
 #include <memory>
 #include <string>
 
-#include "backend_fixed.hpp"
-#include "backend_glsl.hpp"
-#include "glsl_generator.hpp"
-#include "mesh_compare.hpp"
-#include "scene.hpp"
+#include "gl/backend_fixed.hpp"
+#include "gl/backend_glsl.hpp"
+#include "glsl/glsl_generator.hpp"
+#include "judge/mesh_compare.hpp"
+#include "report/mesh_report.hpp"
+#include "core/scene.hpp"
 
 namespace glp {
 namespace {
@@ -148,12 +149,12 @@ TEST(MeshCompare, PerfectOutputsPassAndReportTheOtherDifference) {
   const MeshReference r = buildMeshReference(sphere(4, 64));
   for (bool pf : {false, true}) {
     const MeshComparison m = compareMesh(r, perfectOutput(r, pf), "synthetic");
-    EXPECT_EQ(m.status, Status::Pass) << m.reason;
+    EXPECT_EQ(m.status, Outcome::Pass) << m.reason;
     EXPECT_EQ(m.judged_against, pf ? "per_pixel" : "gouraud");
     EXPECT_EQ(m.only_gl + m.only_ref, 0u);
     const MeshTermComparison* d = term(m, TermKind::Diffuse);
     ASSERT_NE(d, nullptr);
-    EXPECT_EQ(d->status, Status::Pass) << d->reason;
+    EXPECT_EQ(d->status, Outcome::Pass) << d->reason;
     EXPECT_LT(d->judged_error.max_abs, 1e-6);
     EXPECT_GT(d->other_error.max_abs, 1e-3);  // reported, not judged
   }
@@ -171,25 +172,25 @@ TEST(MeshCompare, AWrongPixelFailsAndAMissingInteriorPixelFailsCoverage) {
     MeshRenderOutput out = perfectOutput(r, false);
     out.passes[t_diffuse][4 * p + 1] += 1e-3f;
     const MeshComparison m = compareMesh(r, out, "synthetic");
-    EXPECT_EQ(m.status, Status::Fail);
-    EXPECT_EQ(term(m, TermKind::Diffuse)->status, Status::Fail);
+    EXPECT_EQ(m.status, Outcome::Fail);
+    EXPECT_EQ(term(m, TermKind::Diffuse)->status, Outcome::Fail);
     EXPECT_EQ(term(m, TermKind::Diffuse)->judged_error.over, 1u);
-    EXPECT_EQ(m.coverage_status, Status::Pass);
+    EXPECT_EQ(m.coverage_status, Outcome::Pass);
   }
   {
     MeshRenderOutput out = perfectOutput(r, false);
     out.coverage[p] = 0;
     const MeshComparison m = compareMesh(r, out, "synthetic");
-    EXPECT_EQ(m.coverage_status, Status::Fail);
+    EXPECT_EQ(m.coverage_status, Outcome::Fail);
     EXPECT_EQ(m.unexplained, 1u);
     EXPECT_EQ(m.only_ref, 1u);
-    EXPECT_EQ(m.status, Status::Fail);
+    EXPECT_EQ(m.status, Outcome::Fail);
   }
   {
     MeshRenderOutput out = perfectOutput(r, false);
     out.passes.pop_back();
     const MeshComparison m = compareMesh(r, out, "synthetic");
-    EXPECT_EQ(m.status, Status::Fail);
+    EXPECT_EQ(m.status, Outcome::Fail);
     EXPECT_NE(m.reason.find("passes"), std::string::npos) << m.reason;
   }
 }
@@ -240,7 +241,7 @@ class MeshModeGl : public testing::TestWithParam<const char*> {
   MeshCaseResult check(const Scene& sc) {
     std::vector<Backend*> b{backend_.get()};
     MeshCaseResult c = checkSceneMesh(sc, b);
-    if (c.evaluators.at(0).status == Status::Fail || std::getenv("GLP_MESH_VERBOSE"))
+    if (c.evaluators.at(0).status == Outcome::Fail || std::getenv("GLP_MESH_VERBOSE"))
       std::printf("%s", formatMeshText({c}).c_str());
     return c;
   }
@@ -252,14 +253,14 @@ TEST_P(MeshModeGl, MatchesItsReferenceAndShowsTheInterpolationError) {
   for (int level : {4, 8, 16}) {
     const MeshCaseResult c = check(sphere(level));
     const MeshComparison& m = c.evaluators.at(0);
-    ASSERT_NE(m.status, Status::Skip) << m.reason;
-    EXPECT_EQ(m.status, Status::Pass) << "level " << level << ": " << m.reason;
-    EXPECT_EQ(m.coverage_status, Status::Pass);
+    ASSERT_NE(m.status, Outcome::Skip) << m.reason;
+    EXPECT_EQ(m.status, Outcome::Pass) << "level " << level << ": " << m.reason;
+    EXPECT_EQ(m.coverage_status, Outcome::Pass);
     EXPECT_LT(m.mismatch_fraction, 0.01) << "level " << level;
     const bool per_fragment = std::string(GetParam()).find("glsl-fragment") == 0;
     EXPECT_EQ(m.per_fragment, per_fragment);
     for (const MeshTermComparison& t : m.terms) {
-      EXPECT_EQ(t.status, Status::Pass) << t.term.label() << " level " << level << ": " << t.reason;
+      EXPECT_EQ(t.status, Outcome::Pass) << t.term.label() << " level " << level << ": " << t.reason;
       EXPECT_GT(t.judged, c.pixels / 2) << t.term.label();
     }
     // The difference between the two kinds (per-vertex vs per-fragment) is measurable
@@ -279,9 +280,9 @@ TEST_P(MeshModeGl, MatchesItsReferenceAndShowsTheInterpolationError) {
 TEST_P(MeshModeGl, TwoSidedSeparateSpecularHemisphere) {
   const MeshCaseResult c = check(hemisphere());
   const MeshComparison& m = c.evaluators.at(0);
-  ASSERT_NE(m.status, Status::Skip) << m.reason;
-  EXPECT_EQ(m.status, Status::Pass) << m.reason;
-  for (const MeshTermComparison& t : m.terms) EXPECT_EQ(t.status, Status::Pass) << t.term.label() << ": " << t.reason;
+  ASSERT_NE(m.status, Outcome::Skip) << m.reason;
+  EXPECT_EQ(m.status, Outcome::Pass) << m.reason;
+  for (const MeshTermComparison& t : m.terms) EXPECT_EQ(t.status, Outcome::Pass) << t.term.label() << ": " << t.reason;
   EXPECT_LT(m.mismatch_fraction, 0.02);
 }
 
@@ -306,11 +307,11 @@ TEST(MeshModeGl, PlantedBugFailsTheSpecularTerm) {
     std::vector<Backend*> v{&b};
     const MeshCaseResult c = checkSceneMesh(sc, v);
     const MeshComparison& m = c.evaluators.at(0);
-    EXPECT_EQ(m.status, Status::Fail) << b.id();
-    EXPECT_EQ(m.coverage_status, Status::Pass);
+    EXPECT_EQ(m.status, Outcome::Fail) << b.id();
+    EXPECT_EQ(m.coverage_status, Outcome::Pass);
     for (const MeshTermComparison& t : m.terms) {
       const bool specular = t.term.kind == TermKind::Specular || t.term.kind == TermKind::Sum;
-      EXPECT_EQ(t.status, specular ? Status::Fail : Status::Pass) << b.id() << " " << t.term.label() << ": " << t.reason;
+      EXPECT_EQ(t.status, specular ? Outcome::Fail : Outcome::Pass) << b.id() << " " << t.term.label() << ": " << t.reason;
     }
   }
 }
@@ -318,13 +319,14 @@ TEST(MeshModeGl, PlantedBugFailsTheSpecularTerm) {
 TEST(MeshModeGl, EvaluatorWithoutMeshModeIsSkipped) {
   struct NoMesh : Backend {
     std::string id() const override { return "no-mesh"; }
+    EvaluatorKind kind() const override { return EvaluatorKind::Glsl; }
     std::string description() const override { return "test"; }
     RenderOutput render(const Scene&, const SampleSet&, const std::vector<Pass>&) override { return {}; }
   } b;
   std::vector<Backend*> v{&b};
   const MeshCaseResult c = checkSceneMesh(sphere(2, 32), v);
   ASSERT_EQ(c.evaluators.size(), 1u);
-  EXPECT_EQ(c.evaluators[0].status, Status::Skip);
+  EXPECT_EQ(c.evaluators[0].status, Outcome::Skip);
   EXPECT_NE(c.evaluators[0].reason.find("mesh mode not supported"), std::string::npos);
 }
 

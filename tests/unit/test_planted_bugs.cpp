@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "backend_glsl.hpp"
-#include "check.hpp"
-#include "scene.hpp"
+#include "gl/backend_glsl.hpp"
+#include "judge/check.hpp"
+#include "core/scene.hpp"
 
 namespace glp {
 namespace {
@@ -98,7 +98,7 @@ const PlantedCase kCases[] = {
 class PlantedBug : public ::testing::TestWithParam<PlantedCase> {};
 
 std::string describe(const TermComparison& r) {
-  std::string s = r.term.label() + " " + statusName(r.status) + " max_abs " + std::to_string(r.max_abs) +
+  std::string s = r.term.label() + " " + outcomeName(r.status) + " max_abs " + std::to_string(r.max_abs) +
                   " tol " + std::to_string(r.tolerance.maxAbs());
   if (!r.reason.empty()) s += " (" + r.reason + ")";
   return s;
@@ -127,20 +127,20 @@ TEST_P(PlantedBug, ExpectedTermFailsAndTheCleanBackendPasses) {
   bool found = false;
   for (const TermComparison& r : cr.results) {
     if (r.backend == clean.id()) {
-      EXPECT_EQ(r.status, Status::Pass) << clean.id() << " " << describe(r);
+      EXPECT_EQ(r.status, Outcome::Pass) << clean.id() << " " << describe(r);
     } else {
       ASSERT_EQ(r.backend, buggy.id());
       if (r.term.label() == pc.expected_failing_term) {
         found = true;
-        EXPECT_EQ(r.status, Status::Fail) << buggy.id() << " " << describe(r);
+        EXPECT_EQ(r.status, Outcome::Fail) << buggy.id() << " " << describe(r);
         EXPECT_GT(r.over, 0u) << describe(r);
         EXPECT_EQ(r.nan_count + r.inf_count, 0u) << describe(r);
       }
     }
   }
   EXPECT_TRUE(found) << "the scene has no term " << pc.expected_failing_term;
-  EXPECT_EQ(cr.backends[0].status, "fail");
-  EXPECT_EQ(cr.backends[1].status, "pass");
+  EXPECT_EQ(cr.backends[0].status, Outcome::Fail);
+  EXPECT_EQ(cr.backends[1].status, Outcome::Pass);
 }
 
 INSTANTIATE_TEST_SUITE_P(GlslBugs, PlantedBug, ::testing::ValuesIn(kCases),

@@ -25,13 +25,13 @@
 #include <string>
 #include <vector>
 
-#include "backend_user_glsl.hpp"
-#include "cases.hpp"
-#include "common_isolate.hpp"
+#include "gl/backend_user_glsl.hpp"
+#include "tools/sweep/cases.hpp"
+#include "gl/common_isolate.hpp"
 #include "gl_skip.hpp"
-#include "selection.hpp"
-#include "sweep.hpp"
-#include "sweep_backends.hpp"
+#include "gl/selection.hpp"
+#include "tools/sweep/sweep.hpp"
+#include "tools/sweep/sweep_backends.hpp"
 
 namespace glp {
 namespace {
@@ -151,15 +151,15 @@ void record(const std::vector<cases::Case>& cases, const sweep::SweepResult& res
       }
       // The Phong R.V model has no fixed-function counterpart: the GL evaluators (a
       // user's shader among them) are n/a there, as in the corpus test.
-      if (r.outcome == sweep::Outcome::NotApplicable &&
+      if (r.outcome == Outcome::NotApplicable &&
           cases::materialize(cases[k]).state.specular_model == SpecularModel::Phong) {
         ++v.phong_not_applicable;
         continue;
       }
-      if (r.outcome != sweep::Outcome::Pass)
-        v.not_passing[c.name] = sweep::outcomeName(r.outcome) + ": " + r.reason;
+      if (r.outcome != Outcome::Pass)
+        v.not_passing[c.name] = outcomeName(r.outcome) + ": " + r.reason;
       const std::optional<TermKind> kind = expectedKind(r.evaluator);
-      if (!kind || r.outcome != sweep::Outcome::Fail) continue;
+      if (!kind || r.outcome != Outcome::Fail) continue;
       for (const sweep::TermFailure& t : r.failures)
         if (t.kind == *kind && t.deviation.empty()) {
           v.caught.push_back(c.name + ": " + t.term);

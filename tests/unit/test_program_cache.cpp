@@ -4,11 +4,11 @@
 
 #include <gtest/gtest.h>
 
-#include "backend_fixed.hpp"
-#include "backend_glsl.hpp"
-#include "common_worker.hpp"
+#include "gl/backend_fixed.hpp"
+#include "gl/backend_glsl.hpp"
+#include "gl/common_worker.hpp"
 #include "gl_skip.hpp"
-#include "scene.hpp"
+#include "core/scene.hpp"
 
 namespace glp {
 namespace {

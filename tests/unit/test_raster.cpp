@@ -4,7 +4,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "samples.hpp"
+#include "reference/samples.hpp"
 
 namespace glp {
 namespace {

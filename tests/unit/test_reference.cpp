@@ -5,8 +5,8 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "lighting.hpp"
-#include "terms.hpp"
+#include "reference/lighting.hpp"
+#include "reference/terms.hpp"
 
 namespace glp {
 namespace {

@@ -6,7 +6,7 @@
 #include <limits>
 #include <sstream>
 
-#include "report.hpp"
+#include "report/report.hpp"
 
 namespace glp {
 namespace {
@@ -72,7 +72,7 @@ CaseResult makeCase() {
   good.render_ms = 2;
   good.readback_ms = 3;
   auto r = compareEvaluator(scene, s, ev, tol, out, "good");
-  good.status = statusName(overallStatus(r, "good"));
+  good.status = overallStatus(r, "good");
   c.backends.push_back(good);
   for (auto& x : r) c.results.push_back(x);
 
@@ -80,7 +80,7 @@ CaseResult makeCase() {
   bad.id = "bad";
   out.passes[1][4] = std::numeric_limits<float>::quiet_NaN();
   r = compareEvaluator(scene, s, ev, tol, out, "bad");
-  bad.status = statusName(overallStatus(r, "bad"));
+  bad.status = overallStatus(r, "bad");
   c.backends.push_back(bad);
   for (auto& x : r) c.results.push_back(x);
 
@@ -88,8 +88,8 @@ CaseResult makeCase() {
   absent.id = "absent";
   absent.available = false;
   absent.reason = "no EGL device";
-  r = notCompared(ev, tol, "absent", Status::Skip, absent.reason);
-  absent.status = statusName(overallStatus(r, "absent"));
+  r = notCompared(ev, tol, "absent", Outcome::Skip, absent.reason);
+  absent.status = overallStatus(r, "absent");
   c.backends.push_back(absent);
   for (auto& x : r) c.results.push_back(x);
   return c;
@@ -239,7 +239,7 @@ TEST(Report, TextHasARowPerTermAndEvaluator) {
     int rows = 0;
     for (const auto& l : lines)
       if (l.rfind(r.term.label() + " ", 0) == 0 && l.find(" " + r.backend + " ") != std::string::npos &&
-          l.find(" " + statusName(r.status) + " ") != std::string::npos)
+          l.find(" " + outcomeName(r.status) + " ") != std::string::npos)
         ++rows;
     EXPECT_EQ(rows, 1) << r.term.label() << " / " << r.backend << "\n" << text;
   }

@@ -6,9 +6,9 @@
 #include <limits>
 #include <string>
 
-#include "compare.hpp"
-#include "report.hpp"
-#include "sweep_output.hpp"
+#include "judge/compare.hpp"
+#include "report/report.hpp"
+#include "tools/sweep/sweep_output.hpp"
 
 namespace glp {
 namespace {
@@ -26,7 +26,7 @@ TermComparison term(TermKind kind, int light, std::vector<size_t> nan_at, const 
   r.samples = 100;
   r.nonfinite_samples = std::move(nan_at);
   r.nan_count = 3 * r.nonfinite_samples.size();
-  r.status = r.nan_count ? Status::Fail : Status::Pass;
+  r.status = r.nan_count ? Outcome::Fail : Outcome::Pass;
   if (r.nan_count) r.reason = nonFiniteText(r.nan_count, 0);
   return r;
 }
@@ -140,7 +140,7 @@ CaseResult caseOf(std::vector<TermComparison> results) {
   BackendStatus b;
   b.id = "ev";
   b.available = true;
-  b.status = "fail";
+  b.status = Outcome::Fail;
   c.backends.push_back(b);
   c.results = std::move(results);
   return c;
@@ -170,7 +170,7 @@ TEST(FailureListing, TheOriginComesBeforeSceneAmbient) {
 
 TEST(FailureListing, AKnownDeviationIsNamedNotRepeated) {
   std::vector<TermComparison> r = {term(TermKind::Specular, 0, {}), term(TermKind::Sum, -1, {})};
-  r[0].status = Status::Fail;
+  r[0].status = Outcome::Fail;
   r[0].deviation = "some-deviation";
   r[0].reason = "known deviation some-deviation explains all 3 failing sample-channels: a long description";
   const std::vector<std::string> l = failureListing(caseOf(r), "ev");
@@ -227,7 +227,7 @@ TEST(CompareReason, NaNSaysSoWithTheCountsNotMaxErrZero) {
   out.passes[0][4 * 1 + 1] = kNaNf;
   out.passes[0][4 * 3 + 2] = kInff;
   const auto r = compareEvaluator(k.scene, k.samples, k.ev, k.tol, out, "ev");
-  ASSERT_EQ(r[0].status, Status::Fail);
+  ASSERT_EQ(r[0].status, Outcome::Fail);
   EXPECT_EQ(r[0].reason.rfind("gave 2 NaN and 1 Inf where the reference is finite; worst finite |err| 0 within tolerance", 0), 0u)
       << r[0].reason;
   EXPECT_FALSE(has(r[0].reason, "max |err| 0")) << r[0].reason;
@@ -244,7 +244,7 @@ TEST(CompareReason, EveryValueNaN) {
   RenderOutput out = k.exact();
   for (float& v : out.passes[1]) v = kNaNf;
   const auto r = compareEvaluator(k.scene, k.samples, k.ev, k.tol, out, "ev");
-  ASSERT_EQ(r[1].status, Status::Fail);
+  ASSERT_EQ(r[1].status, Outcome::Fail);
   EXPECT_EQ(r[1].reason, "gave 12 NaN where the reference is finite; no finite value to compare");
 }
 
@@ -253,7 +253,7 @@ TEST(CompareReason, OverToleranceNamesTheErrorAndTheTolerance) {
   RenderOutput out = k.exact();
   out.passes[0][4 * 1 + 1] += 0.25f;
   const auto r = compareEvaluator(k.scene, k.samples, k.ev, k.tol, out, "ev");
-  ASSERT_EQ(r[0].status, Status::Fail);
+  ASSERT_EQ(r[0].status, Outcome::Fail);
   EXPECT_EQ(r[0].reason, "max |err| 0.25 > tolerance 0.000977 (1 sample-channels over)");
 }
 
@@ -296,7 +296,7 @@ CaseResult excluding(size_t n, size_t excluded, uint8_t bits) {
   TermComparison sum = term(TermKind::Sum, -1, {});
   sum.samples = n;
   CaseResult c = caseOf({r, sum});
-  c.backends[0].status = "pass";
+  c.backends[0].status = Outcome::Pass;
   return c;
 }
 

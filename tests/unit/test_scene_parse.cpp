@@ -8,10 +8,10 @@
 #include <fstream>
 #include <sstream>
 #include <glm/gtc/matrix_transform.hpp>
-#include "errors.hpp"
-#include "mesh_io.hpp"
-#include "scene.hpp"
-#include "scene_json.hpp"
+#include "core/errors.hpp"
+#include "core/mesh_io.hpp"
+#include "core/scene.hpp"
+#include "core/scene_json.hpp"
 
 namespace glp {
 namespace {

@@ -14,13 +14,13 @@
 #include <set>
 #include <sstream>
 
-#include "backend_fixed.hpp"
-#include "backend_glsl.hpp"
-#include "backend_reference.hpp"
+#include "gl/backend_fixed.hpp"
+#include "gl/backend_glsl.hpp"
+#include "gl/backend_reference.hpp"
 #include "gl_skip.hpp"
-#include "glsl_generator.hpp"
-#include "scene.hpp"
-#include "stability.hpp"
+#include "glsl/glsl_generator.hpp"
+#include "core/scene.hpp"
+#include "tools/stability/stability.hpp"
 
 namespace glp::stability {
 namespace {
@@ -222,7 +222,7 @@ TEST(StabilityReference, FullyUnspecifiedCasesHaveNoDefinedValues) {
 
 TEST(StabilityJudge, ThePerfectFloatEvaluatorIsNeverUnstable) {
   for (const Case& c : cat()) {
-    const EvaluatorResult r = judge(c, analysisOf(c.name), perfect(c), "perfect");
+    const EvaluatorResult r = judge(c, analysisOf(c.name), perfect(c), "perfect", EvaluatorKind::Glsl);
     EXPECT_EQ(r.counts[size_t(Verdict::Unstable)], 0u) << c.name;
     EXPECT_EQ(r.counts[size_t(Verdict::Deviation)], 0u) << c.name;
     EXPECT_EQ(r.counts[size_t(Verdict::IllConditioned)], 0u) << c.name;
@@ -235,7 +235,7 @@ TEST(StabilityJudge, NaNWhereTheReferenceIsFiniteIsNonFinite) {
   const Case& c = byName("shininess-64");
   RenderOutput o = perfect(c);
   o.passes[0][0] = NAN;
-  const EvaluatorResult r = judge(c, analysisOf(c.name), o, "nan");
+  const EvaluatorResult r = judge(c, analysisOf(c.name), o, "nan", EvaluatorKind::Glsl);
   EXPECT_EQ(r.verdict, Verdict::NonFinite);
   EXPECT_EQ(r.nan, 1u);
 }
@@ -254,7 +254,7 @@ TEST(StabilityJudge, PowZeroZeroIsADeviation) {
         o.passes[tsum][4 * i + k] =
             std::min(1.0f, float(a.d.values[ta][4 * i + k] + a.d.values[td][4 * i + k]));
       }
-  const EvaluatorResult r = judge(c, a, o, "pow00");
+  const EvaluatorResult r = judge(c, a, o, "pow00", EvaluatorKind::Glsl);
   EXPECT_EQ(r.verdict, Verdict::Deviation);
   ASSERT_EQ(r.deviations.size(), 1u);
   EXPECT_NE(r.deviations[0].find("0^0 = 1"), std::string::npos);
@@ -273,7 +273,7 @@ TEST(StabilityJudge, NormalizationOverflowIsUnstable) {
       if (std::abs(c.notes[i].axis / 1e20 - 1) < 1e-6) big = i;
     }
   ASSERT_LT(big, c.samples.size());
-  const EvaluatorResult r = judge(c, a, o, "overflow");
+  const EvaluatorResult r = judge(c, a, o, "overflow", EvaluatorKind::Glsl);
   EXPECT_EQ(r.verdict, Verdict::Unstable);
   EXPECT_EQ(r.sample_verdict[big], Verdict::Unstable);
 }
@@ -300,7 +300,7 @@ TEST(StabilityJudge, ColoursClampedBeforeLightingIsADeviation) {
     std::vector<float> f(v.begin(), v.end());
     o.passes.push_back(f);
   }
-  const EvaluatorResult r = judge(c, analysisOf(c.name), o, "clamp-first");
+  const EvaluatorResult r = judge(c, analysisOf(c.name), o, "clamp-first", EvaluatorKind::Glsl);
   EXPECT_EQ(r.verdict, Verdict::Deviation);
   ASSERT_FALSE(r.deviations.empty());
   EXPECT_NE(r.deviations[0].find("clamped"), std::string::npos);
@@ -311,7 +311,7 @@ TEST(StabilityJudge, UnspecifiedValuesAreReportedNotJudged) {
   RenderOutput o = perfect(c);
   for (auto& p : o.passes)
     for (float& v : p) v = 12345.0f;  // anything goes
-  const EvaluatorResult r = judge(c, analysisOf(c.name), o, "anything");
+  const EvaluatorResult r = judge(c, analysisOf(c.name), o, "anything", EvaluatorKind::Glsl);
   EXPECT_EQ(r.verdict, Verdict::Undefined);
   EXPECT_GT(r.undefined_finite, 0u);
   EXPECT_EQ(r.counts[size_t(Verdict::Unstable)], 0u);
@@ -325,7 +325,7 @@ TEST(StabilityJudge, TheFloatReferenceIsOkOnWellConditionedCases) {
                            "colors-negative", "colors-above-one", "attenuation-tiny", "normal-zero"}) {
     const Case& c = byName(name);
     const RenderOutput o = rf->render(c.scene, c.samples, analysisOf(name).passes);
-    const EvaluatorResult r = judge(c, analysisOf(name), o, rf->id());
+    const EvaluatorResult r = judge(c, analysisOf(name), o, rf->id(), rf->kind());
     EXPECT_EQ(r.verdict, Verdict::Ok) << name << " err/B " << r.max_error_over_bound;
   }
 }

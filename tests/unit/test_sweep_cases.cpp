@@ -10,8 +10,8 @@
 
 #include <gtest/gtest.h>
 
-#include "cases.hpp"
-#include "errors.hpp"
+#include "tools/sweep/cases.hpp"
+#include "core/errors.hpp"
 
 namespace glp::cases {
 namespace {

@@ -7,8 +7,8 @@
 
 #include <gtest/gtest.h>
 
-#include "cases.hpp"
-#include "coverage.hpp"
+#include "tools/sweep/cases.hpp"
+#include "tools/sweep/coverage.hpp"
 #include "test_sweep_util.hpp"
 
 namespace glp::coverage {

@@ -4,9 +4,9 @@
 
 #include <gtest/gtest.h>
 
-#include "errors.hpp"
-#include "sweep.hpp"
-#include "sweep_output.hpp"
+#include "core/errors.hpp"
+#include "tools/sweep/sweep.hpp"
+#include "tools/sweep/sweep_output.hpp"
 
 namespace glp::sweep {
 namespace {

@@ -6,8 +6,8 @@
 
 #include <gtest/gtest.h>
 
-#include "cases.hpp"
-#include "scene_write.hpp"
+#include "tools/sweep/cases.hpp"
+#include "core/scene_write.hpp"
 
 namespace glp {
 namespace {

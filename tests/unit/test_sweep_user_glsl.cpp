@@ -1,9 +1,9 @@
 // A user's own GLSL lighting code under the contract of src/gl/backend_user_glsl.hpp:
-// the planted bugs of tests/user_glsl/ (GL-LIGHTING.md §6) are each caught, reduced to a
+// the planted bugs of tests/user_glsl/ (docs/lighting-facts.md §6) are each caught, reduced to a
 // minimal reproducer that names the failing term, and exit 1; the correct shader passes.
 #include <nlohmann/json.hpp>
 
-#include "backend_user_glsl.hpp"
+#include "gl/backend_user_glsl.hpp"
 #include "gl_skip.hpp"
 #include "test_sweep_util.hpp"
 

@@ -14,7 +14,7 @@
 
 #include <gtest/gtest.h>
 
-#include "selection.hpp"
+#include "gl/selection.hpp"
 
 namespace glp::sweep_test {
 

@@ -10,12 +10,12 @@
 
 #include <gtest/gtest.h>
 
-#include "cases.hpp"
-#include "common_isolate.hpp"
-#include "common_worker.hpp"
-#include "errors.hpp"
-#include "evaluate_samples.hpp"
-#include "sweep.hpp"
+#include "tools/sweep/cases.hpp"
+#include "gl/common_isolate.hpp"
+#include "gl/common_worker.hpp"
+#include "core/errors.hpp"
+#include "reference/evaluate_samples.hpp"
+#include "tools/sweep/sweep.hpp"
 
 namespace glp {
 namespace {
@@ -26,6 +26,7 @@ class FakeEvaluator : public Backend {
  public:
   std::string id() const override { return "fake-float"; }
   std::string description() const override { return "the float reference behind the worker protocol"; }
+  EvaluatorKind kind() const override { return EvaluatorKind::Reference; }
   RenderOutput render(const Scene& scene, const SampleSet& samples, const std::vector<Pass>& passes) override {
     const size_t n = samples.size();
     auto body = [&](gl::ChildOutput& out) {
@@ -88,7 +89,7 @@ TEST_F(Workers, KeepTheirProcessAcrossRendersAndRestartAfterACrash) {
     FAIL() << "the crash must throw";
   } catch (const BackendError& x) {
     EXPECT_NE(std::string(x.what()).find("crashed with signal 11"), std::string::npos) << x.what();
-    EXPECT_EQ(gl::classifyFailure(x.what()), gl::FailureKind::Crash);
+    EXPECT_EQ(x.outcome, Outcome::Crash) << "known from the exit status, not the text";
   }
   const std::string after = render(e, 10);
   EXPECT_NE(after, first) << "a fresh worker after the crash";
@@ -105,7 +106,7 @@ TEST_F(Workers, AreKilledAtTheDeadlineAndReplaced) {
     FAIL() << "the hang must throw";
   } catch (const BackendError& x) {
     EXPECT_NE(std::string(x.what()).find("timeout after 1 s"), std::string::npos) << x.what();
-    EXPECT_EQ(gl::classifyFailure(x.what()), gl::FailureKind::Timeout);
+    EXPECT_EQ(x.outcome, Outcome::Timeout) << "known from the deadline, not the text";
   }
   EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(10));
   EXPECT_NE(render(e, 10), first);
@@ -152,22 +153,22 @@ TEST(SweepCrash, IsRecordedForThatCaseAndTheSweepGoesOn) {
   const sweep::SweepResult r = sweep::runSweep(picked, ev, opt);
   std::filesystem::remove_all(opt.out_dir);  // (images: none for a crash or a hang)
   ASSERT_EQ(r.cases.size(), 4u);
-  std::map<std::string, sweep::Outcome> got;
+  std::map<std::string, Outcome> got;
   for (const auto& c : r.cases) got[c.name] = c.evaluators.at(0).outcome;
-  EXPECT_EQ(got["lighting.baseline"], sweep::Outcome::Pass);
-  EXPECT_EQ(got["lighting.shininess.s0"], sweep::Outcome::Pass);
-  EXPECT_EQ(got["lighting.shininess.s1"], sweep::Outcome::Timeout);
-  EXPECT_EQ(got["lighting.shininess.s128"], sweep::Outcome::Crash);
+  EXPECT_EQ(got["lighting.baseline"], Outcome::Pass);
+  EXPECT_EQ(got["lighting.shininess.s0"], Outcome::Pass);
+  EXPECT_EQ(got["lighting.shininess.s1"], Outcome::Timeout);
+  EXPECT_EQ(got["lighting.shininess.s128"], Outcome::Crash);
   for (const auto& c : r.cases) {
     const sweep::EvaluatorResult& x = c.evaluators.at(0);
-    if (x.outcome == sweep::Outcome::Crash) {
+    if (x.outcome == Outcome::Crash) {
       EXPECT_NE(x.reason.find("crashed with signal 11"), std::string::npos) << x.reason;
       EXPECT_FALSE(c.reproducer.empty());
       // The crash is reduced: it still crashes with fewer features, shininess 128 kept.
       ASSERT_FALSE(x.reduced.empty()) << x.reduced_note;
       EXPECT_NE(x.reduced_note.find("shininess 128"), std::string::npos) << x.reduced_note;
     }
-    if (x.outcome == sweep::Outcome::Timeout) {
+    if (x.outcome == Outcome::Timeout) {
       EXPECT_NE(x.reduced_note.find("not reduced"), std::string::npos);
     }
   }

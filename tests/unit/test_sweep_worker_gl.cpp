@@ -5,11 +5,11 @@
 
 #include <gtest/gtest.h>
 
-#include "backend_user_glsl.hpp"
-#include "common_worker.hpp"
+#include "gl/backend_user_glsl.hpp"
+#include "gl/common_worker.hpp"
 #include "gl_skip.hpp"
-#include "scene.hpp"
-#include "selection.hpp"
+#include "core/scene.hpp"
+#include "gl/selection.hpp"
 
 namespace glp {
 namespace {

@@ -7,12 +7,12 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "errors.hpp"
-#include "evaluate_samples.hpp"
-#include "mesh_compare.hpp"
-#include "teach_common.hpp"
-#include "teach_explain.hpp"
-#include "tolerance.hpp"
+#include "core/errors.hpp"
+#include "reference/evaluate_samples.hpp"
+#include "judge/mesh_compare.hpp"
+#include "tools/teach/teach_common.hpp"
+#include "tools/teach/teach_explain.hpp"
+#include "judge/tolerance.hpp"
 
 namespace glp::teach {
 namespace {

@@ -13,8 +13,8 @@
 #include <nlohmann/json.hpp>
 
 #include "gl_skip.hpp"
-#include "selection.hpp"
-#include "teach_explain.hpp"
+#include "gl/selection.hpp"
+#include "tools/teach/teach_explain.hpp"
 
 namespace glp::teach {
 namespace {

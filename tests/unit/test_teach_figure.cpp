@@ -13,11 +13,11 @@
 
 #include "cli_run.hpp"
 
-#include "errors.hpp"
+#include "core/errors.hpp"
 #include "gl_skip.hpp"
-#include "selection.hpp"
-#include "teach_canvas.hpp"
-#include "teach_figure.hpp"
+#include "gl/selection.hpp"
+#include "tools/teach/teach_canvas.hpp"
+#include "tools/teach/teach_figure.hpp"
 
 namespace glp::teach {
 namespace {

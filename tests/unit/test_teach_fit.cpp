@@ -11,8 +11,8 @@
 
 #include "cli_run.hpp"
 
-#include "errors.hpp"
-#include "teach_fit.hpp"
+#include "core/errors.hpp"
+#include "tools/teach/teach_fit.hpp"
 
 namespace glp::teach {
 namespace {

@@ -14,10 +14,12 @@
 #include "cli_run.hpp"
 #include <nlohmann/json.hpp>
 
-#include "check.hpp"
-#include "errors.hpp"
-#include "selection.hpp"
-#include "teach_html.hpp"
+#include "judge/check.hpp"
+#include "report/images.hpp"
+#include "report/report.hpp"
+#include "core/errors.hpp"
+#include "gl/selection.hpp"
+#include "tools/teach/teach_html.hpp"
 
 namespace glp::teach {
 namespace {
@@ -69,8 +71,9 @@ nlohmann::json stabilityDoc() {
 nlohmann::json runJson(const fs::path& images) {
   auto sel = selectBackends("reference-float");
   std::vector<Backend*> bs{sel.backends[0].get()};
+  ImageWriter writer(images.string());
   CheckOptions opt;
-  opt.out_dir = images.string();
+  opt.observer = &writer;
   std::vector<CaseResult> cases;
   for (const Scene& s : loadSceneFile(testScene("variants.json"))) cases.push_back(checkScene(s, bs, opt));
   return toJson(cases);

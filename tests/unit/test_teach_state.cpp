@@ -15,17 +15,18 @@
 
 #include "cli_run.hpp"
 
-#include "common_draw.hpp"
-#include "evaluate_samples.hpp"
+#include "gl/common_draw.hpp"
+#include "reference/evaluate_samples.hpp"
 #include "gl_skip.hpp"
-#include "selection.hpp"
-#include "teach_state.hpp"
-#include "tolerance.hpp"
+#include "gl/selection.hpp"
+#include "gl/gl_calls.hpp"
+#include "judge/tolerance.hpp"
 
 namespace glp::teach {
 namespace {
 
 namespace fs = std::filesystem;
+using namespace glp::gl;  // the GL call list (gl/gl_calls.hpp)
 
 std::string testScene(const std::string& name) { return std::string(GLP_TEST_DIR) + "/scenes/" + name; }
 std::string defaultScene() { return std::string(GLP_SOURCE_DIR) + "/scenes/default.json"; }

@@ -1,8 +1,8 @@
 // The plan leaves out what the state does not need, and the per-term passes add up.
 #include <gtest/gtest.h>
 
-#include "lighting.hpp"
-#include "terms.hpp"
+#include "reference/lighting.hpp"
+#include "reference/terms.hpp"
 
 namespace glp {
 namespace {

@@ -21,16 +21,16 @@
 #include "cli_run.hpp"
 #include <nlohmann/json.hpp>
 
-#include "backend_fixed.hpp"
-#include "backend_glsl.hpp"
-#include "check.hpp"
-#include "compare.hpp"
-#include "errors.hpp"
-#include "evaluate_samples_detail.hpp"
+#include "gl/backend_fixed.hpp"
+#include "gl/backend_glsl.hpp"
+#include "judge/check.hpp"
+#include "judge/compare.hpp"
+#include "core/errors.hpp"
+#include "reference/evaluate_samples_detail.hpp"
 #include "gl_skip.hpp"
-#include "glsl_generator.hpp"
-#include "scene.hpp"
-#include "timing.hpp"
+#include "glsl/glsl_generator.hpp"
+#include "core/scene.hpp"
+#include "tools/timing/timing.hpp"
 
 namespace glp {
 namespace {
@@ -275,12 +275,12 @@ TEST(UberShader, AgreesWithTheReferenceLikeTheSpecializedProgram) {
     for (const Scene& s : loadSceneFile(f)) {
       const CaseResult cr = checkScene(s, backends, CheckOptions{});
       std::map<std::pair<std::string, std::string>, std::string> status;  // (backend, term) -> status
-      for (const TermComparison& t : cr.results) status[{t.backend, t.term.label()}] = statusName(t.status);
+      for (const TermComparison& t : cr.results) status[{t.backend, t.term.label()}] = outcomeName(t.status);
       for (const TermComparison& t : cr.results) {
         if (t.backend.find("-uber-") == std::string::npos) continue;
         const std::string spec = t.backend.rfind("glsl-vertex", 0) == 0 ? "glsl-vertex-llvmpipe" : "glsl-fragment-llvmpipe";
         const std::string expected = status[std::make_pair(spec, t.term.label())];
-        EXPECT_EQ(statusName(t.status), expected)
+        EXPECT_EQ(outcomeName(t.status), expected)
             << s.name << " " << t.backend << " " << t.term.label() << ": max_abs " << t.max_abs << " tolerance "
             << t.tolerance.maxAbs() << " " << t.reason;
       }

@@ -1,6 +1,6 @@
 #version 120
 // PLANTED BUG (glparity's tests): lit alpha from a clamped sum of the terms' alphas instead of the diffuse alpha
-// (ANGLE). GL-LIGHTING.md §6.
+// (ANGLE). docs/lighting-facts.md §6.
 // Otherwise correct.vert, the fixed-function emulator under glparity's user-GLSL contract.
 
 // Colour material: whether `face` (0 front, 1 back) takes property `mode` from gl_Color.

@@ -1,6 +1,6 @@
 #version 120
 // PLANTED BUG (glparity's tests): pow(0, 0): the specular power without GL's 0^0 = 1 (GLSL leaves pow(0, 0) undefined;
-// llvmpipe returns 0). GL-LIGHTING.md §6: shininess 0 with n.VP > 0 >= n.h.
+// llvmpipe returns 0). docs/lighting-facts.md §6: shininess 0 with n.VP > 0 >= n.h.
 // Otherwise correct.vert, the fixed-function emulator under glparity's user-GLSL contract.
 
 // Colour material: whether `face` (0 front, 1 back) takes property `mode` from gl_Color.

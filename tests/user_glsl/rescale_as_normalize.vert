@@ -1,6 +1,6 @@
 #version 120
 // PLANTED BUG (glparity's tests): GL_RESCALE_NORMAL implemented as a full normalize (gl4es): differs for non-unit
-// input normals. GL-LIGHTING.md §6.
+// input normals. docs/lighting-facts.md §6.
 // Otherwise correct.vert, the fixed-function emulator under glparity's user-GLSL contract.
 
 // Colour material: whether `face` (0 front, 1 back) takes property `mode` from gl_Color.

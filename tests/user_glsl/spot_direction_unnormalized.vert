@@ -1,5 +1,5 @@
 #version 120
-// PLANTED BUG (glparity's tests): the spot direction used without normalizing it (gl4es). GL-LIGHTING.md §6.
+// PLANTED BUG (glparity's tests): the spot direction used without normalizing it (gl4es). docs/lighting-facts.md §6.
 // Otherwise correct.vert, the fixed-function emulator under glparity's user-GLSL contract.
 
 // Colour material: whether `face` (0 front, 1 back) takes property `mode` from gl_Color.

@@ -1,5 +1,5 @@
 #version 120
-// PLANTED BUG (glparity's tests): the spot factor forced to 1 for directional lights (ANGLE). GL-LIGHTING.md §6.
+// PLANTED BUG (glparity's tests): the spot factor forced to 1 for directional lights (ANGLE). docs/lighting-facts.md §6.
 // Otherwise correct.vert, the fixed-function emulator under glparity's user-GLSL contract.
 
 // Colour material: whether `face` (0 front, 1 back) takes property `mode` from gl_Color.

@@ -1,6 +1,6 @@
 #version 120
 // PLANTED BUG (glparity's tests): back faces lit with the front normal +n (the back material, but not -n): the
-// historical two-sided lighting bugs of GL-LIGHTING.md §6.
+// historical two-sided lighting bugs of docs/lighting-facts.md §6.
 // Otherwise correct.vert, the fixed-function emulator under glparity's user-GLSL contract.
 
 // Colour material: whether `face` (0 front, 1 back) takes property `mode` from gl_Color.

@@ -1,6 +1,6 @@
 #version 120
 // PLANTED BUG (glparity's tests): a weakly attenuated light (att < 1e-3) dropped entirely, ambient included (Mesa
-// classic tnl). GL-LIGHTING.md §6.
+// classic tnl). docs/lighting-facts.md §6.
 // Otherwise correct.vert, the fixed-function emulator under glparity's user-GLSL contract.
 
 // Colour material: whether `face` (0 front, 1 back) takes property `mode` from gl_Color.

@@ -1,0 +1,41 @@
+// Choosing evaluators by name: ids, globs and planted GLSL bugs.
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+#include "core/backend.hpp"
+
+namespace glp {
+
+/// The evaluators selected by `spec`:
+///   "" or "all"   every evaluator compiled in (an unavailable one is reported as skip);
+///   otherwise     a comma-separated list of ids or globs ("ff-*", "glsl-vertex-llvmpipe"),
+///                 where a GLSL id may carry a planted bug, for demonstrations and tests:
+///                 "glsl-vertex-llvmpipe+bug-attenuation-off-ambient".
+/// `explicit_request` is true when the user named evaluators: then one that cannot run
+/// is an error of the run (exit code 3), not a skip.
+/// Throws InputError("--backends", <item>, reason) for an item that matches nothing,
+/// listing the known ids and bug names.
+struct BackendSelection {
+  std::vector<std::unique_ptr<Backend>> backends;
+  bool explicit_request = false;
+};
+BackendSelection selectBackends(const std::string& spec);
+
+/// The opt-in evaluators, taken by exact id only (never by a glob): the uber-shader and
+/// robust GLSL variants (backend_glsl.hpp).
+std::vector<std::unique_ptr<Backend>> makeOptInBackends();
+
+/// Every known planted-bug name ("specular-without-facing-test", ...).
+std::vector<std::string> plantedBugNames();
+
+namespace gl {
+/// A GLSL evaluator with a planted bug that the ordinary selection does not list
+/// ("glsl-vertex-llvmpipe+bug-unguarded-pow", also on the robust variant), or null.
+std::unique_ptr<Backend> plantedGlsl(const std::string& item);
+/// The plain evaluator of a robust GLSL one ("glsl-vertex-robust-llvmpipe" ->
+/// "glsl-vertex-llvmpipe"); "" when `id` is not a robust GLSL evaluator.
+std::string plainVariantOf(const std::string& id);
+}  // namespace gl
+
+}  // namespace glp

@@ -1,0 +1,46 @@
+// The core check: one scene, its aligned samples, the double reference, every
+// selected evaluator and the per-term comparison. It writes nothing: an observer
+// (report/images.hpp's ImageWriter) sees the reference and each evaluator's output.
+#pragma once
+#include <string>
+#include <vector>
+#include "core/backend.hpp"
+#include "judge/result.hpp"
+#include "judge/tolerance.hpp"
+
+namespace glp {
+
+/// Sees what the check of a scene produces, as it is produced.
+class CheckObserver {
+ public:
+  virtual ~CheckObserver() = default;
+  /// The reference of `scene`; returns where this case's outputs go, for
+  /// CaseResult::images_dir ("" = nowhere).
+  virtual std::string reference(const Scene& scene, const SampleSet& samples,
+                                const ref::SampleEvaluation<double>& ev) = 0;
+  /// One evaluator's output, after it was compared.
+  virtual void evaluator(const Scene& scene, const SampleSet& samples,
+                         const ref::SampleEvaluation<double>& ev, const CaseTolerance& tol,
+                         const RenderOutput& out, const std::string& id) = 0;
+};
+
+struct CheckOptions {
+  CheckObserver* observer = nullptr;  // nullptr: nobody watches
+};
+
+/// What the check of one scene produced (beyond the report entry), for callers
+/// that need the raw data (tests, `explain`).
+struct CheckData {
+  SampleSet samples;
+  ref::SampleEvaluation<double> reference;
+  std::vector<std::pair<std::string, RenderOutput>> outputs;  // evaluator id -> output
+};
+
+/// Checks `scene` against `backends` (in order). Evaluators that are unavailable are
+/// reported as skip with the reason, those that cannot express the scene as n/a, and
+/// one that throws BackendError while rendering as fail with the error. Never prints.
+CaseResult checkScene(const Scene& scene, const std::vector<Backend*>& backends,
+                      const CheckOptions& options, CheckData* data = nullptr);
+
+
+}  // namespace glp

@@ -1,0 +1,769 @@
+// The stability analysis: reference self-agreement, empirical conditioning, bounds,
+// verdicts (model: stability.hpp).
+#include <algorithm>
+#include <atomic>
+#include <cfloat>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <random>
+#include <set>
+#include <thread>
+
+#include "judge/deviations.hpp"
+#include "core/errors.hpp"
+#include "reference/lighting.hpp"
+#include "gl/common_isolate.hpp"
+#include "tools/stability/stability.hpp"
+#include "tools/stability/stability_f24.hpp"
+#include "judge/tolerance.hpp"
+
+namespace glp::stability {
+
+using namespace constants;
+
+std::string verdictName(Verdict v) {
+  switch (v) {
+    case Verdict::Ok: return "ok";
+    case Verdict::IllConditioned: return "ill-conditioned";
+    case Verdict::Unstable: return "unstable";
+    case Verdict::NonFinite: return "non-finite";
+    case Verdict::Deviation: return "deviation";
+    case Verdict::Undefined: return "undefined";
+    case Verdict::Skip: return "skip";
+    case Verdict::NotApplicable: return "n/a";
+    case Verdict::Error: return "error";
+  }
+  return "?";
+}
+
+namespace {
+
+constexpr double u = kUnit;
+constexpr double kLn2 = 0.69314718055994530942;
+
+/// Rank for "worst of": ok < ill-conditioned < unstable < deviation < non-finite.
+int rank(Verdict v) {
+  switch (v) {
+    case Verdict::Ok: return 0;
+    case Verdict::IllConditioned: return 1;
+    case Verdict::Unstable: return 2;
+    case Verdict::Deviation: return 3;
+    case Verdict::NonFinite: return 4;
+    default: return -1;
+  }
+}
+Verdict worse(Verdict a, Verdict b) { return rank(b) > rank(a) ? b : a; }
+
+/// Relative error an implementation's pow(x, a) = exp2(a·log2 x) may have
+/// (tolerance.hpp's constants: llvmpipe's polynomials, GLSL's log2 and exp2).
+double powRel(double x, double a) {
+  using namespace tolerance_constants;
+  if (a == 0 || !(x > 0) || !std::isfinite(x)) return 0;
+  const double l = std::abs(std::log2(x));
+  const double log2_abs = (x >= 0.5 && x <= 2) ? kLog2Abs : kLog2Ulp * u * l;
+  return kPowPolyRel + kLn2 * a * log2_abs + kExp2Ulp * u * (1 + a * l);
+}
+
+// ---- perturbation ---------------------------------------------------------------------
+
+struct Perturber {
+  std::mt19937_64 rng;
+  int ulps = 1;
+  double operator()(double x, double hi = HUGE_VAL) {
+    if (x == 0 || !std::isfinite(x)) return x;
+    float f = float(x);
+    bool up = (rng() & 1) != 0;
+    if (f >= hi) up = false;  // stay in the legal range (cutoff 90, exponents 128)
+    for (int k = 0; k < ulps; ++k) {
+      const float g = std::nextafter(f, up ? INFINITY : -INFINITY);
+      if (double(g) > hi) break;
+      f = g;
+    }
+    return f;
+  }
+  dvec4 operator()(const dvec4& v) { return {(*this)(v.x), (*this)(v.y), (*this)(v.z), (*this)(v.w)}; }
+  dvec3 operator()(const dvec3& v) { return {(*this)(v.x), (*this)(v.y), (*this)(v.z)}; }
+  dmat4 operator()(const dmat4& m) {
+    dmat4 r;
+    for (int c = 0; c < 4; ++c)
+      for (int k = 0; k < 4; ++k) r[c][k] = (*this)(m[c][k]);
+    return r;
+  }
+  float f(float x) { return float((*this)(double(x))); }
+};
+
+struct Inputs {
+  LightingState state;
+  dmat4 eyeFromObject;
+  SampleSet samples;
+};
+
+/// Every non-zero float input moved by ±`ulps` ULPs (random signs). Zeros, w = 0,
+/// the cutoff 180 and the tiny triangles' corners stay as they are; a cutoff of 90 and
+/// exponents of 128 only move down (GL's ranges).
+Inputs perturbed(const Case& c, Perturber& p) {
+  Inputs in{c.scene.state, p(c.scene.eyeFromObject), c.samples};
+  LightingState& s = in.state;
+  for (Light& L : s.lights) {
+    if (!L.enabled) continue;
+    L.ambient = p(L.ambient);
+    L.diffuse = p(L.diffuse);
+    L.specular = p(L.specular);
+    L.position = p(L.position);
+    L.spot_direction = p(L.spot_direction);
+    L.spot_exponent = p(L.spot_exponent, 128);
+    if (L.spot_cutoff != 180) L.spot_cutoff = p(L.spot_cutoff, 90);
+    L.constant_attenuation = p(L.constant_attenuation);
+    L.linear_attenuation = p(L.linear_attenuation);
+    L.quadratic_attenuation = p(L.quadratic_attenuation);
+  }
+  for (Material* m : {&s.front, &s.back}) {
+    m->ambient = p(m->ambient);
+    m->diffuse = p(m->diffuse);
+    m->specular = p(m->specular);
+    m->emission = p(m->emission);
+    m->shininess = p(m->shininess, 128);
+  }
+  s.model.ambient = p(s.model.ambient);
+  s.eyeFromLight = p(s.eyeFromLight);
+  SampleSet& ss = in.samples;
+  for (size_t i = 0; i < ss.size(); ++i) {
+    for (int k = 0; k < 3; ++k) {
+      ss.pos_obj[k][i] = p.f(ss.pos_obj[k][i]);
+      ss.nrm_obj[k][i] = p.f(ss.nrm_obj[k][i]);
+    }
+    for (int k = 0; k < 4; ++k) ss.color[k][i] = p.f(ss.color[k][i]);
+  }
+  return in;
+}
+
+/// The state and samples with every colour input clamped to [0, 1] (the rule check
+/// "colours are clamped only after lighting").
+Inputs clampedColors(const Case& c) {
+  Inputs in{c.scene.state, c.scene.eyeFromObject, c.samples};
+  auto cl = [](dvec4 v) { return glm::clamp(v, dvec4(0.0), dvec4(1.0)); };
+  for (Light& L : in.state.lights) {
+    L.ambient = cl(L.ambient);
+    L.diffuse = cl(L.diffuse);
+    L.specular = cl(L.specular);
+  }
+  for (Material* m : {&in.state.front, &in.state.back}) {
+    m->ambient = cl(m->ambient);
+    m->diffuse = cl(m->diffuse);
+    m->specular = cl(m->specular);
+    m->emission = cl(m->emission);
+  }
+  in.state.model.ambient = cl(in.state.model.ambient);
+  for (auto& ch : in.samples.color)
+    for (float& v : ch) v = std::clamp(v, 0.0f, 1.0f);
+  return in;
+}
+
+uint64_t hashName(const std::string& s) {
+  uint64_t h = 1469598103934665603ull;
+  for (unsigned char ch : s) h = (h ^ ch) * 1099511628211ull;
+  return h;
+}
+
+int channelsOf(const TermId& t) { return t.kind == TermKind::Sum ? 4 : 3; }
+
+}  // namespace
+
+// ---- the per-case analysis -------------------------------------------------------------------
+
+enum RuleBits : uint8_t { kRuleShininess0 = 1, kRuleSpotExponent0 = 2 };
+
+std::shared_ptr<CaseAnalysis> analyze(const Case& c, int trials) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto a = std::make_shared<CaseAnalysis>();
+  const LightingState& st = c.scene.state;
+  const SampleSet& S = c.samples;
+  a->passes = makePasses(st);
+  a->d = ref::evaluateSamples<double>(st, c.scene.eyeFromObject, S, 1);
+  a->ld = ref::evaluateSamples<long double>(st, c.scene.eyeFromObject, S, 1);
+  const size_t T = a->d.terms.size(), n = S.size();
+  a->n = n;
+  for (size_t t = 0; t < T; ++t) {
+    const TermId& id = a->d.terms[t];
+    if (id.kind == c.focus && (c.focus == TermKind::Sum || id.light == c.focus_light)) a->focus = int(t);
+  }
+  if (a->focus < 0) a->focus = int(T) - 1;  // the Sum
+
+  // Undefined: the case says so, a light's inputs are unspecified, or the double
+  // reference itself is not finite (a division by zero, a non-finite input).
+  a->undefined.assign(T, std::vector<uint8_t>(n, 0));
+  for (size_t t = 0; t < T; ++t) {  // the Sum (last) also takes every term's undefinedness below
+    const TermId& id = a->d.terms[t];
+    const bool light_undef =
+        std::find(c.undefined_lights.begin(), c.undefined_lights.end(), id.light) != c.undefined_lights.end() ||
+        (id.kind == TermKind::Sum && !c.undefined_lights.empty());
+    for (size_t i = 0; i < n; ++i) {
+      bool u_ = light_undef || (i < c.notes.size() && c.notes[i].undefined);
+      for (int k = 0; k < channelsOf(id); ++k) u_ = u_ || !std::isfinite(a->d.values[t][4 * i + k]);
+      a->undefined[t][i] = u_ ? 1 : 0;
+    }
+  }
+  // A term built on an unspecified intermediate is unspecified even where the reference's
+  // comparisons swallowed the NaN (NaN > 0 is false, so f_i = 0 and the term is 0):
+  // n·VP (VP or n undefined) for the diffuse and specular terms, n·ĥ (h = 0) for the
+  // specular term where f_i = 1 could hold, −VP·ŝ (ŝ or VP undefined) for every term of
+  // a spot light.
+  {
+    std::vector<int> plan_index(kMaxLights, -1);
+    for (size_t l = 0; l < a->d.lights.size(); ++l) plan_index[size_t(a->d.lights[l])] = int(l);
+    for (size_t t = 0; t + 1 < T; ++t) {
+      const TermId& id = a->d.terms[t];
+      if (id.light < 0 || plan_index[size_t(id.light)] < 0) continue;
+      const size_t l = size_t(plan_index[size_t(id.light)]);
+      const bool spot = st.lights[size_t(id.light)].spot_cutoff != 180;
+      for (size_t i = 0; i < n; ++i) {
+        const double ndv = a->d.n_dot_vp[l][i];
+        bool u_ = spot && !std::isfinite(a->d.spot_cos[l][i]);
+        if (id.kind == TermKind::Diffuse || id.kind == TermKind::Specular) u_ = u_ || !std::isfinite(ndv);
+        if (id.kind == TermKind::Specular) u_ = u_ || (!(ndv <= 0) && !std::isfinite(a->d.n_dot_h[l][i]));
+        if (u_) a->undefined[t][i] = 1;
+      }
+    }
+  }
+  for (size_t t = 0; t + 1 < T; ++t)
+    for (size_t i = 0; i < n; ++i) a->undefined[T - 1][i] |= a->undefined[t][i];
+  // Peaks over defined values.
+  a->peak.assign(T, {0, 0, 0, 0});
+  for (size_t t = 0; t < T; ++t)
+    for (size_t i = 0; i < n; ++i)
+      if (!a->undefined[t][i])
+        for (int k = 0; k < 4; ++k) a->peak[t][k] = std::max(a->peak[t][k], std::abs(a->d.values[t][4 * i + k]));
+
+  // Steps on which double and long double disagree (per sample, any light).
+  a->flip.assign(n, 0);
+  for (size_t l = 0; l < a->d.lights.size(); ++l) {
+    const Light& L = st.lights[size_t(a->d.lights[l])];
+    const double ccd = ref::cosDegrees<double>(L.spot_cutoff);
+    const long double ccl = ref::cosDegrees<long double>(L.spot_cutoff);
+    for (size_t i = 0; i < n; ++i) {
+      const bool fd = a->d.n_dot_vp[l][i] > 0, fl = a->ld.n_dot_vp[l][i] > 0;
+      bool flip = fd != fl;
+      if (L.spot_cutoff != 180) flip = flip || ((a->d.spot_cos[l][i] >= ccd) != (a->ld.spot_cos[l][i] >= ccl));
+      if (flip) a->flip[i] = 1;
+    }
+  }
+
+  // The reference's self-agreement over defined, unflipped values.
+  ReferenceCheck& rc = a->refcheck;
+  for (size_t t = 0; t < T; ++t) {
+    const TermId& id = a->d.terms[t];
+    for (size_t i = 0; i < n; ++i) {
+      if (a->undefined[t][i]) {
+        rc.undefined += size_t(channelsOf(id));
+        continue;
+      }
+      if (a->flip[i]) continue;
+      for (int k = 0; k < channelsOf(id); ++k) {
+        const long double x = a->ld.values[t][4 * i + k];
+        const double y = a->d.values[t][4 * i + k];
+        if (!std::isfinite(double(x))) continue;
+        const long double den =
+            std::max({std::abs(x), (long double)(a->peak[t][size_t(k)] * 0x1p-30), (long double)FLT_MIN});
+        const double rel = double(std::abs((long double)y - x) / den);
+        if (i < c.notes.size() && c.notes[i].reference_limited) {
+          ++rc.limited;
+          rc.max_rel_diff_limited = std::max(rc.max_rel_diff_limited, rel);
+          continue;
+        }
+        ++rc.compared;
+        if (rel > rc.max_rel_diff) {
+          rc.max_rel_diff = rel;
+          rc.worst = id.label() + " sample " + std::to_string(i) + " channel " + std::to_string(k);
+        }
+      }
+    }
+  }
+  for (uint8_t f : a->flip) rc.step_flips += f;
+
+  // Perturbation trials.
+  std::vector<std::vector<double>> d1(T, std::vector<double>(4 * n, 0.0)), dk = d1, df = d1;
+  auto accumulate = [&](std::vector<std::vector<double>>& acc, const auto& ev) {
+    for (size_t t = 0; t < T; ++t)
+      for (size_t j = 0; j < 4 * n; ++j) {
+        const double r = a->d.values[t][j];
+        if (!std::isfinite(r)) continue;
+        const double v = double(ev.values[t][j]);
+        const double full = 2 * std::max(std::abs(r), a->peak[t][j % 4]);
+        const double dv = std::isfinite(v) ? std::abs(v - r) : full;
+        acc[t][j] = std::max(acc[t][j], dv);
+      }
+  };
+  Perturber p{std::mt19937_64(hashName(c.name)), 1};
+  accumulate(df, detail::evaluateF24(st, c.scene.eyeFromObject, S));
+  for (int k = 0; k < trials; ++k) {
+    p.ulps = 1;
+    Inputs in1 = perturbed(c, p);
+    accumulate(d1, ref::evaluateSamples<double>(in1.state, in1.eyeFromObject, in1.samples, 1));
+    accumulate(df, detail::evaluateF24(in1.state, in1.eyeFromObject, in1.samples, hashName(c.name) + uint64_t(k) + 1));
+    p.ulps = int(kBackwardUlps);
+    Inputs ink = perturbed(c, p);
+    accumulate(dk, ref::evaluateSamples<double>(ink.state, ink.eyeFromObject, ink.samples, 1));
+  }
+
+  // The pow allowance of every term at every sample.
+  std::vector<std::vector<double>> powa(T, std::vector<double>(4 * n, 0.0));
+  {
+    std::vector<int> plan_index(kMaxLights, -1);
+    for (size_t l = 0; l < a->d.lights.size(); ++l) plan_index[size_t(a->d.lights[l])] = int(l);
+    const size_t sum_t = T - 1;
+    for (size_t t = 0; t + 1 < T; ++t) {
+      const TermId& id = a->d.terms[t];
+      if (id.light < 0) continue;
+      const int l = plan_index[size_t(id.light)];
+      if (l < 0) continue;
+      const Light& L = st.lights[size_t(id.light)];
+      for (size_t i = 0; i < n; ++i) {
+        double rel = 0;
+        if (L.spot_cutoff != 180) rel += powRel(std::max(a->d.spot_cos[size_t(l)][i], 0.0), L.spot_exponent);
+        if (id.kind == TermKind::Specular) {
+          const bool back = st.model.two_side && !S.front_facing[i];
+          rel += powRel(std::max(a->d.n_dot_h[size_t(l)][i], 0.0), back ? st.back.shininess : st.front.shininess);
+        }
+        for (int k = 0; k < 3; ++k) {
+          const double r = a->d.values[t][4 * i + k];
+          if (!std::isfinite(r)) continue;
+          powa[t][4 * i + k] = rel * std::abs(r);
+          powa[sum_t][4 * i + k] += rel * std::abs(r);
+        }
+      }
+    }
+    // The Sum clamps (1-Lipschitz, into [0,1]): an allowance cannot exceed 1, and none is
+    // needed where the unclamped sum lies beyond [0,1] by more than the allowance.
+    if (st.clamp_color)
+      for (size_t i = 0; i < n; ++i)
+        for (int k = 0; k < 3; ++k) {
+          double unclamped = 0;
+          for (size_t t = 0; t + 1 < T; ++t) unclamped += a->d.values[t][4 * i + size_t(k)];
+          double& al = powa[sum_t][4 * i + size_t(k)];
+          if (unclamped - al > 1 || unclamped + al < 0) al = 0;
+          al = std::min(al, 1.0);
+        }
+  }
+
+  // Steps (the tolerance model's ambiguity) and the rules that apply.
+  a->step.assign(T, std::vector<uint8_t>(n, 0));
+  try {
+    const CaseTolerance tol = deriveTolerances(c.scene, S, a->d);
+    for (size_t t = 0; t < T && t < tol.ambiguous.size(); ++t)
+      for (size_t i = 0; i < n; ++i)
+        a->step[t][i] = (tol.ambiguous[t][i] & (kNearSpecularStep | kNearSpotCutoff)) ? 1 : 0;
+  } catch (const std::exception&) {
+    // No tolerance model for this case (e.g. non-finite inputs): no step allowance.
+  }
+  a->rule.assign(T, std::vector<uint8_t>(n, 0));
+  {
+    std::vector<int> plan_index(kMaxLights, -1);
+    for (size_t l = 0; l < a->d.lights.size(); ++l) plan_index[size_t(a->d.lights[l])] = int(l);
+    for (size_t t = 0; t + 1 < T; ++t) {
+      const TermId& id = a->d.terms[t];
+      if (id.light < 0 || plan_index[size_t(id.light)] < 0) continue;
+      const size_t l = size_t(plan_index[size_t(id.light)]);
+      const Light& L = st.lights[size_t(id.light)];
+      const double cc = ref::cosDegrees<double>(L.spot_cutoff);
+      for (size_t i = 0; i < n; ++i) {
+        if (a->step[t][i] || a->flip[i]) continue;
+        const bool back = st.model.two_side && !S.front_facing[i];
+        const double shin = back ? st.back.shininess : st.front.shininess;
+        uint8_t bits = 0;
+        if (id.kind == TermKind::Specular && shin == 0 && a->d.n_dot_vp[l][i] > 1e-6) bits |= kRuleShininess0;
+        if (L.spot_cutoff != 180 && L.spot_exponent == 0 && a->d.spot_cos[l][i] > cc + 1e-6) bits |= kRuleSpotExponent0;
+        a->rule[t][i] |= bits;
+        a->rule[T - 1][i] |= bits;
+      }
+    }
+  }
+  if (c.color_rule) {
+    const Inputs cl = clampedColors(c);
+    const auto ev = ref::evaluateSamples<double>(cl.state, cl.eyeFromObject, cl.samples, 1);
+    a->alt = ev.values;
+  }
+
+  // Bounds and condition numbers.
+  a->bound.assign(T, std::vector<double>(4 * n, 0.0));
+  a->bound_wc = a->kappa = a->bound;
+  for (size_t t = 0; t < T; ++t) {
+    for (size_t j = 0; j < 4 * n; ++j) {
+      const int k = int(j % 4);
+      const double r = a->d.values[t][j];
+      if (!std::isfinite(r)) continue;
+      const double ar = std::abs(r);
+      const double floor_ = kFloorUlps * double(FLT_MIN);
+      const double pw = powa[t][j];
+      a->bound_wc[t][j] = kWellConditioned * u * ar + pw + floor_;
+      a->bound[t][j] = std::max({kBackwardUlps * d1[t][j], dk[t][j], kFloatTrialFactor * df[t][j], kMinRelative * u * ar}) +
+                       pw + floor_;
+      const double scale = std::max({ar, a->peak[t][size_t(k)] * 0x1p-20, double(FLT_MIN)});
+      a->kappa[t][j] = d1[t][j] / (2 * u * scale);
+    }
+  }
+  // How far the double reference is from long double, against the bound.
+  for (size_t t = 0; t < T; ++t)
+    for (size_t i = 0; i < n; ++i) {
+      if (a->undefined[t][i] || a->flip[i]) continue;
+      for (int k = 0; k < channelsOf(a->d.terms[t]); ++k) {
+        const size_t j = 4 * i + size_t(k);
+        const double diff = double(std::abs((long double)a->d.values[t][j] - a->ld.values[t][j]));
+        const double b = std::max(a->bound[t][j], a->bound_wc[t][j]);
+        if (std::isfinite(diff) && b > 0) rc.max_diff_over_bound = std::max(rc.max_diff_over_bound, diff / b);
+      }
+    }
+  a->analysis_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return a;
+}
+
+ReferenceCheck referenceCheck(const CaseAnalysis& a) { return a.refcheck; }
+
+// ---- judging one evaluator ---------------------------------------------------------------------
+
+EvaluatorResult judge(const Case& c, const CaseAnalysis& a, const RenderOutput& out, const std::string& id,
+                      EvaluatorKind kind) {
+  EvaluatorResult r;
+  r.id = id;
+  r.renderer = out.renderer;
+  r.setup_ms = out.setup_ms;
+  r.render_ms = out.render_ms;
+  const size_t T = a.d.terms.size(), n = a.n;
+  r.sample_verdict.assign(n, Verdict::Undefined);
+  r.sample_error.assign(n, 0.0);
+  r.sample_value.assign(n, {0, 0, 0, 0});
+  if (out.passes.size() != T) {
+    r.verdict = Verdict::Error;
+    r.reason = "rendered " + std::to_string(out.passes.size()) + " passes, expected " + std::to_string(T);
+    return r;
+  }
+  for (size_t t = 0; t < T; ++t)
+    if (out.passes[t].size() != 4 * n) {
+      r.verdict = Verdict::Error;
+      r.reason = "pass " + std::to_string(t) + " holds " + std::to_string(out.passes[t].size()) + " floats, expected " +
+                 std::to_string(4 * n);
+      return r;
+    }
+  std::set<std::string> devs;
+  bool any_defined = false;
+  Verdict overall = Verdict::Ok;
+  std::vector<uint8_t> sample_defined(n, 0);
+  std::vector<Verdict> sample_worst(n, Verdict::Ok);
+  struct Value {
+    Verdict v = Verdict::Ok;
+    double err = 0;
+    bool defined = false, alt_match = false, distinguishing = false;
+  };
+  std::vector<Value> vals(4 * n);
+  for (size_t t = 0; t < T; ++t) {
+    const TermId& tid = a.d.terms[t];
+    EvaluatorResult::Term term;
+    term.label = tid.label();
+    bool term_defined = false;
+    Verdict tv = Verdict::Ok;
+    // Pass 1: every value on its own.
+    for (size_t i = 0; i < n; ++i) {
+      for (int k = 0; k < channelsOf(tid); ++k) {
+        const size_t j = 4 * i + size_t(k);
+        Value& val = vals[j];
+        val = Value{};
+        const double v = out.passes[t][j];
+        const double ref = a.d.values[t][j];
+        if (a.undefined[t][i]) {
+          val.v = Verdict::Undefined;
+          ++r.counts[size_t(Verdict::Undefined)];
+          if (std::isnan(v)) ++r.undefined_nan;
+          else if (std::isinf(v)) ++r.undefined_inf;
+          else ++r.undefined_finite;
+          continue;
+        }
+        val.defined = term_defined = true;
+        sample_defined[i] = 1;
+        const float fr = float(ref);  // ±Inf when the truth exceeds the float range
+        const double beff = std::max(a.bound[t][j], a.bound_wc[t][j]);
+        if (!a.alt.empty() && std::isfinite(a.alt[t][j])) {
+          const double tol = std::max(beff, 1e-6 * std::abs(a.alt[t][j]));
+          val.distinguishing = std::abs(a.alt[t][j] - ref) > tol;
+          val.alt_match = std::isfinite(v) && std::abs(v - a.alt[t][j]) <= tol;
+        }
+        if (!std::isfinite(v)) {
+          if (std::isinf(fr) && double(v) == double(fr)) {
+            val.err = 0;  // overflow expected: the truth is beyond FLT_MAX
+          } else {
+            val.v = Verdict::NonFinite;
+            if (std::isnan(v)) { ++r.nan; ++term.nan; }
+            else { ++r.inf; ++term.inf; }
+          }
+        } else if (std::isinf(fr)) {
+          val.err = HUGE_VAL;
+          val.v = Verdict::Unstable;
+        } else {
+          val.err = std::abs(v - ref);
+          if (val.err <= a.bound_wc[t][j]) val.v = Verdict::Ok;
+          else if (val.err <= a.bound[t][j]) val.v = Verdict::IllConditioned;
+          else if (a.rule[t][i] & kRuleShininess0) {
+            val.v = Verdict::Deviation;
+            devs.insert("x^0 = 1 with shininess 0 (0^0 = 1 where n.h <= 0; GL 2.1 section 2.1.1)");
+          } else if (a.rule[t][i] & kRuleSpotExponent0) {
+            val.v = Verdict::Deviation;
+            devs.insert("x^0 = 1 for the spot factor with spot exponent 0 (GL 2.1 section 2.1.1)");
+          } else if (a.step[t][i] && val.err <= a.bound[t][j] + 2 * a.peak[t][size_t(k)]) {
+            val.v = Verdict::IllConditioned;  // on a step: either side is legal
+          } else {
+            val.v = Verdict::Unstable;
+          }
+          if (std::isfinite(val.err)) {
+            r.max_abs_error = std::max(r.max_abs_error, val.err);
+            term.max_abs_error = std::max(term.max_abs_error, val.err);
+          }
+          const double ratio = beff > 0 ? val.err / beff : (val.err > 0 ? HUGE_VAL : 0);
+          r.max_error_over_bound = std::max(r.max_error_over_bound, ratio);
+          term.max_error_over_bound = std::max(term.max_error_over_bound, ratio);
+        }
+      }
+    }
+    // Pass 2: "colours are clamped only after lighting" is broken when the clamped-input
+    // model explains every failing value of the term and every value where the two differ.
+    if (!a.alt.empty()) {
+      bool any_unstable = false, consistent = true;
+      for (size_t i = 0; i < n; ++i)
+        for (int k = 0; k < channelsOf(tid); ++k) {
+          const Value& val = vals[4 * i + size_t(k)];
+          if (!val.defined) continue;
+          if (val.v == Verdict::Unstable) {
+            any_unstable = true;
+            consistent = consistent && val.alt_match;
+          }
+          if (val.distinguishing) consistent = consistent && val.alt_match;
+        }
+      if (any_unstable && consistent) {
+        for (size_t i = 0; i < n; ++i)
+          for (int k = 0; k < channelsOf(tid); ++k) {
+            Value& val = vals[4 * i + size_t(k)];
+            if (val.defined && val.v == Verdict::Unstable) val.v = Verdict::Deviation;
+          }
+        devs.insert("colours clamped to [0,1] before lighting (GL 2.1: colours are unrestricted, clamped after lighting)");
+      }
+    }
+    // Pass 3: a known, named deviation (the core check's rules) that explains every
+    // deviating and unstable value of the term names them, and its unstable values
+    // become deviations.
+    {
+      std::vector<FailingValue> failing;
+      for (size_t i = 0; i < n; ++i)
+        for (int k = 0; k < channelsOf(tid); ++k) {
+          const size_t j = 4 * i + size_t(k);
+          const Value& val = vals[j];
+          if (!val.defined || !(val.v == Verdict::Deviation || val.v == Verdict::Unstable)) continue;
+          failing.push_back({i, k, double(out.passes[t][j]), a.d.values[t][j], std::max(a.bound[t][j], a.bound_wc[t][j])});
+        }
+      const std::string name = explainDeviation(c.scene, c.samples, a.d, t, failing, id, kind);
+      if (!name.empty()) {
+        for (size_t i = 0; i < n; ++i)
+          for (int k = 0; k < channelsOf(tid); ++k) {
+            Value& val = vals[4 * i + size_t(k)];
+            if (val.defined && val.v == Verdict::Unstable) val.v = Verdict::Deviation;
+          }
+        if (std::find(r.deviation_names.begin(), r.deviation_names.end(), name) == r.deviation_names.end())
+          r.deviation_names.push_back(name);
+      }
+    }
+    // Aggregate.
+    for (size_t i = 0; i < n; ++i) {
+      for (int k = 0; k < channelsOf(tid); ++k) {
+        const Value& val = vals[4 * i + size_t(k)];
+        if (!val.defined) continue;
+        ++r.counts[size_t(val.v)];
+        tv = worse(tv, val.v);
+        sample_worst[i] = worse(sample_worst[i], val.v);
+        if (int(t) == a.focus) {
+          double& se = r.sample_error[i];
+          if (val.v == Verdict::NonFinite) se = std::numeric_limits<double>::quiet_NaN();
+          else if (!std::isnan(se)) se = std::max(se, val.err);
+        }
+      }
+      if (int(t) == a.focus)
+        for (int k = 0; k < 4; ++k) r.sample_value[i][size_t(k)] = out.passes[t][4 * i + size_t(k)];
+    }
+    term.verdict = term_defined ? tv : Verdict::Undefined;
+    if (term_defined) {
+      any_defined = true;
+      overall = worse(overall, tv);
+    }
+    r.terms.push_back(term);
+  }
+  for (size_t i = 0; i < n; ++i) r.sample_verdict[i] = sample_defined[i] ? sample_worst[i] : Verdict::Undefined;
+  r.verdict = any_defined ? overall : Verdict::Undefined;
+  r.deviations.assign(devs.begin(), devs.end());
+  return r;
+}
+
+// ---- running the catalogue -------------------------------------------------------------------------
+
+namespace {
+
+/// Runs f(0..count-1) on `jobs` threads.
+template <class F> void parallelFor(size_t count, unsigned jobs, F&& f) {
+  jobs = gl::forkSafeThreads(jobs);  // 1 in sanitized builds (kForkUnsafeAllocator)
+  jobs = std::max(1u, std::min<unsigned>(jobs, unsigned(std::max<size_t>(count, 1))));
+  std::atomic<size_t> next{0};
+  auto worker = [&] {
+    for (size_t k; (k = next.fetch_add(1)) < count;) f(k);
+  };
+  if (jobs == 1) {
+    worker();
+    return;
+  }
+  std::vector<std::thread> pool;
+  for (unsigned j = 0; j < jobs; ++j) pool.emplace_back(worker);
+  for (auto& th : pool) th.join();
+}
+
+CaseResult summarize(const Case& c, const CaseAnalysis& a) {
+  CaseResult cr;
+  cr.name = c.name;
+  cr.group = c.group;
+  cr.description = c.description;
+  cr.axis = c.axis;
+  cr.axis_log = c.axis_log;
+  cr.scene_file = c.scene_file;
+  cr.samples = c.samples.size();
+  cr.notes = c.notes;
+  cr.notes_text = c.notes_text;
+  cr.reference = a.refcheck;
+  cr.analysis_ms = a.analysis_ms;
+  for (const TermId& t : a.d.terms) cr.terms.push_back(t.label());
+  const size_t T = a.d.terms.size(), n = a.n;
+  cr.term_bound_max.assign(T, 0.0);
+  for (size_t t = 0; t < T; ++t)
+    for (size_t i = 0; i < n; ++i) {
+      if (a.undefined[t][i]) continue;
+      for (int k = 0; k < channelsOf(a.d.terms[t]); ++k)
+        cr.term_bound_max[t] = std::max(cr.term_bound_max[t], std::max(a.bound[t][4 * i + size_t(k)], a.bound_wc[t][4 * i + size_t(k)]));
+      for (int k = 0; k < channelsOf(a.d.terms[t]); ++k) {
+        const size_t j = 4 * i + size_t(k);
+        const double r = std::abs(a.d.values[t][j]);
+        if (r >= a.peak[t][size_t(k)] * 0x1p-10 && r > 0) {
+          cr.kappa_max = std::max(cr.kappa_max, a.kappa[t][j]);
+          cr.bound_max_rel = std::max(cr.bound_max_rel, a.bound[t][j] / r);
+        }
+        cr.bound_max_abs = std::max(cr.bound_max_abs, a.bound[t][j]);
+      }
+    }
+  const size_t f = size_t(a.focus);
+  cr.sample_ref.resize(n);
+  cr.sample_kappa.assign(n, 0);
+  cr.sample_bound.assign(n, 0);
+  cr.sample_bound_wc.assign(n, 0);
+  cr.sample_undefined.assign(n, 0);
+  for (size_t i = 0; i < n; ++i) {
+    cr.sample_undefined[i] = a.undefined[f][i];
+    cr.undefined_samples += a.undefined[f][i];
+    for (int k = 0; k < 4; ++k) cr.sample_ref[i][size_t(k)] = a.d.values[f][4 * i + size_t(k)];
+    for (int k = 0; k < channelsOf(a.d.terms[f]); ++k) {
+      const size_t j = 4 * i + size_t(k);
+      cr.sample_kappa[i] = std::max(cr.sample_kappa[i], a.kappa[f][j]);
+      cr.sample_bound[i] = std::max(cr.sample_bound[i], std::max(a.bound[f][j], a.bound_wc[f][j]));
+      cr.sample_bound_wc[i] = std::max(cr.sample_bound_wc[i], a.bound_wc[f][j]);
+    }
+  }
+  if (!c.per_light_axis.empty()) {
+    for (size_t k = 0; k < c.per_light_axis.size(); ++k) {
+      int idx = -1;
+      for (size_t t = 0; t < T; ++t)
+        if (a.d.terms[t].kind == c.focus && a.d.terms[t].light == int(k)) idx = int(t);
+      cr.per_light_axis.push_back(c.per_light_axis[k]);
+      cr.per_light_index.push_back(idx);
+    }
+  }
+  return cr;
+}
+
+}  // namespace
+
+std::vector<CaseResult> runCatalogue(const std::vector<Case>& cases, const std::vector<Backend*>& backends,
+                                     const Options& options) {
+  std::mutex mu;
+  size_t done = 0;
+  auto progress = [&](const std::string& what) {
+    if (!options.progress) return;
+    std::lock_guard<std::mutex> lock(mu);
+    options.progress(what);
+  };
+  // 1. Which evaluators can run here (each probe is one isolated child).
+  std::vector<std::optional<std::string>> unavailable(backends.size());
+  parallelFor(backends.size(), options.jobs, [&](size_t k) {
+    try {
+      unavailable[k] = backends[k]->unavailableReason();
+    } catch (const std::exception& e) {
+      unavailable[k] = std::string(e.what());
+    }
+    progress("probed " + backends[k]->id());
+  });
+  // 2. The analyses (CPU only; no child processes meanwhile).
+  std::vector<std::shared_ptr<CaseAnalysis>> analyses(cases.size());
+  parallelFor(cases.size(), options.jobs, [&](size_t k) {
+    analyses[k] = analyze(cases[k], options.trials);
+    progress("analysed " + cases[k].name);
+  });
+  // 3. The renders.
+  struct Job {
+    size_t c, b;
+  };
+  std::vector<Job> jobs;
+  for (size_t c = 0; c < cases.size(); ++c)
+    for (size_t b = 0; b < backends.size(); ++b)
+      if (!unavailable[b] && !backends[b]->notApplicable(cases[c].scene)) jobs.push_back({c, b});
+  std::vector<std::optional<RenderOutput>> outputs(cases.size() * backends.size());
+  std::vector<std::string> errors(cases.size() * backends.size());
+  std::vector<uint8_t> skipped(cases.size() * backends.size(), 0);
+  parallelFor(jobs.size(), options.jobs, [&](size_t k) {
+    const Job& j = jobs[k];
+    const size_t slot = j.c * backends.size() + j.b;
+    try {
+      outputs[slot] = backends[j.b]->render(cases[j.c].scene, cases[j.c].samples, analyses[j.c]->passes);
+    } catch (const BackendUnavailable& e) {
+      skipped[slot] = 1;
+      errors[slot] = e.what();
+    } catch (const std::exception& e) {
+      errors[slot] = e.what();
+    }
+    size_t d;
+    {
+      std::lock_guard<std::mutex> lock(mu);
+      d = ++done;
+    }
+    progress("[" + std::to_string(d) + "/" + std::to_string(jobs.size()) + "] " + cases[j.c].name + " " +
+             backends[j.b]->id());
+  });
+  // 4. Verdicts.
+  std::vector<CaseResult> results;
+  for (size_t c = 0; c < cases.size(); ++c) {
+    CaseResult cr = summarize(cases[c], *analyses[c]);
+    for (size_t b = 0; b < backends.size(); ++b) {
+      const size_t slot = c * backends.size() + b;
+      EvaluatorResult er;
+      er.id = backends[b]->id();
+      er.description = backends[b]->description();
+      if (unavailable[b]) {
+        er.verdict = Verdict::Skip;
+        er.reason = *unavailable[b];
+      } else if (auto why = backends[b]->notApplicable(cases[c].scene)) {
+        er.verdict = Verdict::NotApplicable;
+        er.reason = *why;
+      } else if (outputs[slot]) {
+        er = judge(cases[c], *analyses[c], *outputs[slot], er.id, backends[b]->kind());
+        er.description = backends[b]->description();
+      } else {
+        er.verdict = skipped[slot] ? Verdict::Skip : Verdict::Error;
+        er.reason = errors[slot];
+      }
+      cr.evaluators.push_back(std::move(er));
+    }
+    results.push_back(std::move(cr));
+  }
+  return results;
+}
+
+}  // namespace glp::stability

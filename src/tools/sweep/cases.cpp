@@ -1,0 +1,247 @@
+#include "tools/sweep/cases.hpp"
+
+#include <fnmatch.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "core/errors.hpp"
+
+namespace glp::cases {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string readText(const std::string& path, const std::string& what) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw InputError(path, "", "cannot read the " + what);
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+/// A mesh file path relative to the scene file becomes absolute, so the case can be
+/// parsed (and its reproducer written) anywhere. The folder is the one parseScene reads
+/// meshes from (sceneDirectory: "." for a bare file name, whose parent path is empty).
+void absoluteMeshPath(json& scene, const fs::path& scene_file) {
+  auto m = scene.find("mesh");
+  if (m == scene.end() || !m->is_object()) return;
+  auto p = m->find("path");
+  if (p == m->end() || !p->is_string()) return;
+  const fs::path given = p->get<std::string>();
+  if (given.empty() || !given.is_relative()) return;  // an empty path is refused, with its place, by parseScene
+  std::error_code ec;
+  const fs::path dir = fs::absolute(sceneDirectory(scene_file.string()), ec);
+  if (ec) throw InputError(scene_file.string(), "/mesh/path", "cannot resolve the mesh path against the current directory: " + ec.message());
+  *p = (dir / given).lexically_normal().string();
+}
+
+void addSceneFile(const fs::path& file, const std::string& prefix, bool skip_non_scenes, std::vector<Case>& out,
+                  std::set<std::string>& names) {
+  const std::string text = readText(file.string(), "scene file");
+  json root;
+  try {
+    root = json::parse(text);
+  } catch (const json::exception& e) {
+    throw InputError(file.string(), "", std::string("not valid JSON: ") + e.what());
+  }
+  // Mesh files (scenes/bunny.json) sit beside the scenes: a scene has a "mesh".
+  if (skip_non_scenes && (!root.is_object() || !root.contains("mesh"))) return;
+  if (!root.is_object()) throw InputError(file.string(), "", "a scene file holds a JSON object");
+  std::string base = prefix + "." + nameComponent(file.stem().string());
+  for (int k = 2; names.count(base); ++k) base = prefix + "." + nameComponent(file.stem().string()) + "_" + std::to_string(k);
+  auto add = [&](std::string name, json scene) {
+    absoluteMeshPath(scene, file);
+    names.insert(name);
+    out.push_back(Case{std::move(name), std::move(scene), file.string()});
+  };
+  auto variants = root.find("variants");
+  if (variants == root.end() || !variants->is_array()) {
+    add(base, root);
+    return;
+  }
+  json plain = root;
+  plain.erase("variants");
+  for (const json& v : *variants) {
+    if (!v.is_object() || !v.contains("name") || !v["name"].is_string())
+      throw InputError(file.string(), "/variants", "every variant needs a \"name\"");
+    json patch = v;
+    const std::string vname = patch["name"];
+    patch.erase("name");
+    json merged = plain;
+    merged.merge_patch(patch);  // as parseScene merges variants (RFC 7396)
+    add(base + "." + nameComponent(vname), merged);
+  }
+}
+
+std::vector<std::string> defaultCorpusDirs() {
+  return {(fs::path(GLP_SOURCE_DIR) / "tests" / "scenes").string(), (fs::path(GLP_SOURCE_DIR) / "scenes").string()};
+}
+
+bool matchesAny(const std::string& name, const std::vector<std::string>& globs) {
+  for (const std::string& g : globs)
+    if (fnmatch(g.c_str(), name.c_str(), 0) == 0) return true;
+  return false;
+}
+
+std::string trim(const std::string& s) {
+  const size_t a = s.find_first_not_of(" \t\r"), b = s.find_last_not_of(" \t\r");
+  return a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
+}
+
+}  // namespace
+
+std::string nameComponent(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    const char l = char(std::tolower(static_cast<unsigned char>(c)));
+    out += (std::isalnum(static_cast<unsigned char>(l)) || l == '_' || l == '-') ? l : '_';
+  }
+  return out.empty() ? "_" : out;
+}
+
+std::string groupOf(const std::string& name, int depth) {
+  // The components before the last one, at most `depth` of them.
+  size_t end = std::string::npos;
+  for (size_t pos = 0, d = 0; d < size_t(std::max(depth, 1)); ++d) {
+    const size_t dot = name.find('.', pos);
+    if (dot == std::string::npos) break;
+    end = dot;
+    pos = dot + 1;
+  }
+  if (end == std::string::npos) return name;
+  // Never the whole name: a leaf's group is at most its parent.
+  const size_t last = name.rfind('.');
+  return name.substr(0, std::min(end, last));
+}
+
+std::vector<Case> buildCatalogue(const CatalogueOptions& o) {
+  std::vector<Case> out;
+  if (o.corpus) {
+    std::set<std::string> names;
+    for (const std::string& dir : o.corpus_dirs.empty() ? defaultCorpusDirs() : o.corpus_dirs) {
+      std::error_code ec;
+      if (!fs::is_directory(dir, ec)) throw InputError(dir, "", "scene corpus directory not found");
+      std::vector<fs::path> files;
+      // The error_code forms: an unreadable folder is bad input, not a filesystem_error.
+      fs::directory_iterator it(dir, ec), end;
+      for (; !ec && it != end; it.increment(ec)) {
+        std::error_code entry_ec;
+        if (it->is_regular_file(entry_ec) && it->path().extension() == ".json") files.push_back(it->path());
+      }
+      if (ec) throw InputError(dir, "", "cannot list the scene corpus directory: " + ec.message());
+      std::sort(files.begin(), files.end());
+      for (const fs::path& f : files) addSceneFile(f, "corpus", true, out, names);
+    }
+  }
+  if (o.families) {
+    const std::vector<Feature>& fs = features();
+    const std::vector<int> baseline(fs.size(), 0);
+    out.push_back(Case{"lighting.baseline", generatedScene(baseline, o.image), ""});
+    for (size_t k = 0; k < fs.size(); ++k)
+      for (size_t l = 1; l < fs[k].levels.size(); ++l) {
+        out.push_back(Case{"lighting." + fs[k].name + "." + fs[k].levels[l].name,
+                           generatedScene(oneFeatureLevels(k, l), o.image), ""});
+      }
+    // The spot cone's edge crossing a plane, at exponents whose factor jumps from 1,
+    // cos^1 and cos^128 of the cutoff to 0 there (docs/lighting-facts.md §7).
+    for (int e : {0, 1, 128}) {
+      json s = generatedScene(baseline, o.image);
+      s["mesh"] = {{"type", "plane"}, {"level", 6}, {"colors", "position"}};
+      s["lights"] = json::array({{{"ambient", {0.1, 0.1, 0.1, 1}},
+                                  {"diffuse", {1, 1, 1, 1}},
+                                  {"specular", {1, 1, 1, 1}},
+                                  {"position", {0.1, 0.0, 2.0, 1}},
+                                  {"spot_direction", {0.0, 0.05, -1.0}},
+                                  {"spot_cutoff", 20},
+                                  {"spot_exponent", e}}});
+      out.push_back(Case{"lighting.spot.cutoff_edge.exp" + std::to_string(e), s, ""});
+    }
+    // A plane seen from behind, lit from the far side, shininess 0: n.VP > 0 >= n.h at
+    // every sample, where 0^0 = 1 matters (docs/lighting-facts.md §6, the first bug class).
+    {
+      std::vector<int> lv = baseline;
+      for (size_t k = 0; k < fs.size(); ++k)
+        for (size_t l = 0; l < fs[k].levels.size(); ++l)
+          if ((fs[k].name == "geometry" && fs[k].levels[l].name == "plane_back") ||
+              (fs[k].name == "shininess" && fs[k].levels[l].name == "s0"))
+            lv[k] = int(l);
+      json s = generatedScene(lv, o.image);
+      for (json& light : s["lights"]) light["position"][2] = -light["position"][2].get<double>();  // to the far side
+      out.push_back(Case{"lighting.shininess.s0_backlit", s, ""});
+    }
+    std::vector<int> counts;
+    for (const Feature& ft : fs) counts.push_back(int(ft.levels.size()));
+    const std::vector<std::vector<int>> rows = pairwiseRows(counts);
+    for (size_t r = 0; r < rows.size(); ++r) {
+      char num[32];
+      std::snprintf(num, sizeof num, "%03zu", r);
+      out.push_back(Case{std::string("pairwise.") + num, generatedScene(rows[r], o.image), ""});
+    }
+  }
+  if (o.random > 0)
+    for (Case& c : randomCases(o.seed, o.random, o.image)) out.push_back(std::move(c));
+  return out;
+}
+
+std::vector<Case> sceneFileCases(const std::vector<std::string>& paths, const std::string& prefix) {
+  std::vector<Case> out;
+  std::set<std::string> names;
+  for (const std::string& p : paths) addSceneFile(p, prefix, false, out, names);
+  return out;
+}
+
+Scene materialize(const Case& c) {
+  // The path names the case in messages and places relative mesh paths (none are
+  // left: they were made absolute) and the "bunny" lookup next to the origin.
+  const std::string path = c.origin.empty() ? c.name + ".json" : c.origin;
+  std::vector<Scene> scenes;
+  try {
+    scenes = parseScene(c.scene.dump(), path);
+  } catch (const InputError& e) {
+    throw InputError(c.name, e.where, e.reason + (c.origin.empty() ? "" : " (from " + c.origin + ")"));
+  }
+  if (scenes.size() != 1) throw InputError(c.name, "", "a case must hold exactly one scene");
+  scenes[0].name = c.name;
+  return std::move(scenes[0]);
+}
+
+std::vector<Case> selectCases(std::vector<Case> all, const std::vector<std::string>& include,
+                              const std::vector<std::string>& exclude, const std::string& list_file) {
+  std::vector<std::string> listed;
+  if (!list_file.empty()) {
+    std::istringstream in(readText(list_file, "case list"));
+    std::string line;
+    while (std::getline(in, line)) {
+      const size_t hash = line.find('#');
+      if (hash != std::string::npos) line.resize(hash);
+      line = trim(line);
+      if (line.empty()) continue;
+      bool any = false;
+      for (const Case& c : all) any = any || fnmatch(line.c_str(), c.name.c_str(), 0) == 0;
+      if (!any) throw InputError(list_file, line, "names no case (see `glparity list`)");
+      listed.push_back(line);
+    }
+  }
+  std::vector<Case> out;
+  for (Case& c : all) {
+    const bool in = (include.empty() && list_file.empty()) || matchesAny(c.name, include) || matchesAny(c.name, listed);
+    if (in && !matchesAny(c.name, exclude)) out.push_back(std::move(c));
+  }
+  return out;
+}
+
+std::vector<Case> shardCases(const std::vector<Case>& cases, size_t index, size_t count) {
+  if (count == 0 || index >= count)
+    throw InputError("--shard", std::to_string(index) + "/" + std::to_string(count),
+                     "the shard index must be in [0, count) and the count at least 1");
+  std::vector<Case> out;
+  for (size_t i = index; i < cases.size(); i += count) out.push_back(cases[i]);
+  return out;
+}
+
+}  // namespace glp::cases

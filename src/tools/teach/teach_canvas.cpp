@@ -1,0 +1,177 @@
+#include "tools/teach/teach_canvas.hpp"
+
+#include <unistd.h>
+
+#include <OpenImageIO/imagebufalgo.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+
+#include "core/errors.hpp"
+#include "report/images.hpp"
+
+namespace glp::teach {
+
+namespace fs = std::filesystem;
+
+std::string labelFont() {
+  const char* env = std::getenv("GLP_FONT");
+  const std::string path = env && *env ? env : "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec))
+    throw InputError(path, "", "the label font is missing (Debian: apt install fonts-dejavu-core, or set GLP_FONT "
+                               "to a .ttf file); OpenImageIO's default font is not shipped by Debian");
+  return path;
+}
+
+Canvas::Canvas(int width, int height, Rgb background)
+    : width_(width), height_(height), font_(labelFont()),
+      buf_(OIIO::ImageSpec(width, height, 3, OIIO::TypeDesc::FLOAT)) {
+  OIIO::ImageBufAlgo::fill(buf_, {background[0], background[1], background[2]});
+}
+
+void Canvas::fill(int x, int y, int w, int h, Rgb color) {
+  OIIO::ImageBufAlgo::fill(buf_, {color[0], color[1], color[2]}, OIIO::ROI(x, x + w, y, y + h, 0, 1, 0, 3));
+}
+
+void Canvas::image(int x, int y, int w, int h, const std::vector<float>& rgb) {
+  OIIO::ImageSpec spec(w, h, 3, OIIO::TypeDesc::FLOAT);
+  std::vector<float> clamped(rgb.size());
+  std::transform(rgb.begin(), rgb.end(), clamped.begin(),
+                 [](float v) { return std::isnan(v) ? 0.f : std::clamp(v, 0.f, 1.f); });
+  OIIO::ImageBuf src(spec, clamped.data());
+  OIIO::ImageBufAlgo::paste(buf_, x, y, 0, 0, src);
+}
+
+std::string asciiLabel(const std::string& t) {
+  // OpenImageIO 2.4's render_text draws bytes, not UTF-8 code points.
+  static const std::pair<const char*, const char*> kFold[] = {
+      {"§", "sec. "}, {"×", "x"}, {"−", "-"}, {"≈", "~"}, {"≥", ">="}, {"≤", "<="}, {"·", "."}, {"ĥ", "h"},
+      {"⊙", "(.)"}, {"²", "^2"}, {"⁻¹", "^-1"}, {"—", "-"}, {"–", "-"}, {"‖", "|"}, {"…", "..."}};
+  std::string r = t;
+  for (auto [from, to] : kFold)
+    for (size_t p = r.find(from); p != std::string::npos; p = r.find(from, p + std::char_traits<char>::length(to)))
+      r.replace(p, std::char_traits<char>::length(from), to);
+  for (char& ch : r)
+    if (static_cast<unsigned char>(ch) >= 0x80) ch = '?';
+  return r;
+}
+
+void Canvas::text(int x, int y, const std::string& t_in, int size, Rgb color) {
+  if (t_in.empty()) return;
+  const std::string t = asciiLabel(t_in);
+  const float col[3] = {color[0], color[1], color[2]};
+  if (!OIIO::ImageBufAlgo::render_text(buf_, x, y + int(std::lround(size * 0.8)), t, size, font_, col))
+    throw InputError(font_, "", "cannot draw text with this font: " + buf_.geterror());
+}
+
+int Canvas::textFitted(int x, int y, int max_width, const std::string& t, int size, Rgb color) {
+  int s = size;
+  while (s > 10 && textWidth(t, s) > max_width) --s;
+  text(x, y, t, s, color);
+  return s;
+}
+
+int Canvas::textWidth(const std::string& t, int size) const {
+  const OIIO::ROI r = OIIO::ImageBufAlgo::text_size(asciiLabel(t), size, font_);
+  return r.defined() ? r.width() : int(t.size()) * size / 2;
+}
+
+int Canvas::textWrapped(int x, int y, int max_width, const std::string& t, int size, Rgb color) {
+  std::istringstream words(t);
+  std::string word, line;
+  int dy = 0;
+  const int step = int(std::lround(size * 1.25));
+  while (words >> word) {
+    const std::string trial = line.empty() ? word : line + " " + word;
+    if (!line.empty() && textWidth(trial, size) > max_width) {
+      text(x, y + dy, line, size, color);
+      dy += step;
+      line = word;
+    } else {
+      line = trial;
+    }
+  }
+  if (!line.empty()) {
+    text(x, y + dy, line, size, color);
+    dy += step;
+  }
+  return dy;
+}
+
+void Canvas::writePng(const std::string& path) const {
+  static std::atomic<unsigned> counter{0};
+  const fs::path target(path);
+  std::error_code ec;
+  if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
+  if (ec) throw InputError(target.parent_path().string(), "", "cannot create directory: " + ec.message());
+  const fs::path tmp = target.parent_path() / ("." + target.stem().string() + ".tmp" + std::to_string(::getpid()) +
+                                               "_" + std::to_string(counter++) + ".png");
+  if (!buf_.write(tmp.string(), OIIO::TypeDesc::UINT8)) {
+    fs::remove(tmp, ec);
+    throw InputError(path, "", "cannot write image: " + buf_.geterror());
+  }
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    std::error_code ec2;
+    fs::remove(tmp, ec2);
+    throw InputError(path, "", "cannot rename the temporary file into place: " + ec.message());
+  }
+}
+
+std::vector<float> samplesImage(const SampleSet& s, const std::vector<double>& values, Rgb background) {
+  const size_t w = size_t(s.width), h = size_t(s.height);
+  std::vector<float> img(3 * w * h);
+  for (size_t p = 0; p < w * h; ++p)
+    for (int c = 0; c < 3; ++c) img[3 * p + size_t(c)] = background[size_t(c)];
+  for (size_t i = 0; i < s.size(); ++i) {
+    if (s.px[i] < 0 || s.py[i] < 0 || s.px[i] >= s.width || s.py[i] >= s.height) continue;
+    const size_t p = size_t(s.height - 1 - s.py[i]) * w + size_t(s.px[i]);  // upright: GL row 0 is the bottom
+    for (int c = 0; c < 3; ++c) img[3 * p + size_t(c)] = float(values[4 * i + size_t(c)]);
+  }
+  return img;
+}
+
+int drawErrorScale(Canvas& c, int x, int y, int w, Rgb no_sample) {
+  const int bar_h = 18, font = 13;
+  y += c.textWrapped(x, y, w, "error heat map: e = |evaluator - reference| / tolerance, the largest over RGB and over the terms", font);
+  // Half the bar for e in [0,1] (linear), half for [1,10] (log10), as heatColor maps them.
+  auto eAt = [&](double u) { return u <= 0.5 ? 2 * u : std::pow(10.0, 2 * (u - 0.5)); };
+  std::vector<float> bar(size_t(3 * w * bar_h));
+  for (int px = 0; px < w; ++px) {
+    const auto col = heatColor(eAt((px + 0.5) / w));
+    for (int py = 0; py < bar_h; ++py)
+      for (int k = 0; k < 3; ++k) bar[size_t(3 * (py * w + px) + k)] = col[size_t(k)];
+  }
+  c.image(x, y, w, bar_h, bar);
+  y += bar_h + 2;
+  const std::pair<double, const char*> ticks[] = {{0, "0"}, {0.25, "0.5"}, {0.5, "1 = tolerance"}, {0.75, "3.2"}, {1.0, "≥ 10"}};
+  for (auto [u, label] : ticks) {
+    const int tx = x + int(u * (w - 1));
+    c.fill(tx, y - 2, 1, 5, {0, 0, 0});
+    const int tw = c.textWidth(label, font);
+    c.text(std::clamp(tx - tw / 2, x, x + w - tw), y + 4, label, font);
+  }
+  y += 24;
+  const std::pair<Rgb, const char*> swatches[] = {
+      {{1, 0, 1}, "NaN/Inf where the reference is finite"},
+      {{0, 0, 1}, "excluded: near a step of the equation"},
+      {no_sample, "no sample"}};
+  int sx = x;
+  for (auto& [col, label] : swatches) {
+    if (sx > x && sx + 18 + c.textWidth(label, font) > x + w) {
+      sx = x;
+      y += 20;
+    }
+    c.fill(sx, y, 14, 14, col);
+    c.text(sx + 18, y, label, font);
+    sx += 18 + c.textWidth(label, font) + 14;
+  }
+  return y + 20;
+}
+
+}  // namespace glp::teach
