@@ -6,7 +6,7 @@
 // (SSE2 everywhere, AVX2 where the CPU has it: the double and float kernels are
 // compiled twice and picked at load time). Every operation is the one evaluate()
 // performs, in the same order and precision, and no multiply-add is fused, so the
-// results are bit-identical to calling evaluate() per sample (tests/unit/test_timing.cpp
+// results are bit-identical to calling evaluate() per sample (tests/unit/tools/timing/test_timing.cpp
 // checks it on the whole scene corpus and on random and special inputs). Only pow
 // stays a scalar libm call per sample, as in evaluate(). The blocks are shared out to
 // a pool of worker threads that lives as long as the process.

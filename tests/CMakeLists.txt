@@ -1,12 +1,15 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
-file(GLOB GLP_TEST_SOURCES CONFIGURE_DEPENDS unit/*.cpp)
+# The tests mirror the source folders (unit/judge/ tests src/judge/, ...); the helpers
+# shared by several (cli_run.hpp, gl_skip.hpp, test_sweep_util.hpp) sit in unit/.
+file(GLOB_RECURSE GLP_TEST_SOURCES CONFIGURE_DEPENDS unit/*.cpp)
 add_executable(glparity_tests ${GLP_TEST_SOURCES})
 target_link_libraries(glparity_tests PRIVATE ${GLP_TOOL_LIBS} GTest::gtest GTest::gtest_main)
 target_compile_definitions(glparity_tests PRIVATE
   GLP_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   GLP_CLI_PATH="$<TARGET_FILE:glparity>")
-target_include_directories(glparity_tests PRIVATE ${PROJECT_BINARY_DIR}/generated)  # glsl_sources.hpp
+target_include_directories(glparity_tests PRIVATE ${PROJECT_BINARY_DIR}/generated  # glsl_sources.hpp
+                           ${CMAKE_CURRENT_SOURCE_DIR}/unit)                 # the shared test helpers
 add_dependencies(glparity_tests glparity)
 gtest_discover_tests(glparity_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
@@ -32,7 +35,8 @@ find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
   add_test(NAME Pinned.RunAndSweepOutputs
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/.ci/pinned.py check ${PROJECT_BINARY_DIR})
-  set_tests_properties(Pinned.RunAndSweepOutputs PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+  # The longest test (minutes): started first, so that it does not run alone at the end.
+  set_tests_properties(Pinned.RunAndSweepOutputs PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 COST 10000)
 endif()
 
 # The layer rules (docs/architecture.md): every include points down, no evaluator kind

@@ -25,6 +25,12 @@ std::string outcomeName(Outcome o);
 /// The outcome outcomeName() spells `text`; nullopt for any other text.
 std::optional<Outcome> parseOutcome(std::string_view text);
 
+/// Whether the outcome is a failure: fail, crash or timeout (a known deviation is
+/// judged apart: it fails unless allowed).
+inline bool isFailure(Outcome o) {
+  return o == Outcome::Fail || o == Outcome::Crash || o == Outcome::Timeout;
+}
+
 /// Whether values were compared (pass, fail, deviation).
 inline bool wasCompared(Outcome o) {
   return o == Outcome::Pass || o == Outcome::Fail || o == Outcome::Deviation;

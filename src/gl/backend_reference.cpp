@@ -21,7 +21,7 @@ template <class T> class ReferenceBackend final : public Backend {
     using clock = std::chrono::steady_clock;
     const auto t0 = clock::now();
     // The equation is evaluated term by term directly from the full state; by
-    // linearity this equals rendering each pass (tests/unit/test_terms.cpp checks it).
+    // linearity this equals rendering each pass (tests/unit/reference/test_terms.cpp checks it).
     const ref::SampleEvaluation<T> ev =
         ref::evaluateSamples<T>(scene.state, scene.eyeFromObject, samples);
     RenderOutput out;

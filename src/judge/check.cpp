@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "judge/deviations.hpp"
+#include "judge/evaluate.hpp"
 #include "judge/tolerance.hpp"
 
 namespace glp {
@@ -35,48 +36,31 @@ CaseResult checkScene(const Scene& scene, const std::vector<Backend*>& backends,
     BackendStatus bs;
     bs.id = b->id();
     bs.kind = b->kind();
-    std::optional<Outcome> render_failed;  // crash / timeout / fail of the render itself
     bs.description = b->description();
     std::vector<TermComparison> results;
-    if (auto why = b->notApplicable(scene)) {
-      bs.available = true;
-      bs.reason = *why;
-      results = notCompared(d.reference, tol, bs.id, Outcome::NotApplicable, *why);
+    Attempt<RenderOutput> at =
+        attemptRender<RenderOutput>(*b, scene, [&] { return b->render(scene, d.samples, passes); });
+    bs.available = at.outcome != Outcome::Skip;
+    if (at.rendered()) {
+      RenderOutput& out = *at.output;
+      bs.renderer = out.renderer;
+      bs.version = out.version;
+      bs.setup_ms = out.setup_ms;
+      bs.render_ms = out.render_ms;
+      bs.readback_ms = out.readback_ms;
+      results = compareEvaluator(scene, d.samples, d.reference, tol, out, bs.id);
+      classifyDeviations(scene, d.samples, d.reference, tol, out, bs.id, bs.kind, results);
+      if (options.observer) options.observer->evaluator(scene, d.samples, d.reference, tol, out, bs.id);
+      bs.status = overallStatus(results, bs.id);
+      d.outputs.emplace_back(bs.id, std::move(out));
     } else {
-      // No probe before the render (a probe creates a context of its own in a child, as
-      // costly as the render's): an evaluator that cannot run here throws
-      // BackendUnavailable from render(), and a render that fails otherwise is probed
-      // then, so that one which cannot make a context here is still a skip.
-      bs.available = true;
-      try {
-        RenderOutput out = b->render(scene, d.samples, passes);
-        bs.renderer = out.renderer;
-        bs.version = out.version;
-        bs.setup_ms = out.setup_ms;
-        bs.render_ms = out.render_ms;
-        bs.readback_ms = out.readback_ms;
-        results = compareEvaluator(scene, d.samples, d.reference, tol, out, bs.id);
-        classifyDeviations(scene, d.samples, d.reference, tol, out, bs.id, bs.kind, results);
-        if (options.observer)
-          options.observer->evaluator(scene, d.samples, d.reference, tol, out, bs.id);
-        d.outputs.emplace_back(bs.id, std::move(out));
-      } catch (const BackendUnavailable& e) {
-        bs.available = false;
-        bs.reason = e.what();
-        results = notCompared(d.reference, tol, bs.id, Outcome::Skip, e.what());
-      } catch (const BackendError& e) {
-        if (auto why = b->unavailableReason()) {
-          bs.available = false;
-          bs.reason = *why;
-          results = notCompared(d.reference, tol, bs.id, Outcome::Skip, *why);
-        } else {
-          bs.reason = e.what();
-          render_failed = e.outcome;
-          results = notCompared(d.reference, tol, bs.id, Outcome::Fail, e.what());
-        }
-      }
+      bs.reason = at.reason;
+      // The terms of a render that failed, crashed or hung are failures; the evaluator's
+      // status says which.
+      const bool failed = at.outcome != Outcome::Skip && at.outcome != Outcome::NotApplicable;
+      results = notCompared(d.reference, tol, bs.id, failed ? Outcome::Fail : at.outcome, at.reason);
+      bs.status = at.outcome;
     }
-    bs.status = render_failed ? *render_failed : overallStatus(results, bs.id);
     cr.backends.push_back(std::move(bs));
     for (auto& r : results) cr.results.push_back(std::move(r));
   }

@@ -9,6 +9,7 @@
 #include <map>
 #include <sstream>
 
+#include "judge/evaluate.hpp"
 #include "reference/lighting.hpp"
 #include "reference/samples.hpp"
 
@@ -585,25 +586,16 @@ MeshCaseResult checkSceneMesh(const Scene& scene, const std::vector<Backend*>& b
     return mc;
   };
   for (Backend* b : backends) {
-    if (auto why = b->notApplicable(scene)) {
-      cr.evaluators.push_back(notCompared(b, Outcome::NotApplicable, *why));
+    Attempt<MeshRenderOutput> at =
+        attemptRender<MeshRenderOutput>(*b, scene, [&] { return b->renderMesh(scene, passes); });
+    if (!at.rendered()) {
+      cr.evaluators.push_back(notCompared(b, at.outcome, at.reason));
       continue;
     }
-    if (auto why = b->unavailableReason()) {
-      cr.evaluators.push_back(notCompared(b, Outcome::Skip, *why));
-      continue;
-    }
-    try {
-      MeshRenderOutput out = b->renderMesh(scene, passes);
-      MeshComparison mc = compareMesh(ref, out, b->id());
-      mc.description = b->description();
-      cr.evaluators.push_back(std::move(mc));
-      d.outputs.emplace_back(b->id(), std::move(out));
-    } catch (const BackendUnavailable& e) {
-      cr.evaluators.push_back(notCompared(b, Outcome::Skip, e.what()));
-    } catch (const BackendError& e) {
-      cr.evaluators.push_back(notCompared(b, Outcome::Fail, e.what()));
-    }
+    MeshComparison mc = compareMesh(ref, *at.output, b->id());
+    mc.description = b->description();
+    cr.evaluators.push_back(std::move(mc));
+    d.outputs.emplace_back(b->id(), std::move(*at.output));
   }
   return cr;
 }
@@ -612,7 +604,7 @@ Outcome meshOverallOutcome(const std::vector<MeshCaseResult>& cases) {
   bool any_pass = false;
   for (const auto& c : cases)
     for (const auto& e : c.evaluators) {
-      if (e.status == Outcome::Fail) return Outcome::Fail;
+      if (isFailure(e.status)) return Outcome::Fail;
       any_pass = any_pass || e.status == Outcome::Pass;
     }
   return any_pass ? Outcome::Pass : Outcome::Skip;

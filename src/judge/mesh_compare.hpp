@@ -196,9 +196,10 @@ struct MeshCheckData {
   std::vector<std::pair<std::string, MeshRenderOutput>> outputs;  // evaluator id -> output
 };
 
-/// Checks `scene` in mesh mode against `backends` (in order): n/a when the backend
-/// cannot express the scene, skip when unavailable or without a mesh mode
-/// (BackendUnavailable), fail when rendering throws BackendError. Never prints.
+/// Checks `scene` in mesh mode against `backends` (in order), each through
+/// attemptRender (judge/evaluate.hpp): n/a when the backend cannot express the scene,
+/// skip when unavailable or without a mesh mode, fail / crash / timeout when rendering
+/// throws BackendError. Never prints.
 MeshCaseResult checkSceneMesh(const Scene& scene, const std::vector<Backend*>& backends,
                               MeshCheckData* data = nullptr);
 

@@ -16,6 +16,7 @@
 #include "reference/lighting.hpp"
 #include "gl/common_isolate.hpp"
 #include "tools/stability/stability.hpp"
+#include "judge/evaluate.hpp"
 #include "tools/stability/stability_f24.hpp"
 #include "judge/tolerance.hpp"
 
@@ -722,11 +723,16 @@ std::vector<CaseResult> runCatalogue(const std::vector<Case>& cases, const std::
     const Job& j = jobs[k];
     const size_t slot = j.c * backends.size() + j.b;
     try {
-      outputs[slot] = backends[j.b]->render(cases[j.c].scene, cases[j.c].samples, analyses[j.c]->passes);
-    } catch (const BackendUnavailable& e) {
-      skipped[slot] = 1;
-      errors[slot] = e.what();
-    } catch (const std::exception& e) {
+      Backend& b = *backends[j.b];
+      Attempt<RenderOutput> at = attemptRender<RenderOutput>(
+          b, cases[j.c].scene, [&] { return b.render(cases[j.c].scene, cases[j.c].samples, analyses[j.c]->passes); });
+      if (at.rendered()) {
+        outputs[slot] = std::move(*at.output);
+      } else {
+        skipped[slot] = at.outcome == Outcome::Skip;
+        errors[slot] = at.reason;
+      }
+    } catch (const std::exception& e) {  // anything else the render throws is an error of this case
       errors[slot] = e.what();
     }
     size_t d;

@@ -5,6 +5,7 @@
 
 #include "reference/evaluate_samples.hpp"
 #include "reference/lighting.hpp"
+#include "judge/evaluate.hpp"
 #include "judge/mesh_compare.hpp"
 #include "tools/teach/teach_common.hpp"
 #include "judge/tolerance.hpp"
@@ -237,29 +238,23 @@ void addEvaluators(Explanation& e, const Scene& scene, const SampleSet& samples,
   for (Backend* b : backends) {
     EvaluatorAtPixel ep;
     ep.id = b->id();
-    if (auto why = b->notApplicable(scene)) {
-      ep.status = "n/a";
-      ep.reason = *why;
-    } else if (auto why2 = b->unavailableReason()) {
-      ep.status = "unavailable";
-      ep.reason = *why2;
-    } else {
-      try {
-        const RenderOutput out = b->render(scene, one, passes);
-        if (out.passes.size() != e.terms.size()) throw BackendError(ep.id, "returned " + std::to_string(out.passes.size()) + " passes for " + std::to_string(e.terms.size()) + " terms");
-        for (const auto& p : out.passes) {
-          std::array<double, 4> val{};
-          for (int c = 0; c < 4; ++c) val[size_t(c)] = p.size() >= 4 ? double(p[size_t(c)]) : NAN;
-          ep.terms.push_back(val);
-        }
-        ep.status = "rendered";
-      } catch (const BackendUnavailable& x) {
-        ep.status = "unavailable";
-        ep.reason = x.what();
-      } catch (const BackendError& x) {
-        ep.status = "failed";
-        ep.reason = x.what();
+    Attempt<RenderOutput> at = attemptRender<RenderOutput>(*b, scene, [&] { return b->render(scene, one, passes); });
+    if (at.rendered() && at.output->passes.size() != e.terms.size()) {
+      at.outcome = Outcome::Fail;
+      at.reason = ep.id + ": returned " + std::to_string(at.output->passes.size()) + " passes for " +
+                  std::to_string(e.terms.size()) + " terms";
+      at.output.reset();
+    }
+    if (at.rendered()) {
+      for (const auto& p : at.output->passes) {
+        std::array<double, 4> val{};
+        for (int c = 0; c < 4; ++c) val[size_t(c)] = p.size() >= 4 ? double(p[size_t(c)]) : NAN;
+        ep.terms.push_back(val);
       }
+      ep.status = "rendered";
+    } else {
+      ep.status = at.outcome == Outcome::NotApplicable ? "n/a" : at.outcome == Outcome::Skip ? "unavailable" : "failed";
+      ep.reason = at.reason;
     }
     e.evaluators.push_back(std::move(ep));
   }

@@ -16,6 +16,7 @@
 #include "gl/backend_fixed.hpp"
 #include "gl/backend_glsl.hpp"
 #include "judge/compare.hpp"
+#include "judge/evaluate.hpp"
 #include "core/errors.hpp"
 #include "reference/evaluate_samples_detail.hpp"
 #include "judge/mesh_compare.hpp"
@@ -152,24 +153,20 @@ VariantResult referenceVariant(const std::string& name, const std::string& preci
   return v;
 }
 
-/// Renders once in timing mode (warm-up and repeated frames in the same context) and
-/// fills `v`'s status and timings; false when the evaluator was skipped or failed
-/// (status and reason set).
+/// Renders once in timing mode (warm-up and repeated frames in the same context), through
+/// the one evaluator step (judge/evaluate.hpp), and fills `v`'s status and timings; false
+/// when the evaluator was n/a, skipped or failed (status and reason set).
 template <class Output, class Render>
-bool timedRender(Backend& b, const TimingOptions& o, VariantResult& v, Output& out, Render render) {
+bool timedRender(Backend& b, const Scene& scene, const TimingOptions& o, VariantResult& v, Output& out, Render render) {
   b.setTimeout(o.timeout_s);
   b.setTiming(o.warmup, std::max(1, o.repeats));
-  try {
-    out = render();
-  } catch (const BackendUnavailable& e) {
-    v.status = "skip";
-    v.reason = e.what();
-    return false;
-  } catch (const BackendError& e) {
-    v.status = "error";
-    v.reason = e.what();
+  Attempt<Output> at = attemptRender<Output>(b, scene, render);
+  if (!at.rendered()) {
+    v.status = at.outcome == Outcome::Skip ? "skip" : at.outcome == Outcome::NotApplicable ? "n/a" : "error";
+    v.reason = at.reason;
     return false;
   }
+  out = std::move(*at.output);
   v.status = "ok";
   v.renderer = out.renderer;
   v.setup_ms = out.setup_ms;
@@ -190,18 +187,8 @@ VariantResult glVariant(Backend& b, const CaseRef& r, const TimingOptions& o) {
   v.samples = r.samples.size();
   v.passes = r.passes.size();
   v.error_against = "double reference";
-  if (auto why = b.notApplicable(r.scene)) {
-    v.status = "n/a";
-    v.reason = *why;
-    return v;
-  }
-  if (auto why = b.unavailableReason()) {
-    v.status = "skip";
-    v.reason = *why;
-    return v;
-  }
   RenderOutput out;
-  if (!timedRender(b, o, v, out, [&] { return b.render(r.scene, r.samples, r.passes); })) return v;
+  if (!timedRender(b, r.scene, o, v, out, [&] { return b.render(r.scene, r.samples, r.passes); })) return v;
   if (out.passes.size() != r.ev.terms.size()) {
     v.status = "error";
     v.reason = "returned " + std::to_string(out.passes.size()) + " passes for " +
@@ -227,18 +214,8 @@ VariantResult meshVariant(Backend& b, const Scene& scene, const MeshReference& m
   v.triangles = scene.mesh.triangles.size();
   v.passes = passes.size();
   v.error_against = "per-pixel reference";
-  if (auto why = b.notApplicable(scene)) {
-    v.status = "n/a";
-    v.reason = *why;
-    return v;
-  }
-  if (auto why = b.unavailableReason()) {
-    v.status = "skip";
-    v.reason = *why;
-    return v;
-  }
   MeshRenderOutput out;
-  if (!timedRender(b, o, v, out, [&] { return b.renderMesh(scene, passes); })) return v;
+  if (!timedRender(b, scene, o, v, out, [&] { return b.renderMesh(scene, passes); })) return v;
   const MeshComparison mc = compareMesh(mref, out, b.id());
   v.parity = outcomeName(mc.status);
   for (const MeshTermComparison& tc : mc.terms) {

@@ -4,7 +4,7 @@
 // at least one case on a term of the kind its bug changes, with no known deviation to
 // explain it, while correct.vert (the same emulator without a bug) and the clean
 // glsl-vertex-llvmpipe fail none. A bug class that only a hand-picked --include finds
-// (tests/unit/test_sweep_user_glsl.cpp, test_planted_bugs.cpp) would go unseen by a
+// (tests/unit/tools/sweep/test_sweep_user_glsl.cpp, test_planted_bugs.cpp) would go unseen by a
 // plain `glparity sweep`; this test keeps the default case set honest about that.
 //
 // All evaluators run through the library's runSweep (no reductions, no images, no
