@@ -9,6 +9,7 @@
 #include <map>
 #include <sstream>
 
+#include "core/format.hpp"
 #include "judge/evaluate.hpp"
 #include "reference/lighting.hpp"
 #include "reference/samples.hpp"
@@ -392,13 +393,6 @@ void addError(MeshErrorStats& s, double& sum2, double value, double reference, d
   }
 }
 
-std::string fmt(double v, const char* f = "%.3g") {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char b[48];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
 
 }  // namespace
 
@@ -512,8 +506,8 @@ MeshComparison compareMesh(const MeshReference& ref, const MeshRenderOutput& out
       tc.status = Outcome::Fail;
       tc.reason = std::to_string(e.over) + " values over tolerance against the " + mc.judged_against +
                   " reference; worst at (" + std::to_string(e.worst_x) + ", " + std::to_string(e.worst_y) + ") " +
-                  std::string(1, "RGBA"[e.worst_channel]) + ": " + fmt(e.worst_value, "%.9g") + " vs " +
-                  fmt(e.worst_reference, "%.9g") + " (tolerance " + fmt(e.worst_tolerance) + ")";
+                  std::string(1, "RGBA"[e.worst_channel]) + ": " + fmt::formatted(e.worst_value, "%.9g") + " vs " +
+                  fmt::formatted(e.worst_reference, "%.9g") + " (tolerance " + fmt::formatted(e.worst_tolerance) + ")";
     }
     any_fail = any_fail || tc.status == Outcome::Fail;
     mc.terms.push_back(std::move(tc));

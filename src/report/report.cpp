@@ -1,5 +1,6 @@
 #include "report/report.hpp"
 #include "report/json_number.hpp"
+#include "core/format.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -12,13 +13,7 @@ namespace {
 
 using nlohmann::json;
 
-std::string num(double v, const char* f = "%.3g") {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char b[48];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
+std::string num(double v, const char* f = "%.3g") { return fmt::formatted(v, f); }
 
 const char* kChannelNames = "RGBA";
 
