@@ -29,9 +29,8 @@ enum class EvaluatorKind {
 /// "reference", "fixed-function", "glsl", "user-glsl".
 std::string kindName(EvaluatorKind k);
 
-struct RenderOutput {
-  /// passes[p] holds 4 floats (RGBA) per sample, in SampleSet order.
-  std::vector<std::vector<float>> passes;
+/// What every render reports besides its pixels, in samples and mesh mode alike.
+struct RenderStats {
   std::string renderer;      // GL_RENDERER (or "reference double" ...)
   std::string version;       // GL_VERSION / shading language version, if any
   double setup_ms = 0;       // context creation, state, shader compile
@@ -45,8 +44,14 @@ struct RenderOutput {
   int programs_compiled = 0; // programs compiled (GLSL: passes share one per state key)
 };
 
+/// Samples mode (Backend::render).
+struct RenderOutput : RenderStats {
+  /// passes[p] holds 4 floats (RGBA) per sample, in SampleSet order.
+  std::vector<std::vector<float>> passes;
+};
+
 /// Mesh mode (see Backend::renderMesh): whole images of the scene's real triangles.
-struct MeshRenderOutput {
+struct MeshRenderOutput : RenderStats {
   /// passes[p] holds 4 floats (RGBA) per pixel, width*height pixels, GL row order
   /// (row 0 = bottom), in the order of the passes given.
   std::vector<std::vector<float>> passes;
@@ -59,13 +64,6 @@ struct MeshRenderOutput {
   /// normal and colour (glsl-fragment). Mesh mode judges it against the reference of
   /// the same kind.
   bool per_fragment = false;
-  std::string renderer;
-  std::string version;
-  double setup_ms = 0, render_ms = 0, readback_ms = 0;
-  // Timing mode, as in RenderOutput:
-  std::vector<double> frame_draw_ms, frame_readback_ms;
-  double context_ms = 0, compile_ms = 0;
-  int programs_compiled = 0;
 };
 
 class Backend {

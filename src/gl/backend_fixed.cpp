@@ -13,6 +13,7 @@
 #include "gl/common_draw.hpp"
 #include "gl/common_isolate.hpp"
 #include "gl/common_mesh.hpp"
+#include "gl/common_passes.hpp"
 #include "gl/common_worker.hpp"
 #include "core/errors.hpp"
 
@@ -228,116 +229,143 @@ std::optional<std::string> FixedFunctionBackend::unavailableReason() {
   return *unavailable_;
 }
 
-RenderOutput FixedFunctionBackend::render(const Scene& scene, const SampleSet& samples,
-                                          const std::vector<Pass>& passes) {
-  const size_t n = samples.size();
-  const Platform p = platform_;
-  const std::string driver = driver_;
-  auto body = [&](gl::ChildOutput& out) {
-    const auto t_setup = clock_type::now();
-    auto ctx = makeContext(p, driver, device_, scene.width, scene.height);
-    out.context_ms = msSince(t_setup);
-    const Api& g = ctx->api();
-    out.renderer = ctx->renderer();
-    out.version = ctx->version();
-    checkGl(g, "context creation");
-    const gl::SampleTriangles tris = gl::buildSampleTriangles(samples, false);
-    std::optional<gl::SampleTriangles> black;  // built only when a pass needs it
-    std::vector<float> rgba(size_t(scene.width) * size_t(scene.height) * 4);
-    g.Disable(GL_DEPTH_TEST);
-    g.Disable(GL_CULL_FACE);
-    g.Disable(GL_BLEND);
-    g.ShadeModel(GL_FLAT);
-    if (g.ProvokingVertex) g.ProvokingVertex(GL_LAST_VERTEX_CONVENTION);
-    g.PixelStorei(GL_PACK_ALIGNMENT, 1);
-    g.ClearColor(0, 0, 0, 0);
-    g.EnableClientState(GL_VERTEX_ARRAY);
-    g.EnableClientState(GL_NORMAL_ARRAY);
-    g.EnableClientState(GL_COLOR_ARRAY);
-    checkGl(g, "fixed state setup");
-    out.setup_ms += msSince(t_setup);
+namespace {
 
-    for (size_t k = 0; k < passes.size(); ++k) {
-      const Pass& pass = passes[k];
-      const std::string label = "pass " + std::to_string(k) + " (" + pass.term.label() + ")";
-      const auto t0 = clock_type::now();
-      loadMatrix(g, GL_PROJECTION, scene.clipFromEye);
-      setLightingState(g, pass.state, pass.clamp);
-      loadMatrix(g, GL_MODELVIEW, scene.eyeFromObject);
-      beforeDraw(g, scene, pass);
-      const gl::SampleTriangles* t = &tris;
-      if (pass.zero_vertex_color) {
-        if (!black) black = gl::buildSampleTriangles(samples, true);
-        t = &*black;
-      }
-      g.VertexPointer(3, GL_FLOAT, 0, t->position.data());
-      g.NormalPointer(GL_FLOAT, 0, t->normal.data());
-      g.ColorPointer(4, GL_FLOAT, 0, t->color.data());
-      checkGl(g, "lighting state setup of " + label);
-      out.setup_ms += msSince(t0);
+/// The vertices one render draws, as client arrays: the samples' tiny triangles, or the
+/// scene's mesh with its indices.
+struct VertexSet {
+  std::vector<float> position, normal, color;
+  std::vector<uint32_t> indices;
+  bool indexed = false;  // mesh mode
+  GLsizei vertex_count = 0;
+};
 
-      const auto t1 = clock_type::now();
-      g.Clear(GL_COLOR_BUFFER_BIT);
-      g.DrawArrays(GL_TRIANGLES, 0, GLsizei(t->vertexCount()));
-      g.Finish();
-      checkGl(g, "glDrawArrays of " + label);
-      out.render_ms += msSince(t1);
+VertexSet vertexSet(const Scene& scene, const SampleSet* samples, bool zero_vertex_color) {
+  VertexSet v;
+  if (samples) {
+    gl::SampleTriangles t = gl::buildSampleTriangles(*samples, zero_vertex_color);
+    v.vertex_count = GLsizei(t.vertexCount());
+    v.position = std::move(t.position);
+    v.normal = std::move(t.normal);
+    v.color = std::move(t.color);
+  } else {
+    gl::MeshArrays m = gl::buildMeshArrays(scene.mesh, zero_vertex_color);
+    v.vertex_count = GLsizei(m.vertexCount());
+    v.position = std::move(m.position);
+    v.normal = std::move(m.normal);
+    v.color = std::move(m.color);
+    v.indices = std::move(m.indices);
+    v.indexed = true;
+  }
+  return v;
+}
 
-      const auto t2 = clock_type::now();
-      g.ReadPixels(0, 0, scene.width, scene.height, GL_RGBA, GL_FLOAT, rgba.data());
-      checkGl(g, "glReadPixels of " + label);
-      gl::extractSamples(rgba.data(), rgba.size(), scene.width, scene.height, samples,
-                         out.data + k * n * 4);
-      out.readback_ms += msSince(t2);
+void pointAt(const Api& g, const VertexSet& v) {
+  g.VertexPointer(3, GL_FLOAT, 0, v.position.data());
+  g.NormalPointer(GL_FLOAT, 0, v.normal.data());
+  g.ColorPointer(4, GL_FLOAT, 0, v.color.data());
+}
+
+void drawVertices(const Api& g, const VertexSet& v) {
+  if (v.indexed) g.DrawElements(GL_TRIANGLES, GLsizei(v.indices.size()), GL_UNSIGNED_INT, v.indices.data());
+  else g.DrawArrays(GL_TRIANGLES, 0, v.vertex_count);
+}
+
+}  // namespace
+
+void FixedFunctionBackend::drawPasses(gl::ChildOutput& out, const Scene& scene, const SampleSet* samples,
+                                      const std::vector<Pass>& passes) const {
+  const auto t_setup = clock_type::now();
+  auto ctx = makeContext(platform_, driver_, device_, scene.width, scene.height);
+  out.context_ms = msSince(t_setup);
+  const Api& g = ctx->api();
+  out.renderer = ctx->renderer();
+  out.version = ctx->version();
+  checkGl(g, "context creation");
+  gl::PassTarget target(g, scene, samples, id());
+  const bool mesh = target.mesh();
+  const VertexSet vertices = vertexSet(scene, samples, false);
+  std::optional<VertexSet> black;  // built only when a pass needs it
+  g.Disable(GL_CULL_FACE);
+  g.Disable(GL_BLEND);
+  // Samples: every vertex of a tiny triangle carries the sample, the last provokes.
+  g.ShadeModel(mesh ? GL_SMOOTH : GL_FLAT);
+  if (!mesh && g.ProvokingVertex) g.ProvokingVertex(GL_LAST_VERTEX_CONVENTION);
+  g.PixelStorei(GL_PACK_ALIGNMENT, 1);
+  g.ClearColor(0, 0, 0, 0);
+  g.EnableClientState(GL_VERTEX_ARRAY);
+  g.EnableClientState(GL_NORMAL_ARRAY);
+  g.EnableClientState(GL_COLOR_ARRAY);
+  checkGl(g, mesh ? "mesh mode state setup" : "fixed state setup");
+  out.setup_ms += msSince(t_setup);
+  const size_t per_pass = target.floatsPerPass();
+
+  for (size_t k = 0; k < passes.size(); ++k) {
+    const Pass& pass = passes[k];
+    const std::string label = target.passLabel(k, pass);
+    const auto t0 = clock_type::now();
+    loadMatrix(g, GL_PROJECTION, scene.clipFromEye);
+    setLightingState(g, pass.state, pass.clamp);
+    loadMatrix(g, GL_MODELVIEW, scene.eyeFromObject);
+    beforeDraw(g, scene, pass);
+    const VertexSet* v = &vertices;
+    if (pass.zero_vertex_color) {
+      if (!black) black = vertexSet(scene, samples, true);
+      v = &*black;
     }
+    pointAt(g, *v);
+    checkGl(g, "lighting state setup of " + label);
+    out.setup_ms += msSince(t0);
 
-    // Timing mode (Backend::setTiming): every pass again in this context, as above.
-    std::vector<float> scratch(timing_repeats_ > 0 ? n * 4 : 0);
-    for (int r = 0; timing_repeats_ > 0 && r < timing_warmup_ + timing_repeats_; ++r) {
-      double draw = 0, read = 0;
-      for (size_t k = 0; k < passes.size(); ++k) {
+    const auto t1 = clock_type::now();
+    g.Clear(target.clearBits());
+    drawVertices(g, *v);
+    g.Finish();
+    checkGl(g, target.drawCall() + " of " + label);
+    out.render_ms += msSince(t1);
+
+    const auto t2 = clock_type::now();
+    target.read(out.data + k * per_pass, mesh && k == 0 ? out.data + passes.size() * per_pass : nullptr);
+    checkGl(g, "glReadPixels of " + label);
+    out.readback_ms += msSince(t2);
+  }
+
+  // Timing mode (Backend::setTiming): every pass again in this context, as above.
+  std::vector<float> scratch(timing_repeats_ > 0 ? per_pass : 0);
+  gl::timeFrames(
+      out, timing_warmup_, timing_repeats_, passes.size(),
+      [&](size_t k) {
         const Pass& pass = passes[k];
-        const auto t1 = clock_type::now();
         loadMatrix(g, GL_PROJECTION, scene.clipFromEye);
         setLightingState(g, pass.state, pass.clamp);
         loadMatrix(g, GL_MODELVIEW, scene.eyeFromObject);
-        const gl::SampleTriangles* t = pass.zero_vertex_color ? &*black : &tris;
-        g.VertexPointer(3, GL_FLOAT, 0, t->position.data());
-        g.NormalPointer(GL_FLOAT, 0, t->normal.data());
-        g.ColorPointer(4, GL_FLOAT, 0, t->color.data());
-        g.Clear(GL_COLOR_BUFFER_BIT);
-        g.DrawArrays(GL_TRIANGLES, 0, GLsizei(t->vertexCount()));
+        const VertexSet* v = pass.zero_vertex_color ? &*black : &vertices;
+        pointAt(g, *v);
+        g.Clear(target.clearBits());
+        drawVertices(g, *v);
         g.Finish();
-        draw += msSince(t1);
-        const auto t2 = clock_type::now();
-        g.ReadPixels(0, 0, scene.width, scene.height, GL_RGBA, GL_FLOAT, rgba.data());
-        gl::extractSamples(rgba.data(), rgba.size(), scene.width, scene.height, samples, scratch.data());
-        read += msSince(t2);
-      }
-      checkGl(g, "timed frame " + std::to_string(r));
-      if (r >= timing_warmup_) {
-        out.frame_draw_ms.push_back(draw);
-        out.frame_readback_ms.push_back(read);
-      }
-    }
-  };
+      },
+      [&](size_t) { target.read(scratch.data()); },
+      [&](int r) { checkGl(g, (mesh ? "timed mesh frame " : "timed frame ") + std::to_string(r)); });
+}
+
+RenderOutput FixedFunctionBackend::render(const Scene& scene, const SampleSet& samples,
+                                          const std::vector<Pass>& passes) {
   gl::IsolatedResult r = gl::runEvaluatorBody(
-      isolateOptions(id(), driver_, timeout_s_, p == Platform::Egl, !device_.empty()), passes.size() * n * 4, body,
+      isolateOptions(id(), driver_, timeout_s_, platform_ == Platform::Egl, !device_.empty()),
+      gl::PassTarget::floatCount(scene, &samples, passes.size()),
+      [&](gl::ChildOutput& out) { drawPasses(out, scene, &samples, passes); },
       scene, samples, passes,
       [this](const Scene& s, const SampleSet& ss, const std::vector<Pass>& ps) { return render(s, ss, ps); });
-  RenderOutput out;
-  out.passes.resize(passes.size());
-  for (size_t k = 0; k < passes.size(); ++k)
-    out.passes[k].assign(r.data.begin() + std::ptrdiff_t(k * n * 4), r.data.begin() + std::ptrdiff_t((k + 1) * n * 4));
-  out.renderer = r.renderer;
-  out.version = r.version;
-  out.setup_ms = r.setup_ms;
-  out.render_ms = r.render_ms;
-  out.readback_ms = r.readback_ms;
-  out.frame_draw_ms = r.frame_draw_ms;
-  out.frame_readback_ms = r.frame_readback_ms;
-  out.context_ms = r.context_ms;
-  return out;
+  return gl::sampleOutputFrom(r, passes.size(), samples.size());
+}
+
+MeshRenderOutput FixedFunctionBackend::renderMesh(const Scene& scene, const std::vector<Pass>& passes) {
+  gl::IsolatedResult r =
+      gl::runIsolated(isolateOptions(id(), driver_, timeout_s_, platform_ == Platform::Egl, !device_.empty()),
+                      gl::PassTarget::floatCount(scene, nullptr, passes.size()),
+                      [&](gl::ChildOutput& out) { drawPasses(out, scene, nullptr, passes); });
+  return gl::meshOutputFrom(r, passes.size(), scene.width, scene.height, false);
 }
 
 namespace {
@@ -405,107 +433,6 @@ std::vector<GlCallObservation> FixedFunctionBackend::probeCalls(const std::vecto
   }
   if (renderer) *renderer = r.renderer;
   return obs;
-}
-
-MeshRenderOutput FixedFunctionBackend::renderMesh(const Scene& scene, const std::vector<Pass>& passes) {
-  const size_t npx = size_t(scene.width) * size_t(scene.height);
-  const Platform p = platform_;
-  const std::string driver = driver_;
-  const std::string backend = id();
-  auto body = [&](gl::ChildOutput& out) {
-    const auto t_setup = clock_type::now();
-    auto ctx = makeContext(p, driver, device_, scene.width, scene.height);
-    out.context_ms = msSince(t_setup);
-    const Api& g = ctx->api();
-    out.renderer = ctx->renderer();
-    out.version = ctx->version();
-    checkGl(g, "context creation");
-    gl::MeshFramebuffer fb(g, scene.width, scene.height, backend);
-    const gl::MeshArrays mesh = gl::buildMeshArrays(scene.mesh, false);
-    std::optional<gl::MeshArrays> black;  // built only when a pass needs it
-    g.Enable(GL_DEPTH_TEST);
-    g.DepthFunc(GL_LESS);
-    g.DepthMask(GL_TRUE);
-    g.ClearDepth(1.0);
-    g.Disable(GL_CULL_FACE);
-    g.Disable(GL_BLEND);
-    g.ShadeModel(GL_SMOOTH);
-    g.PixelStorei(GL_PACK_ALIGNMENT, 1);
-    g.ClearColor(0, 0, 0, 0);
-    g.EnableClientState(GL_VERTEX_ARRAY);
-    g.EnableClientState(GL_NORMAL_ARRAY);
-    g.EnableClientState(GL_COLOR_ARRAY);
-    checkGl(g, "mesh mode state setup");
-    out.setup_ms += msSince(t_setup);
-
-    for (size_t k = 0; k < passes.size(); ++k) {
-      const Pass& pass = passes[k];
-      const std::string label = "mesh pass " + std::to_string(k) + " (" + pass.term.label() + ")";
-      const auto t0 = clock_type::now();
-      loadMatrix(g, GL_PROJECTION, scene.clipFromEye);
-      setLightingState(g, pass.state, pass.clamp);
-      loadMatrix(g, GL_MODELVIEW, scene.eyeFromObject);
-      const gl::MeshArrays* m = &mesh;
-      if (pass.zero_vertex_color) {
-        if (!black) black = gl::buildMeshArrays(scene.mesh, true);
-        m = &*black;
-      }
-      g.VertexPointer(3, GL_FLOAT, 0, m->position.data());
-      g.NormalPointer(GL_FLOAT, 0, m->normal.data());
-      g.ColorPointer(4, GL_FLOAT, 0, m->color.data());
-      checkGl(g, "lighting state setup of " + label);
-      out.setup_ms += msSince(t0);
-
-      const auto t1 = clock_type::now();
-      g.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-      g.DrawElements(GL_TRIANGLES, GLsizei(m->indices.size()), GL_UNSIGNED_INT, m->indices.data());
-      g.Finish();
-      checkGl(g, "glDrawElements of " + label);
-      out.render_ms += msSince(t1);
-
-      const auto t2 = clock_type::now();
-      fb.readColor(out.data + k * npx * 4);
-      if (k == 0) fb.readCoverage(out.data + passes.size() * npx * 4);
-      checkGl(g, "glReadPixels of " + label);
-      out.readback_ms += msSince(t2);
-    }
-
-    // Timing mode (Backend::setTiming): every pass again in this context, as above.
-    std::vector<float> scratch(timing_repeats_ > 0 ? npx * 4 : 0);
-    for (int r = 0; timing_repeats_ > 0 && r < timing_warmup_ + timing_repeats_; ++r) {
-      double draw = 0, read = 0;
-      for (size_t k = 0; k < passes.size(); ++k) {
-        const Pass& pass = passes[k];
-        const auto t1 = clock_type::now();
-        loadMatrix(g, GL_PROJECTION, scene.clipFromEye);
-        setLightingState(g, pass.state, pass.clamp);
-        loadMatrix(g, GL_MODELVIEW, scene.eyeFromObject);
-        const gl::MeshArrays* m = pass.zero_vertex_color ? &*black : &mesh;
-        g.VertexPointer(3, GL_FLOAT, 0, m->position.data());
-        g.NormalPointer(GL_FLOAT, 0, m->normal.data());
-        g.ColorPointer(4, GL_FLOAT, 0, m->color.data());
-        g.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-        g.DrawElements(GL_TRIANGLES, GLsizei(m->indices.size()), GL_UNSIGNED_INT, m->indices.data());
-        g.Finish();
-        draw += msSince(t1);
-        const auto t2 = clock_type::now();
-        fb.readColor(scratch.data());
-        read += msSince(t2);
-      }
-      checkGl(g, "timed mesh frame " + std::to_string(r));
-      if (r >= timing_warmup_) {
-        out.frame_draw_ms.push_back(draw);
-        out.frame_readback_ms.push_back(read);
-      }
-    }
-  };
-  gl::IsolatedResult r = gl::runIsolated(isolateOptions(backend, driver_, timeout_s_, p == Platform::Egl, !device_.empty()),
-                                         passes.size() * npx * 4 + npx, body);
-  MeshRenderOutput mo = gl::meshOutputFrom(r, passes.size(), scene.width, scene.height, false);
-  mo.frame_draw_ms = r.frame_draw_ms;
-  mo.frame_readback_ms = r.frame_readback_ms;
-  mo.context_ms = r.context_ms;
-  return mo;
 }
 
 std::vector<std::unique_ptr<Backend>> makeFixedFunctionBackends() {

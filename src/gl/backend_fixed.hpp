@@ -13,6 +13,7 @@
 namespace glp {
 namespace gl {
 struct Api;
+struct ChildOutput;
 }
 
 /// One legacy GL call with raw enums, for the GL error parity check (`run --gl-errors`).
@@ -90,6 +91,14 @@ class FixedFunctionBackend : public Backend {
   }
 
  private:
+  /// The one render path of both modes, run in the rendering process: the context, the
+  /// fixed state, each pass's legacy lighting state and draw, the readback, and the
+  /// timing frames. `samples` given: samples mode (the samples' tiny triangles, flat
+  /// shaded, read back per sample); nullptr: mesh mode (the scene's triangles, smooth
+  /// shaded, depth tested, whole images and the coverage read back).
+  void drawPasses(gl::ChildOutput& out, const Scene& scene, const SampleSet* samples,
+                  const std::vector<Pass>& passes) const;
+
   Platform platform_;
   std::string driver_;
   std::string device_;

@@ -75,4 +75,14 @@ std::vector<float> extractSamples(const std::vector<float>& rgba, int width, int
   return out;
 }
 
+RenderOutput sampleOutputFrom(const IsolatedResult& r, size_t pass_count, size_t sample_count) {
+  RenderOutput out;
+  static_cast<RenderStats&>(out) = r;
+  const size_t per_pass = sample_count * 4;
+  out.passes.resize(pass_count);
+  for (size_t k = 0; k < pass_count; ++k)
+    out.passes[k].assign(r.data.begin() + std::ptrdiff_t(k * per_pass), r.data.begin() + std::ptrdiff_t((k + 1) * per_pass));
+  return out;
+}
+
 }  // namespace glp::gl

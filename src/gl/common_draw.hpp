@@ -10,6 +10,8 @@
 #pragma once
 #include <cstddef>
 #include <vector>
+#include "core/backend.hpp"
+#include "gl/common_isolate.hpp"
 #include "reference/samples.hpp"
 
 namespace glp::gl {
@@ -43,5 +45,9 @@ std::vector<float> extractSamples(const std::vector<float>& rgba, int width, int
 /// Same, writing into `out` (4 * samples.size() floats).
 void extractSamples(const float* rgba, size_t rgba_count, int width, int height,
                     const SampleSet& samples, float* out);
+
+/// Unpacks an isolated samples render: `pass_count` blocks of 4 * `sample_count`
+/// floats, and the render's stats.
+RenderOutput sampleOutputFrom(const IsolatedResult& r, size_t pass_count, size_t sample_count);
 
 }  // namespace glp::gl

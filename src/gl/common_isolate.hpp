@@ -14,6 +14,7 @@
 #include <string>
 #include <utility>
 #include <vector>
+#include "core/backend.hpp"
 
 namespace glp::gl {
 
@@ -76,13 +77,9 @@ struct ChildOutput {
 inline constexpr size_t kMaxTimedFrames = 1000;
 
 /// What the parent gets back.
-struct IsolatedResult {
+/// The child's floats and what it reported about the render (as in ChildOutput).
+struct IsolatedResult : RenderStats {
   std::vector<float> data;
-  std::string renderer, version;
-  double setup_ms = 0, render_ms = 0, readback_ms = 0;
-  std::vector<double> frame_draw_ms, frame_readback_ms;  // as in ChildOutput
-  double context_ms = 0, compile_ms = 0;
-  int programs_compiled = 0;
 };
 
 /// Forks, runs `body` in the child and waits. Rethrows in the parent, naming

@@ -104,11 +104,7 @@ MeshRenderOutput meshOutputFrom(const IsolatedResult& r, size_t pass_count, int 
   out.coverage.resize(npx);
   const float* cov = r.data.data() + pass_count * npx * 4;
   for (size_t i = 0; i < npx; ++i) out.coverage[i] = cov[i] != 0.0f ? 1 : 0;
-  out.renderer = r.renderer;
-  out.version = r.version;
-  out.setup_ms = r.setup_ms;
-  out.render_ms = r.render_ms;
-  out.readback_ms = r.readback_ms;
+  static_cast<RenderStats&>(out) = r;
   return out;
 }
 
