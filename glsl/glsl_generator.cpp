@@ -88,48 +88,36 @@ std::string twinsUsedBy(const std::string& code, bool robust) {
   return out;
 }
 
-std::string hexHash(const std::string& text) {
-  uint64_t h = 1469598103934665603ull;  // FNV-1a: a stable key, not a security hash
-  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
-
+/// Writes the program of one key; it reads nothing else (GlslStateKey).
 class Generator {
  public:
-  Generator(const LightingState& s, const GlslOptions& o)
-      : s_(s), o_(o), plan_(ref::makePlan<double>(s, dmat4(1.0))) {}
+  explicit Generator(const GlslStateKey& k) : k_(k) {}
 
   GlslProgramSource run();
 
  private:
-  bool bug(GlslBug b) const { return o_.bug == b; }
+  bool bug(GlslBug b) const { return k_.bug == b; }
   /// Declares `name` in the lighting stage (once) and returns it.
   std::string uni(const std::string& name, Type t) {
     if (declared_.insert(name).second) lighting_uniforms_.push_back({name, t});
     return name;
   }
   std::string shadeFunction(bool back);
-  void emitLight(std::string& f, const ref::LightPlan<double>& L, const std::string& face);
+  void emitLight(std::string& f, const GlslStateKey::Light& L, const std::string& face);
   std::string finishFunction(bool split_secondary) const;
 
-  const LightingState& s_;
-  GlslOptions o_;
-  ref::Plan<double> plan_;
+  const GlslStateKey& k_;
   std::set<std::string> declared_;
   std::vector<GlslUniform> lighting_uniforms_;
   bool uses_color_ = false;
 };
 
 // Emits the three terms of one light (§2.14.1), only those the plan keeps.
-void Generator::emitLight(std::string& f, const ref::LightPlan<double>& L, const std::string& face) {
+void Generator::emitLight(std::string& f, const GlslStateKey::Light& L, const std::string& face) {
   const std::string p = "light" + std::to_string(L.index) + "_";
   const std::string u = "u_" + p;
-  const bool positional = lightPositionEye(s_.lights[L.index], s_.eyeFromLight).w != 0.0f;
-  const bool attenuated =
-      positional && !(L.k0 == 1.0 && L.k1 == 0.0 && L.k2 == 0.0);  // k = (1,0,0) gives 1
-  const bool spot = !L.cutoff180 && !(bug(GlslBug::SpotIgnoredOnDirectional) && !positional);
+  const bool attenuated = L.attenuated;
+  const bool spot = L.spot;
 
   f += "  {  // light " + std::to_string(L.index) + "\n";
   f += "    float " + p + "d;\n";
@@ -154,26 +142,26 @@ void Generator::emitLight(std::string& f, const ref::LightPlan<double>& L, const
     factor = p + "spot * ";
   }
   std::string sum;
-  if (L.has_ambient) {
+  if (L.ambient) {
     // The planted bug leaves attenuation off the ambient term (spot still applies).
     const std::string amb_factor =
         bug(GlslBug::AttenuationOffAmbient) && attenuated ? (spot ? p + "spot * " : "") : factor;
     f += "    vec3 " + p + "ambient = " + amb_factor + "(a_cm * " + uni(u + "ambient", Type::Vec3) + ");\n";
     sum = p + "ambient";
   }
-  if (L.has_diffuse || L.has_specular) f += "    float " + p + "n_dot_vp = dot(n, " + p + "vp);\n";
-  if (L.has_diffuse) {
+  if (L.diffuse || L.specular) f += "    float " + p + "n_dot_vp = dot(n, " + p + "vp);\n";
+  if (L.diffuse) {
     f += "    vec3 " + p + "diffuse = " + factor + "max(" + p + "n_dot_vp, 0.0) * (d_cm * " +
          uni(u + "diffuse", Type::Vec3) + ");\n";
     sum += (sum.empty() ? "" : " + ") + p + "diffuse";
   }
   if (!sum.empty()) f += "    pri += " + sum + ";\n";
-  if (L.has_specular) {
-    if (plan_.phong) {
+  if (L.specular) {
+    if (k_.phong) {
       f += "    vec3 " + p + "r = reflectVector(n, " + p + "vp);\n";
       f += "    float " + p + "n_dot_h = dot(" + p + "r, to_eye);\n";
     } else {
-      const bool local = plan_.local_viewer != bug(GlslBug::HalfVectorWrongViewer);
+      const bool local = k_.local_viewer != bug(GlslBug::HalfVectorWrongViewer);
       f += "    vec3 " + p + "h = halfVector(" + p + "vp, V, " + boolText(local) + ");\n";
       f += "    float " + p + "n_dot_h = dot(n, " + p + "h);\n";
     }
@@ -182,21 +170,21 @@ void Generator::emitLight(std::string& f, const ref::LightPlan<double>& L, const
     f += "    vec3 " + p + "specular = " + factor + (bug(GlslBug::UnguardedPow) ? "specularFactorUnguarded(" : "specularFactor(") + facing + ", max(" + p +
          "n_dot_h, 0.0), " + uni("u_" + face + "_shininess", Type::Float) + ") * (s_cm * " +
          uni(u + "specular", Type::Vec3) + ");\n";
-    f += std::string("    ") + (plan_.separate_specular ? "sec" : "pri") + " += " + p + "specular;\n";
+    f += std::string("    ") + (k_.separate_specular ? "sec" : "pri") + " += " + p + "specular;\n";
   }
   f += "  }\n";
 }
 
 // One face's lighting: returns the colour that leaves the vertex (or fragment) stage.
 std::string Generator::shadeFunction(bool back) {
-  const ref::FaceMaterial<double>& m = back ? plan_.back : plan_.front;
+  const GlslStateKey::Face& m = back ? k_.back : k_.front;
   const std::string face = back ? "back" : "front";
   const std::string mat = "u_" + face + "_";
-  bool need_ambient = plan_.has_scene_ambient, need_diffuse = false, need_specular = false;
-  for (const auto& L : plan_.lights) {
-    need_ambient = need_ambient || L.has_ambient;
-    need_diffuse = need_diffuse || L.has_diffuse;
-    need_specular = need_specular || L.has_specular;
+  bool need_ambient = k_.scene_ambient, need_diffuse = false, need_specular = false;
+  for (const auto& L : k_.lights) {
+    need_ambient = need_ambient || L.ambient;
+    need_diffuse = need_diffuse || L.diffuse;
+    need_specular = need_specular || L.specular;
   }
   auto pick = [&](bool tracked, const std::string& name, Type t, const char* swizzle) {
     if (tracked) {
@@ -206,24 +194,24 @@ std::string Generator::shadeFunction(bool back) {
     return uni(mat + name, t) + (t == Type::Vec4 ? swizzle : "");
   };
 
-  std::string f = "vec4 shade_" + face + "(vec3 V, vec3 n" + (s_.color_material.enabled ? ", vec4 color" : "") + ") {\n";
+  std::string f = "vec4 shade_" + face + "(vec3 V, vec3 n" + (k_.color_material ? ", vec4 color" : "") + ") {\n";
   std::string body;
   // Lit alpha is d_cm's alpha (§2.14.1).
-  body += "  float alpha = " + pick(m.track_diffuse, "diffuse", Type::Vec4, ".a") + ";\n";
+  body += "  float alpha = " + pick(m.diffuse, "diffuse", Type::Vec4, ".a") + ";\n";
   body += "  vec3 pri = vec3(0.0);\n";
-  if (plan_.separate_specular) body += "  vec3 sec = vec3(0.0);\n";
-  if (need_ambient) body += "  vec3 a_cm = " + pick(m.track_ambient, "ambient", Type::Vec3, ".rgb") + ";\n";
-  if (need_diffuse) body += "  vec3 d_cm = " + pick(m.track_diffuse, "diffuse", Type::Vec4, ".rgb") + ";\n";
-  if (need_specular) body += "  vec3 s_cm = " + pick(m.track_specular, "specular", Type::Vec3, ".rgb") + ";\n";
-  if (plan_.has_emission)
-    body += "  pri += " + pick(m.track_emission, "emission", Type::Vec3, ".rgb") + ";  // e_cm\n";
-  if (plan_.has_scene_ambient) body += "  pri += a_cm * " + uni("u_scene_ambient", Type::Vec3) + ";  // a_cm a_cs\n";
-  if (need_specular && plan_.phong) {
-    const bool local = plan_.local_viewer != bug(GlslBug::HalfVectorWrongViewer);
+  if (k_.separate_specular) body += "  vec3 sec = vec3(0.0);\n";
+  if (need_ambient) body += "  vec3 a_cm = " + pick(m.ambient, "ambient", Type::Vec3, ".rgb") + ";\n";
+  if (need_diffuse) body += "  vec3 d_cm = " + pick(m.diffuse, "diffuse", Type::Vec4, ".rgb") + ";\n";
+  if (need_specular) body += "  vec3 s_cm = " + pick(m.specular, "specular", Type::Vec3, ".rgb") + ";\n";
+  if (k_.emission)
+    body += "  pri += " + pick(m.emission, "emission", Type::Vec3, ".rgb") + ";  // e_cm\n";
+  if (k_.scene_ambient) body += "  pri += a_cm * " + uni("u_scene_ambient", Type::Vec3) + ";  // a_cm a_cs\n";
+  if (need_specular && k_.phong) {
+    const bool local = k_.local_viewer != bug(GlslBug::HalfVectorWrongViewer);
     body += std::string("  vec3 to_eye = ") + (local ? "normalizeVec(-V)" : "vec3(0.0, 0.0, 1.0)") + ";\n";
   }
-  for (const auto& L : plan_.lights) emitLight(body, L, face);
-  body += std::string("  return finishColor(pri, ") + (plan_.separate_specular ? "sec, " : "") + "alpha);\n";
+  for (const auto& L : k_.lights) emitLight(body, L, face);
+  body += std::string("  return finishColor(pri, ") + (k_.separate_specular ? "sec, " : "") + "alpha);\n";
   return f + body + "}\n\n";
 }
 
@@ -244,7 +232,7 @@ std::string Generator::finishFunction(bool split_secondary) const {
            "  return vec4(pri, alpha);\n"
            "}\n\n";
   }
-  if (plan_.separate_specular) {
+  if (k_.separate_specular) {
     return "vec4 finishColor(vec3 pri, vec3 sec, float alpha) {\n"
            "  if (u_clamp) return vec4(clamp(clamp(pri, 0.0, 1.0) + clamp(sec, 0.0, 1.0), 0.0, 1.0),\n"
            "                           clamp(alpha, 0.0, 1.0));\n"
@@ -264,23 +252,23 @@ std::string declare(const std::vector<GlslUniform>& us) {
 }
 
 GlslProgramSource Generator::run() {
-  const bool per_vertex = o_.stage == GlslOptions::Stage::PerVertex;
-  const bool two = plan_.two_side;
-  const bool smooth = o_.interpolation == GlslOptions::Interpolation::Smooth;
-  const bool split = smooth && per_vertex && plan_.separate_specular;
+  const bool per_vertex = k_.stage == GlslOptions::Stage::PerVertex;
+  const bool two = k_.two_side;
+  const bool smooth = k_.interpolation == GlslOptions::Interpolation::Smooth;
+  const bool split = smooth && per_vertex && k_.separate_specular;
   const std::string q = smooth ? "smooth " : "flat ";  // interpolation qualifier
   uni("u_clamp", Type::Bool);
   std::string shade = finishFunction(split) + shadeFunction(false);
   if (two) shade += shadeFunction(true);
-  const std::string color_arg = s_.color_material.enabled ? ", color" : "";
+  const std::string color_arg = k_.color_material ? ", color" : "";
   // Back faces use the back material and -n (§2.14.1); the planted bug keeps +n.
   const std::string back_n = bug(GlslBug::BackFaceFrontNormal) ? "n" : "-n";
 
   const std::vector<GlslUniform> vertex_uniforms = {{"u_clipFromObject", Type::Mat4},
                                                     {"u_eyeFromObject", Type::Mat4},
                                                     {"u_eyeFromObjectInv", Type::Mat3}};
-  const bool rescale = plan_.rescale && !plan_.normalize;
-  const bool normalize = plan_.normalize || (rescale && bug(GlslBug::RescaleAsNormalize));
+  const bool rescale = k_.rescale && !k_.normalize;
+  const bool normalize = k_.normalize || (rescale && bug(GlslBug::RescaleAsNormalize));
   std::string vs_main =
       "void main() {\n"
       "  vec4 V4 = u_eyeFromObject * vec4(in_position_obj, 1.0);\n"
@@ -378,14 +366,14 @@ GlslProgramSource Generator::run() {
   std::vector<GlslUniform> vs_uniforms = vertex_uniforms;
   if (per_vertex) vs_uniforms.insert(vs_uniforms.end(), lighting_uniforms_.begin(), lighting_uniforms_.end());
   const std::string vs_code = vs_body + vs_main;
-  out.vertex = header + vs_io + declare(vs_uniforms) + "\n" + twinsUsedBy(vs_code, o_.robust) + vs_code;
+  out.vertex = header + vs_io + declare(vs_uniforms) + "\n" + twinsUsedBy(vs_code, k_.robust) + vs_code;
   const std::string fs_code = fs_body + fs_main;
   out.fragment = header + fs_io + fs_uniforms + (per_vertex ? "" : declare(lighting_uniforms_)) + "\n" +
-                 twinsUsedBy(fs_code, o_.robust) + fs_code;
+                 twinsUsedBy(fs_code, k_.robust) + fs_code;
   out.uniforms = vertex_uniforms;
   out.uniforms.insert(out.uniforms.end(), lighting_uniforms_.begin(), lighting_uniforms_.end());
   out.uses_color = uses_color_;
-  out.key = std::string(per_vertex ? "vertex-" : "fragment-") + hexHash(out.vertex + '\0' + out.fragment);
+  out.key = k_.text();
   return out;
 }
 
@@ -396,7 +384,7 @@ GlslProgramSource Generator::run() {
 // are packed into u_L[0 .. u_nlights-1] and lit in a loop (GlslOptions::uber). The
 // state never changes the source, so every scene and pass shares one program.
 
-GlslProgramSource uberProgram(const GlslOptions& o) {
+GlslProgramSource uberProgram(const GlslStateKey& o) {
   if (o.interpolation != GlslOptions::Interpolation::Flat)
     throw std::invalid_argument("the uber-shader variant has no mesh mode (smooth interpolation)");
   const bool per_vertex = o.stage == GlslOptions::Stage::PerVertex;
@@ -508,15 +496,101 @@ GlslProgramSource uberProgram(const GlslOptions& o) {
   out.uniforms.insert(out.uniforms.end(), lighting.begin(), lighting.end());
   out.uniforms.insert(out.uniforms.end(), slots.begin(), slots.end());
   out.uses_color = true;
-  out.key = std::string(per_vertex ? "uber-vertex-" : "uber-fragment-") + hexHash(out.vertex + '\0' + out.fragment);
+  out.key = o.text();
   return out;
 }
 
 }  // namespace
 
+GlslStateKey glslStateKey(const LightingState& state, const GlslOptions& options) {
+  GlslStateKey k;
+  k.stage = options.stage;
+  k.interpolation = options.interpolation;
+  k.bug = options.bug;
+  k.robust = options.robust;
+  k.uber = options.uber;
+  if (k.uber) return k;  // one program for every state
+  const ref::Plan<double> plan = ref::makePlan<double>(state, dmat4(1.0));
+  // Only what changes the source: GL_RESCALE_NORMAL does nothing under GL_NORMALIZE,
+  // and the viewer and the specular model matter only where a specular term exists.
+  k.normalize = plan.normalize;
+  k.rescale = plan.rescale && !plan.normalize;
+  k.two_side = plan.two_side;
+  k.separate_specular = plan.separate_specular;
+  k.emission = plan.has_emission;
+  k.scene_ambient = plan.has_scene_ambient;
+  k.color_material = state.color_material.enabled;
+  bool need_ambient = plan.has_scene_ambient, need_specular = false;
+  for (const ref::LightPlan<double>& L : plan.lights) {
+    if (!L.has_ambient && !L.has_diffuse && !L.has_specular) continue;  // no code at all
+    GlslStateKey::Light l;
+    l.index = L.index;
+    // Directional or not as glLight stores the position: eye space, in float.
+    const bool positional = lightPositionEye(state.lights[L.index], state.eyeFromLight).w != 0.0f;
+    l.attenuated = positional && !(L.k0 == 1.0 && L.k1 == 0.0 && L.k2 == 0.0);  // k = (1,0,0) gives 1
+    l.spot = !L.cutoff180 && !(options.bug == GlslBug::SpotIgnoredOnDirectional && !positional);
+    l.ambient = L.has_ambient;
+    l.diffuse = L.has_diffuse;
+    l.specular = L.has_specular;
+    need_ambient = need_ambient || l.ambient;
+    need_specular = need_specular || l.specular;
+    k.lights.push_back(l);
+  }
+  // A tracked property counts only where a term reads it (the lit alpha always reads
+  // the diffuse colour, §2.14.1).
+  auto face = [&](const ref::FaceMaterial<double>& m) {
+    GlslStateKey::Face f;
+    f.ambient = m.track_ambient && need_ambient;
+    f.diffuse = m.track_diffuse;
+    f.specular = m.track_specular && need_specular;
+    f.emission = m.track_emission && k.emission;
+    return f;
+  };
+  k.local_viewer = plan.local_viewer && need_specular;
+  k.phong = plan.phong && need_specular;
+  k.front = face(plan.front);
+  if (k.two_side) k.back = face(plan.back);
+  return k;
+}
+
+std::string GlslStateKey::text() const {
+  std::string t = std::string(stage == GlslOptions::Stage::PerVertex ? "vertex" : "fragment") +
+                  (interpolation == GlslOptions::Interpolation::Smooth ? "-smooth" : "-flat");
+  if (uber) t += "-uber";
+  if (robust) t += "-robust";
+  if (bug != GlslBug::None) t += "+bug-" + glslBugName(bug);
+  if (uber) return t;
+  auto flag = [&](bool on, const char* name) {
+    if (on) t += std::string("/") + name;
+  };
+  flag(normalize, "normalize");
+  flag(rescale, "rescale");
+  flag(local_viewer, "local-viewer");
+  flag(two_side, "two-side");
+  flag(separate_specular, "separate-specular");
+  flag(phong, "phong");
+  flag(emission, "emission");
+  flag(scene_ambient, "scene-ambient");
+  flag(color_material, "color-material");
+  auto faceText = [](const Face& f) {
+    return std::string(f.ambient ? "a" : "") + (f.diffuse ? "d" : "") + (f.specular ? "s" : "") +
+           (f.emission ? "e" : "");
+  };
+  if (color_material) t += "/track:" + faceText(front) + (two_side ? "," + faceText(back) : "");
+  for (const Light& L : lights) {
+    t += "/L" + std::to_string(L.index) + ":" + (L.ambient ? "a" : "") + (L.diffuse ? "d" : "") +
+         (L.specular ? "s" : "") + (L.attenuated ? "+att" : "") + (L.spot ? "+spot" : "");
+  }
+  return t;
+}
+
+GlslProgramSource generateGlsl(const GlslStateKey& key) {
+  if (key.uber) return uberProgram(key);
+  return Generator(key).run();
+}
+
 GlslProgramSource generateGlsl(const LightingState& state, const GlslOptions& options) {
-  if (options.uber) return uberProgram(options);
-  return Generator(state, options).run();
+  return generateGlsl(glslStateKey(state, options));
 }
 
 }  // namespace glp

@@ -90,12 +90,55 @@ inline constexpr unsigned kGlslColorLocation = 2;     // vec4 in_color (only wit
 
 struct GlslProgramSource {
   std::string vertex, fragment;  // #version 330 core; fragment output "out_color" at 0
-  std::string key;               // identifies the program (same key = same sources)
+  std::string key;               // GlslStateKey::text(): same key = same sources
   std::vector<GlslUniform> uniforms;  // every uniform declared, in declaration order
   bool uses_color = false;       // declares in_color (colour material tracks a property)
 };
 
-/// Generates the program for `state` (the SCENE state; see the file comment).
+/// Everything the generator reads to write a program, and nothing else: the options and
+/// the choices the state makes (which lights and terms exist, directional or attenuated,
+/// spot or not, viewer, specular model, two-sided, colour material, normal rescaling).
+/// Colours, positions and matrices are uniforms and not in it. The key is computed
+/// from the state before any source exists, as Mesa's ffvertex_prog.c builds its
+/// state_key before it looks up or generates a program: the evaluators look their
+/// programs up by key() and generate only on a miss, and two states with the same key
+/// get the same program because the generator sees nothing but the key.
+struct GlslStateKey {
+  struct Light {
+    int index = 0;
+    bool attenuated = false;  // positional and k != (1, 0, 0)
+    bool spot = false;        // a spot factor is computed (cutoff below 180)
+    bool ambient = false, diffuse = false, specular = false;  // the terms that exist
+    bool operator==(const Light&) const = default;
+  };
+  /// Which material properties follow the vertex colour, kept only where a term reads
+  /// them (so states that differ in an unread property share a key).
+  struct Face {
+    bool ambient = false, diffuse = false, specular = false, emission = false;
+    bool operator==(const Face&) const = default;
+  };
+  GlslOptions::Stage stage = GlslOptions::Stage::PerVertex;
+  GlslOptions::Interpolation interpolation = GlslOptions::Interpolation::Flat;
+  GlslBug bug = GlslBug::None;
+  bool robust = false, uber = false;
+  // The state's choices (all false/empty for the uber variant, which reads none):
+  bool normalize = false, rescale = false, local_viewer = false, two_side = false,
+       separate_specular = false, phong = false, emission = false, scene_ambient = false,
+       color_material = false;
+  Face front, back;
+  std::vector<Light> lights;  // lights with at least one term, in index order
+  bool operator==(const GlslStateKey&) const = default;
+  /// Short stable text, e.g. "vertex-flat/L0:ads+att+spot/...": the program's key.
+  std::string text() const;
+};
+
+/// The key of the program for `state` (the SCENE state; see the file comment).
+GlslStateKey glslStateKey(const LightingState& state, const GlslOptions& options);
+
+/// Generates the program a key describes (GlslProgramSource::key is key.text()).
+GlslProgramSource generateGlsl(const GlslStateKey& key);
+
+/// generateGlsl(glslStateKey(state, options)).
 GlslProgramSource generateGlsl(const LightingState& state, const GlslOptions& options);
 
 /// The values of `program`'s uniforms for one pass: colours from `pass_state`, light

@@ -15,6 +15,7 @@
 #include "gl/common_draw.hpp"
 #include "gl/common_isolate.hpp"
 #include "gl/common_mesh.hpp"
+#include "gl/common_passes.hpp"
 #include "gl/common_worker.hpp"
 #endif
 
@@ -203,21 +204,39 @@ void setUniforms(const Api& g, const Program& p, const std::vector<GlslUniformVa
   }
 }
 
-/// A vertex buffer of the interleaved tiny triangles and its VAO (attributes 0, 1, 2).
+/// The vertices of one render in a VBO, interleaved (attributes 0, 1, 2), bound to a
+/// VAO: the samples' tiny triangles, or the scene's mesh with its indices in an element
+/// buffer (recorded in the VAO).
 struct Geometry {
-  GLuint vao = 0, vbo = 0;
-  GLsizei count = 0;
+  GLuint vao = 0, vbo = 0, ebo = 0;
+  GLsizei count = 0;  // vertices drawn, or indices in mesh mode
+  bool indexed = false;
 };
 
-Geometry uploadGeometry(const Api& g, const SampleSet& samples, bool zero_vertex_color) {
-  const std::vector<float> v = gl::buildInterleavedSampleTriangles(samples, zero_vertex_color);
+Geometry uploadGeometry(const Api& g, const Scene& scene, const SampleSet* samples, bool zero_vertex_color) {
+  std::vector<float> v;
+  gl::MeshArrays mesh;
   Geometry geo;
-  geo.count = GLsizei(v.size() / gl::kInterleavedStride);
+  if (samples) {
+    v = gl::buildInterleavedSampleTriangles(*samples, zero_vertex_color);
+    geo.count = GLsizei(v.size() / gl::kInterleavedStride);
+  } else {
+    mesh = gl::buildMeshArrays(scene.mesh, zero_vertex_color);
+    v = gl::interleave(mesh);
+    geo.count = GLsizei(mesh.indices.size());
+    geo.indexed = true;
+  }
   g.GenVertexArrays(1, &geo.vao);
   g.BindVertexArray(geo.vao);
   g.GenBuffers(1, &geo.vbo);
   g.BindBuffer(GL_ARRAY_BUFFER, geo.vbo);
   g.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(v.size() * sizeof(float)), v.data(), GL_STATIC_DRAW);
+  if (geo.indexed) {
+    g.GenBuffers(1, &geo.ebo);
+    g.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, geo.ebo);
+    g.BufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(mesh.indices.size() * sizeof(uint32_t)), mesh.indices.data(),
+                 GL_STATIC_DRAW);
+  }
   const GLsizei stride = GLsizei(gl::kInterleavedStride * sizeof(float));
   auto offset = [](size_t floats) { return reinterpret_cast<const void*>(floats * sizeof(float)); };
   g.VertexAttribPointer(kGlslPositionLocation, 3, GL_FLOAT, GL_FALSE, stride, offset(0));
@@ -229,36 +248,15 @@ Geometry uploadGeometry(const Api& g, const SampleSet& samples, bool zero_vertex
   return geo;
 }
 
-/// Mesh mode: the mesh's vertices interleaved in a VBO, its indices in an element
-/// buffer, bound to a VAO (attributes 0, 1, 2).
-struct MeshGeometry {
-  GLuint vao = 0, vbo = 0, ebo = 0;
-  GLsizei count = 0;  // indices
-};
+void drawGeometry(const Api& g, const Geometry& geo) {
+  if (geo.indexed) g.DrawElements(GL_TRIANGLES, geo.count, GL_UNSIGNED_INT, nullptr);
+  else g.DrawArrays(GL_TRIANGLES, 0, geo.count);
+}
 
-MeshGeometry uploadMeshGeometry(const Api& g, const Mesh& mesh, bool zero_vertex_color) {
-  const gl::MeshArrays a = gl::buildMeshArrays(mesh, zero_vertex_color);
-  const std::vector<float> v = gl::interleave(a);
-  MeshGeometry geo;
-  geo.count = GLsizei(a.indices.size());
-  g.GenVertexArrays(1, &geo.vao);
-  g.BindVertexArray(geo.vao);
-  g.GenBuffers(1, &geo.vbo);
-  g.BindBuffer(GL_ARRAY_BUFFER, geo.vbo);
-  g.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(v.size() * sizeof(float)), v.data(), GL_STATIC_DRAW);
-  g.GenBuffers(1, &geo.ebo);
-  g.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, geo.ebo);  // recorded in the VAO
-  g.BufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(a.indices.size() * sizeof(uint32_t)), a.indices.data(),
-               GL_STATIC_DRAW);
-  const GLsizei stride = GLsizei(gl::kInterleavedStride * sizeof(float));
-  auto offset = [](size_t floats) { return reinterpret_cast<const void*>(floats * sizeof(float)); };
-  g.VertexAttribPointer(kGlslPositionLocation, 3, GL_FLOAT, GL_FALSE, stride, offset(0));
-  g.VertexAttribPointer(kGlslNormalLocation, 3, GL_FLOAT, GL_FALSE, stride, offset(gl::kInterleavedNormalOffset));
-  g.VertexAttribPointer(kGlslColorLocation, 4, GL_FLOAT, GL_FALSE, stride, offset(gl::kInterleavedColorOffset));
-  g.EnableVertexAttribArray(kGlslPositionLocation);
-  g.EnableVertexAttribArray(kGlslNormalLocation);
-  g.EnableVertexAttribArray(kGlslColorLocation);
-  return geo;
+void freeGeometry(const Api& g, const Geometry& geo) {
+  g.DeleteBuffers(1, &geo.vbo);
+  if (geo.ebo) g.DeleteBuffers(1, &geo.ebo);
+  g.DeleteVertexArrays(1, &geo.vao);
 }
 
 }  // namespace
@@ -277,231 +275,115 @@ std::optional<std::string> GlslBackend::unavailableReason() {
   return *unavailable_;
 }
 
-RenderOutput GlslBackend::render(const Scene& scene, const SampleSet& samples, const std::vector<Pass>& passes) {
-  const size_t n = samples.size();
+void GlslBackend::drawPasses(gl::ChildOutput& out, const Scene& scene, const SampleSet* samples,
+                             const std::vector<Pass>& passes) const {
   const std::string backend = id();
-  auto body = [&](gl::ChildOutput& out) {
-    const auto t_setup = clock_type::now();
-    auto ctx = makeContext(driver_, scene.width, scene.height);
-    out.context_ms = msSince(t_setup);
-    const Api& g = ctx->api();
-    out.renderer = ctx->renderer();
-    out.version = ctx->version() + ", GLSL " + gl::getString(g, GL_SHADING_LANGUAGE_VERSION);
-    checkGl(g, backend, "context creation");
-    g.Disable(GL_DEPTH_TEST);
-    g.Disable(GL_CULL_FACE);
-    g.Disable(GL_BLEND);
-    if (g.ProvokingVertex) g.ProvokingVertex(GL_LAST_VERTEX_CONVENTION);  // the sample is last
-    g.PixelStorei(GL_PACK_ALIGNMENT, 1);
-    g.ClearColor(0, 0, 0, 0);
-    const Geometry geo = uploadGeometry(g, samples, false);
-    std::optional<Geometry> black;  // uploaded only when a pass needs it
-    std::vector<float> rgba(size_t(scene.width) * size_t(scene.height) * 4);
-    // By GlslProgramSource::key; kept with the context (a worker's outlives the job).
-    auto& programs = gl::contextAttachment<std::map<std::string, Program>>();
-    std::vector<const Program*> pass_program(passes.size());               // timing mode
-    std::vector<std::vector<GlslUniformValue>> pass_uniforms(passes.size());
-    checkGl(g, backend, "state and geometry setup");
-    out.setup_ms += msSince(t_setup);
+  const auto t_setup = clock_type::now();
+  auto ctx = makeContext(driver_, scene.width, scene.height);
+  out.context_ms = msSince(t_setup);
+  const Api& g = ctx->api();
+  out.renderer = ctx->renderer();
+  out.version = ctx->version() + ", GLSL " + gl::getString(g, GL_SHADING_LANGUAGE_VERSION);
+  checkGl(g, backend, "context creation");
+  gl::PassTarget target(g, scene, samples, backend);
+  const bool mesh = target.mesh();
+  GlslOptions options = options_;
+  if (mesh) options.interpolation = GlslOptions::Interpolation::Smooth;
+  g.Disable(GL_CULL_FACE);
+  g.Disable(GL_BLEND);
+  if (!mesh && g.ProvokingVertex) g.ProvokingVertex(GL_LAST_VERTEX_CONVENTION);  // the sample is last
+  g.PixelStorei(GL_PACK_ALIGNMENT, 1);
+  g.ClearColor(0, 0, 0, 0);
+  const Geometry geo = uploadGeometry(g, scene, samples, false);
+  std::optional<Geometry> black;  // uploaded only when a pass needs it
+  // Programs by GlslStateKey::text(). Samples mode keeps them with the context (a
+  // worker's outlives the job); a mesh render has its own.
+  std::map<std::string, Program> mesh_programs;
+  auto& programs = mesh ? mesh_programs : gl::contextAttachment<std::map<std::string, Program>>();
+  std::vector<const Program*> pass_program(passes.size());  // timing mode
+  std::vector<std::vector<GlslUniformValue>> pass_uniforms(passes.size());
+  checkGl(g, backend, mesh ? "mesh mode state and geometry setup" : "state and geometry setup");
+  out.setup_ms += msSince(t_setup);
+  const size_t per_pass = target.floatsPerPass();
 
-    for (size_t k = 0; k < passes.size(); ++k) {
-      const Pass& pass = passes[k];
-      const std::string label = "pass " + std::to_string(k) + " (" + pass.term.label() + ")";
-      const auto t0 = clock_type::now();
-      GlslProgramSource src = generateGlsl(glslProgramState(pass.state, scene.state), options_);
-      auto it = programs.find(src.key);
-      if (it == programs.end()) {
-        const std::string key = src.key;
-        const auto tc = clock_type::now();
-        it = programs.emplace(key, linkProgram(g, std::move(src), backend)).first;
-        out.compile_ms += msSince(tc);
-        ++out.programs_compiled;
-      }
-      const Program& prog = it->second;
-      g.UseProgram(prog.id);
-      pass_program[k] = &prog;
-      pass_uniforms[k] = glslUniformValues(prog.source, pass.state, scene.eyeFromObject, scene.clipFromEye,
-                                           pass.clamp);
-      setUniforms(g, prog, pass_uniforms[k]);
-      const Geometry* geom = &geo;
-      if (pass.zero_vertex_color) {
-        if (!black) black = uploadGeometry(g, samples, true);
-        geom = &*black;
-      }
-      g.BindVertexArray(geom->vao);
-      checkGl(g, backend, "program and uniform setup of " + label);
-      out.setup_ms += msSince(t0);
-
-      const auto t1 = clock_type::now();
-      g.Clear(GL_COLOR_BUFFER_BIT);
-      g.DrawArrays(GL_TRIANGLES, 0, geom->count);
-      g.Finish();
-      checkGl(g, backend, "glDrawArrays of " + label);
-      out.render_ms += msSince(t1);
-
-      const auto t2 = clock_type::now();
-      g.ReadPixels(0, 0, scene.width, scene.height, GL_RGBA, GL_FLOAT, rgba.data());
-      checkGl(g, backend, "glReadPixels of " + label);
-      gl::extractSamples(rgba.data(), rgba.size(), scene.width, scene.height, samples, out.data + k * n * 4);
-      out.readback_ms += msSince(t2);
+  for (size_t k = 0; k < passes.size(); ++k) {
+    const Pass& pass = passes[k];
+    const std::string label = target.passLabel(k, pass);
+    const auto t0 = clock_type::now();
+    // The key first (as Mesa's ffvertex_prog.c): the source is generated only when no
+    // program of this key exists yet.
+    const GlslStateKey key = glslStateKey(glslProgramState(pass.state, scene.state), options);
+    const std::string key_text = key.text();
+    auto it = programs.find(key_text);
+    if (it == programs.end()) {
+      const auto tc = clock_type::now();
+      it = programs.emplace(key_text, linkProgram(g, generateGlsl(key), backend)).first;
+      out.compile_ms += msSince(tc);
+      ++out.programs_compiled;
     }
+    const Program& prog = it->second;
+    g.UseProgram(prog.id);
+    pass_program[k] = &prog;
+    pass_uniforms[k] = glslUniformValues(prog.source, pass.state, scene.eyeFromObject, scene.clipFromEye, pass.clamp);
+    setUniforms(g, prog, pass_uniforms[k]);
+    const Geometry* geom = &geo;
+    if (pass.zero_vertex_color) {
+      if (!black) black = uploadGeometry(g, scene, samples, true);
+      geom = &*black;
+    }
+    g.BindVertexArray(geom->vao);
+    checkGl(g, backend, "program and uniform setup of " + label);
+    out.setup_ms += msSince(t0);
 
-    // Timing mode (Backend::setTiming): every pass again in this context, with the
-    // programs compiled above (uniforms set again, as a frame that changes state would).
-    std::vector<float> scratch(timing_repeats_ > 0 ? n * 4 : 0);
-    for (int r = 0; timing_repeats_ > 0 && r < timing_warmup_ + timing_repeats_; ++r) {
-      double draw = 0, read = 0;
-      for (size_t k = 0; k < passes.size(); ++k) {
-        const auto t1 = clock_type::now();
+    const auto t1 = clock_type::now();
+    g.Clear(target.clearBits());
+    drawGeometry(g, *geom);
+    g.Finish();
+    checkGl(g, backend, target.drawCall() + " of " + label);
+    out.render_ms += msSince(t1);
+
+    const auto t2 = clock_type::now();
+    target.read(out.data + k * per_pass, mesh && k == 0 ? out.data + passes.size() * per_pass : nullptr);
+    checkGl(g, backend, "glReadPixels of " + label);
+    out.readback_ms += msSince(t2);
+  }
+
+  // Timing mode (Backend::setTiming): every pass again in this context, with the
+  // programs compiled above (uniforms set again, as a frame that changes state would).
+  std::vector<float> scratch(timing_repeats_ > 0 ? per_pass : 0);
+  gl::timeFrames(
+      out, timing_warmup_, timing_repeats_, passes.size(),
+      [&](size_t k) {
         g.UseProgram(pass_program[k]->id);
         setUniforms(g, *pass_program[k], pass_uniforms[k]);
-        g.BindVertexArray(passes[k].zero_vertex_color ? black->vao : geo.vao);
-        g.Clear(GL_COLOR_BUFFER_BIT);
-        g.DrawArrays(GL_TRIANGLES, 0, geo.count);
+        const Geometry& geom = passes[k].zero_vertex_color ? *black : geo;
+        g.BindVertexArray(geom.vao);
+        g.Clear(target.clearBits());
+        drawGeometry(g, geom);
         g.Finish();
-        draw += msSince(t1);
-        const auto t2 = clock_type::now();
-        g.ReadPixels(0, 0, scene.width, scene.height, GL_RGBA, GL_FLOAT, rgba.data());
-        gl::extractSamples(rgba.data(), rgba.size(), scene.width, scene.height, samples, scratch.data());
-        read += msSince(t2);
-      }
-      checkGl(g, backend, "timed frame " + std::to_string(r));
-      if (r >= timing_warmup_) {
-        out.frame_draw_ms.push_back(draw);
-        out.frame_readback_ms.push_back(read);
-      }
-    }
-    // A worker's context outlives this render: free its geometry (programs are kept).
-    for (const Geometry* geom : std::initializer_list<const Geometry*>{&geo, black ? &*black : nullptr})
-      if (geom) g.DeleteBuffers(1, &geom->vbo), g.DeleteVertexArrays(1, &geom->vao);
-  };
+      },
+      [&](size_t) { target.read(scratch.data()); },
+      [&](int r) { checkGl(g, backend, (mesh ? "timed mesh frame " : "timed frame ") + std::to_string(r)); });
+  // A worker's context outlives this render: free its geometry (programs are kept).
+  freeGeometry(g, geo);
+  if (black) freeGeometry(g, *black);
+}
+
+RenderOutput GlslBackend::render(const Scene& scene, const SampleSet& samples, const std::vector<Pass>& passes) {
   gl::IsolatedResult r = gl::runEvaluatorBody(
-      isolateOptions(backend, driver_, timeout_s_), passes.size() * n * 4, body, scene, samples, passes,
+      isolateOptions(id(), driver_, timeout_s_), gl::PassTarget::floatCount(scene, &samples, passes.size()),
+      [&](gl::ChildOutput& out) { drawPasses(out, scene, &samples, passes); }, scene, samples, passes,
       [this](const Scene& s, const SampleSet& ss, const std::vector<Pass>& ps) { return render(s, ss, ps); });
-  RenderOutput out;
-  out.passes.resize(passes.size());
-  for (size_t k = 0; k < passes.size(); ++k)
-    out.passes[k].assign(r.data.begin() + std::ptrdiff_t(k * n * 4), r.data.begin() + std::ptrdiff_t((k + 1) * n * 4));
-  out.renderer = r.renderer;
-  out.version = r.version;
-  out.setup_ms = r.setup_ms;
-  out.render_ms = r.render_ms;
-  out.readback_ms = r.readback_ms;
-  out.frame_draw_ms = r.frame_draw_ms;
-  out.frame_readback_ms = r.frame_readback_ms;
-  out.context_ms = r.context_ms;
-  out.compile_ms = r.compile_ms;
-  out.programs_compiled = r.programs_compiled;
-  return out;
+  return gl::sampleOutputFrom(r, passes.size(), samples.size());
 }
 
 MeshRenderOutput GlslBackend::renderMesh(const Scene& scene, const std::vector<Pass>& passes) {
   if (options_.uber) throw BackendUnavailable(id(), "the uber-shader variant has no mesh mode");
-  const size_t npx = size_t(scene.width) * size_t(scene.height);
-  const std::string backend = id();
-  GlslOptions options = options_;
-  options.interpolation = GlslOptions::Interpolation::Smooth;
-  auto body = [&](gl::ChildOutput& out) {
-    const auto t_setup = clock_type::now();
-    auto ctx = makeContext(driver_, scene.width, scene.height);
-    out.context_ms = msSince(t_setup);
-    const Api& g = ctx->api();
-    out.renderer = ctx->renderer();
-    out.version = ctx->version() + ", GLSL " + gl::getString(g, GL_SHADING_LANGUAGE_VERSION);
-    checkGl(g, backend, "context creation");
-    gl::MeshFramebuffer fb(g, scene.width, scene.height, backend);
-    g.Enable(GL_DEPTH_TEST);
-    g.DepthFunc(GL_LESS);
-    g.DepthMask(GL_TRUE);
-    g.ClearDepth(1.0);
-    g.Disable(GL_CULL_FACE);
-    g.Disable(GL_BLEND);
-    g.PixelStorei(GL_PACK_ALIGNMENT, 1);
-    g.ClearColor(0, 0, 0, 0);
-    const MeshGeometry geo = uploadMeshGeometry(g, scene.mesh, false);
-    std::optional<MeshGeometry> black;  // uploaded only when a pass needs it
-    std::map<std::string, Program> programs;  // by GlslProgramSource::key
-    std::vector<const Program*> pass_program(passes.size());               // timing mode
-    std::vector<std::vector<GlslUniformValue>> pass_uniforms(passes.size());
-    checkGl(g, backend, "mesh mode state and geometry setup");
-    out.setup_ms += msSince(t_setup);
-
-    for (size_t k = 0; k < passes.size(); ++k) {
-      const Pass& pass = passes[k];
-      const std::string label = "mesh pass " + std::to_string(k) + " (" + pass.term.label() + ")";
-      const auto t0 = clock_type::now();
-      GlslProgramSource src = generateGlsl(glslProgramState(pass.state, scene.state), options);
-      auto it = programs.find(src.key);
-      if (it == programs.end()) {
-        const std::string key = src.key;
-        const auto tc = clock_type::now();
-        it = programs.emplace(key, linkProgram(g, std::move(src), backend)).first;
-        out.compile_ms += msSince(tc);
-        ++out.programs_compiled;
-      }
-      const Program& prog = it->second;
-      g.UseProgram(prog.id);
-      pass_program[k] = &prog;
-      pass_uniforms[k] = glslUniformValues(prog.source, pass.state, scene.eyeFromObject, scene.clipFromEye,
-                                           pass.clamp);
-      setUniforms(g, prog, pass_uniforms[k]);
-      const MeshGeometry* geom = &geo;
-      if (pass.zero_vertex_color) {
-        if (!black) black = uploadMeshGeometry(g, scene.mesh, true);
-        geom = &*black;
-      }
-      g.BindVertexArray(geom->vao);
-      checkGl(g, backend, "program and uniform setup of " + label);
-      out.setup_ms += msSince(t0);
-
-      const auto t1 = clock_type::now();
-      g.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-      g.DrawElements(GL_TRIANGLES, geom->count, GL_UNSIGNED_INT, nullptr);
-      g.Finish();
-      checkGl(g, backend, "glDrawElements of " + label);
-      out.render_ms += msSince(t1);
-
-      const auto t2 = clock_type::now();
-      fb.readColor(out.data + k * npx * 4);
-      if (k == 0) fb.readCoverage(out.data + passes.size() * npx * 4);
-      checkGl(g, backend, "glReadPixels of " + label);
-      out.readback_ms += msSince(t2);
-    }
-
-    // Timing mode (Backend::setTiming): every pass again in this context, as above.
-    std::vector<float> scratch(timing_repeats_ > 0 ? npx * 4 : 0);
-    for (int r = 0; timing_repeats_ > 0 && r < timing_warmup_ + timing_repeats_; ++r) {
-      double draw = 0, read = 0;
-      for (size_t k = 0; k < passes.size(); ++k) {
-        const auto t1 = clock_type::now();
-        g.UseProgram(pass_program[k]->id);
-        setUniforms(g, *pass_program[k], pass_uniforms[k]);
-        g.BindVertexArray(passes[k].zero_vertex_color ? black->vao : geo.vao);
-        g.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-        g.DrawElements(GL_TRIANGLES, geo.count, GL_UNSIGNED_INT, nullptr);
-        g.Finish();
-        draw += msSince(t1);
-        const auto t2 = clock_type::now();
-        fb.readColor(scratch.data());
-        read += msSince(t2);
-      }
-      checkGl(g, backend, "timed mesh frame " + std::to_string(r));
-      if (r >= timing_warmup_) {
-        out.frame_draw_ms.push_back(draw);
-        out.frame_readback_ms.push_back(read);
-      }
-    }
-  };
-  gl::IsolatedResult r =
-      gl::runIsolated(isolateOptions(backend, driver_, timeout_s_), passes.size() * npx * 4 + npx, body);
-  MeshRenderOutput mo = gl::meshOutputFrom(r, passes.size(), scene.width, scene.height,
-                                           options_.stage == GlslOptions::Stage::PerFragment);
-  mo.frame_draw_ms = r.frame_draw_ms;
-  mo.frame_readback_ms = r.frame_readback_ms;
-  mo.context_ms = r.context_ms;
-  mo.compile_ms = r.compile_ms;
-  mo.programs_compiled = r.programs_compiled;
-  return mo;
+  gl::IsolatedResult r = gl::runIsolated(isolateOptions(id(), driver_, timeout_s_),
+                                         gl::PassTarget::floatCount(scene, nullptr, passes.size()),
+                                         [&](gl::ChildOutput& out) { drawPasses(out, scene, nullptr, passes); });
+  return gl::meshOutputFrom(r, passes.size(), scene.width, scene.height,
+                            options_.stage == GlslOptions::Stage::PerFragment);
 }
 
 std::vector<std::unique_ptr<Backend>> makeGlslBackends() {

@@ -14,6 +14,9 @@
 #include "glsl/glsl_generator.hpp"
 
 namespace glp {
+namespace gl {
+struct ChildOutput;
+}
 
 class GlslBackend : public Backend {
  public:
@@ -29,7 +32,7 @@ class GlslBackend : public Backend {
   std::string id() const override;
   std::string description() const override;
   EvaluatorKind kind() const override { return EvaluatorKind::Glsl; }
-  std::string timingGroup() const override { return id().find("-uber-") != std::string::npos ? "glsl-uber" : "glsl"; }
+  std::string timingGroup() const override { return options_.uber ? "glsl-uber" : "glsl"; }
   /// Probes once, in an isolated child, whether a core 3.3 EGL context can be made
   /// with the requested driver; the answer is cached.
   std::optional<std::string> unavailableReason() override;
@@ -49,6 +52,15 @@ class GlslBackend : public Backend {
   void setTimeout(double seconds) override { timeout_s_ = seconds; }
 
  private:
+  /// The one render path of both modes, run in the rendering process: the context,
+  /// each pass's program (looked up by its GlslStateKey, generated and linked only on
+  /// a miss), uniforms, draw and readback, and the timing frames. `samples` given:
+  /// samples mode (the samples' tiny triangles, flat varyings, read back per sample);
+  /// nullptr: mesh mode (the scene's triangles, smooth varyings, depth tested, whole
+  /// images and the coverage read back).
+  void drawPasses(gl::ChildOutput& out, const Scene& scene, const SampleSet* samples,
+                  const std::vector<Pass>& passes) const;
+
   GlslOptions options_;
   std::string driver_;
   double timeout_s_ = 300;
