@@ -7,17 +7,13 @@
 #include <iterator>
 #include <stdexcept>
 
+#include "core/format.hpp"
+
 namespace glp {
 
 namespace {
 
-std::string num(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char b[48];
-  std::snprintf(b, sizeof b, "%.3g", v);
-  return b;
-}
+std::string num(double v) { return fmt::formatted(v, "%.3g"); }
 
 /// The channel that best shows how far the counted samples are from the tolerance:
 /// the largest max_abs / tolerance among the channels with samples over (or among all).

@@ -7,6 +7,8 @@
 #include <initializer_list>
 #include <stdexcept>
 
+#include "core/format.hpp"
+
 namespace glp {
 
 namespace {
@@ -301,11 +303,8 @@ int lightSlot(const ref::Plan<double>& plan, int light_index) {
   return -1;
 }
 
-std::string fmt(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.3g", v);
-  return b;
-}
+/// Three significant digits, for the derivation text.
+std::string sig3(double v) { return fmt::formatted(v, "%.3g"); }
 
 void finishInfo(ToleranceInfo& t, const std::array<double, 4>& bound) {
   for (int c = 0; c < t.channel_count; ++c) {
@@ -430,14 +429,14 @@ CaseTolerance deriveTolerances(const Scene& scene, const SampleSet& s,
       sum_peaks[c] += info.peak[c];
     }
     const int mc = static_cast<int>(std::max_element(info.abs.begin(), info.abs.begin() + 3) - info.abs.begin());
-    info.derivation = id.label() + ": max_i[|ref|·(" + fmt(baseUnits(id.kind)) + "u" +
+    info.derivation = id.label() + ": max_i[|ref|·(" + sig3(baseUnits(id.kind)) + "u" +
                       (info.has_pow ? " + pow" : "") + (L ? " + att" : "") + ")" +
                       (L && id.kind != TermKind::Ambient ? " + C·Δ(" +
-                           std::string(id.kind == TermKind::Specular ? "(n·h)^" + fmt(info.shininess) : "n·VP") +
-                           (info.spot_exponent != 0 ? "·spot^" + fmt(info.spot_exponent) : "") + ")" : "") +
-                      "] + " + fmt(kFloorUlps) + " ulp(peak) = " + fmt(info.abs[mc]) + " (" +
-                      fmt(info.peak[mc] > 0 ? info.abs[mc] / info.peak[mc] : 0) + " of peak " +
-                      fmt(info.peak[mc]) + ")";
+                           std::string(id.kind == TermKind::Specular ? "(n·h)^" + sig3(info.shininess) : "n·VP") +
+                           (info.spot_exponent != 0 ? "·spot^" + sig3(info.spot_exponent) : "") + ")" : "") +
+                      "] + " + sig3(kFloorUlps) + " ulp(peak) = " + sig3(info.abs[mc]) + " (" +
+                      sig3(info.peak[mc] > 0 ? info.abs[mc] / info.peak[mc] : 0) + " of peak " +
+                      sig3(info.peak[mc]) + ")";
   }
   // Sum: the terms' bounds add; one rounding per addition; clamping does not amplify.
   ToleranceInfo& sum = ct.terms[sum_t];
@@ -465,9 +464,9 @@ CaseTolerance deriveTolerances(const Scene& scene, const SampleSet& s,
   sum_bound[3] = 0;  // alpha: copied from d_cm (clamped), no arithmetic
   finishInfo(sum, sum_bound);
   const int mc = static_cast<int>(std::max_element(sum.abs.begin(), sum.abs.begin() + 3) - sum.abs.begin());
-  sum.derivation = "sum: Σ term tolerances + " + fmt(kSumAdd * n_add) + "u·Σ peaks" +
-                   (scene.state.clamp_color ? " (clamp: 1-Lipschitz)" : "") + " + " + fmt(kFloorUlps) +
-                   " ulp(peak) = " + fmt(sum.abs[mc]) + "; alpha: floor " + fmt(sum.abs[3]);
+  sum.derivation = "sum: Σ term tolerances + " + sig3(kSumAdd * n_add) + "u·Σ peaks" +
+                   (scene.state.clamp_color ? " (clamp: 1-Lipschitz)" : "") + " + " + sig3(kFloorUlps) +
+                   " ulp(peak) = " + sig3(sum.abs[mc]) + "; alpha: floor " + sig3(sum.abs[3]);
   return ct;
 }
 

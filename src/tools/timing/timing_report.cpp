@@ -14,6 +14,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/format.hpp"
 #include "tools/timing/timing.hpp"
 
 extern char** environ;
@@ -22,11 +23,7 @@ namespace glp::timing {
 
 namespace {
 
-std::string fmt(const char* f, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
+std::string fmt(const char* f, double v) { return fmt::formatted(v, f); }
 /// Milliseconds with 3 significant digits ("-" for 0 when `dash`).
 std::string ms(double v, bool dash = true) {
   if (dash && v == 0) return "-";
@@ -95,12 +92,7 @@ std::string csvField(const std::string& s) {
   for (char ch : s) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
   return q + "\"";
 }
-std::string num(double v) {
-  if (!std::isfinite(v)) return std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
-  char b[64];
-  std::snprintf(b, sizeof b, "%.9g", v);
-  return b;
-}
+std::string num(double v) { return fmt::formatted(v, "%.9g"); }
 
 nlohmann::json jnum(double v, const std::string& key, nlohmann::json& nonfinite) {
   if (std::isfinite(v)) return v;
