@@ -1,28 +1,21 @@
-// The stability analysis: reference self-agreement, empirical conditioning, bounds,
-// verdicts (model: stability.hpp).
+// The stability analysis: reference self-agreement, empirical conditioning, bounds
+// (model: stability.hpp). Judging an evaluator against it: stability_judge.cpp.
 #include <algorithm>
-#include <atomic>
 #include <cfloat>
 #include <chrono>
 #include <cmath>
-#include <limits>
-#include <mutex>
 #include <random>
-#include <set>
-#include <thread>
 
-#include "judge/deviations.hpp"
-#include "core/errors.hpp"
 #include "reference/lighting.hpp"
-#include "gl/common_isolate.hpp"
 #include "tools/stability/stability.hpp"
-#include "judge/evaluate.hpp"
+#include "tools/stability/stability_analysis_detail.hpp"
 #include "tools/stability/stability_f24.hpp"
 #include "judge/tolerance.hpp"
 
 namespace glp::stability {
 
 using namespace constants;
+using namespace detail;
 
 std::string verdictName(Verdict v) {
   switch (v) {
@@ -43,19 +36,6 @@ namespace {
 
 constexpr double u = kUnit;
 constexpr double kLn2 = 0.69314718055994530942;
-
-/// Rank for "worst of": ok < ill-conditioned < unstable < deviation < non-finite.
-int rank(Verdict v) {
-  switch (v) {
-    case Verdict::Ok: return 0;
-    case Verdict::IllConditioned: return 1;
-    case Verdict::Unstable: return 2;
-    case Verdict::Deviation: return 3;
-    case Verdict::NonFinite: return 4;
-    default: return -1;
-  }
-}
-Verdict worse(Verdict a, Verdict b) { return rank(b) > rank(a) ? b : a; }
 
 /// Relative error an implementation's pow(x, a) = exp2(a·log2 x) may have
 /// (tolerance.hpp's constants: llvmpipe's polynomials, GLSL's log2 and exp2).
@@ -168,13 +148,9 @@ uint64_t hashName(const std::string& s) {
   return h;
 }
 
-int channelsOf(const TermId& t) { return t.kind == TermKind::Sum ? 4 : 3; }
-
 }  // namespace
 
 // ---- the per-case analysis -------------------------------------------------------------------
-
-enum RuleBits : uint8_t { kRuleShininess0 = 1, kRuleSpotExponent0 = 2 };
 
 std::shared_ptr<CaseAnalysis> analyze(const Case& c, int trials) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -420,356 +396,5 @@ std::shared_ptr<CaseAnalysis> analyze(const Case& c, int trials) {
 }
 
 ReferenceCheck referenceCheck(const CaseAnalysis& a) { return a.refcheck; }
-
-// ---- judging one evaluator ---------------------------------------------------------------------
-
-EvaluatorResult judge(const Case& c, const CaseAnalysis& a, const RenderOutput& out, const std::string& id,
-                      EvaluatorKind kind) {
-  EvaluatorResult r;
-  r.id = id;
-  r.renderer = out.renderer;
-  r.setup_ms = out.setup_ms;
-  r.render_ms = out.render_ms;
-  const size_t T = a.d.terms.size(), n = a.n;
-  r.sample_verdict.assign(n, Verdict::Undefined);
-  r.sample_error.assign(n, 0.0);
-  r.sample_value.assign(n, {0, 0, 0, 0});
-  if (out.passes.size() != T) {
-    r.verdict = Verdict::Error;
-    r.reason = "rendered " + std::to_string(out.passes.size()) + " passes, expected " + std::to_string(T);
-    return r;
-  }
-  for (size_t t = 0; t < T; ++t)
-    if (out.passes[t].size() != 4 * n) {
-      r.verdict = Verdict::Error;
-      r.reason = "pass " + std::to_string(t) + " holds " + std::to_string(out.passes[t].size()) + " floats, expected " +
-                 std::to_string(4 * n);
-      return r;
-    }
-  std::set<std::string> devs;
-  bool any_defined = false;
-  Verdict overall = Verdict::Ok;
-  std::vector<uint8_t> sample_defined(n, 0);
-  std::vector<Verdict> sample_worst(n, Verdict::Ok);
-  struct Value {
-    Verdict v = Verdict::Ok;
-    double err = 0;
-    bool defined = false, alt_match = false, distinguishing = false;
-  };
-  std::vector<Value> vals(4 * n);
-  for (size_t t = 0; t < T; ++t) {
-    const TermId& tid = a.d.terms[t];
-    EvaluatorResult::Term term;
-    term.label = tid.label();
-    bool term_defined = false;
-    Verdict tv = Verdict::Ok;
-    // Pass 1: every value on its own.
-    for (size_t i = 0; i < n; ++i) {
-      for (int k = 0; k < channelsOf(tid); ++k) {
-        const size_t j = 4 * i + size_t(k);
-        Value& val = vals[j];
-        val = Value{};
-        const double v = out.passes[t][j];
-        const double ref = a.d.values[t][j];
-        if (a.undefined[t][i]) {
-          val.v = Verdict::Undefined;
-          ++r.counts[size_t(Verdict::Undefined)];
-          if (std::isnan(v)) ++r.undefined_nan;
-          else if (std::isinf(v)) ++r.undefined_inf;
-          else ++r.undefined_finite;
-          continue;
-        }
-        val.defined = term_defined = true;
-        sample_defined[i] = 1;
-        const float fr = float(ref);  // ±Inf when the truth exceeds the float range
-        const double beff = std::max(a.bound[t][j], a.bound_wc[t][j]);
-        if (!a.alt.empty() && std::isfinite(a.alt[t][j])) {
-          const double tol = std::max(beff, 1e-6 * std::abs(a.alt[t][j]));
-          val.distinguishing = std::abs(a.alt[t][j] - ref) > tol;
-          val.alt_match = std::isfinite(v) && std::abs(v - a.alt[t][j]) <= tol;
-        }
-        if (!std::isfinite(v)) {
-          if (std::isinf(fr) && double(v) == double(fr)) {
-            val.err = 0;  // overflow expected: the truth is beyond FLT_MAX
-          } else {
-            val.v = Verdict::NonFinite;
-            if (std::isnan(v)) { ++r.nan; ++term.nan; }
-            else { ++r.inf; ++term.inf; }
-          }
-        } else if (std::isinf(fr)) {
-          val.err = HUGE_VAL;
-          val.v = Verdict::Unstable;
-        } else {
-          val.err = std::abs(v - ref);
-          if (val.err <= a.bound_wc[t][j]) val.v = Verdict::Ok;
-          else if (val.err <= a.bound[t][j]) val.v = Verdict::IllConditioned;
-          else if (a.rule[t][i] & kRuleShininess0) {
-            val.v = Verdict::Deviation;
-            devs.insert("x^0 = 1 with shininess 0 (0^0 = 1 where n.h <= 0; GL 2.1 section 2.1.1)");
-          } else if (a.rule[t][i] & kRuleSpotExponent0) {
-            val.v = Verdict::Deviation;
-            devs.insert("x^0 = 1 for the spot factor with spot exponent 0 (GL 2.1 section 2.1.1)");
-          } else if (a.step[t][i] && val.err <= a.bound[t][j] + 2 * a.peak[t][size_t(k)]) {
-            val.v = Verdict::IllConditioned;  // on a step: either side is legal
-          } else {
-            val.v = Verdict::Unstable;
-          }
-          if (std::isfinite(val.err)) {
-            r.max_abs_error = std::max(r.max_abs_error, val.err);
-            term.max_abs_error = std::max(term.max_abs_error, val.err);
-          }
-          const double ratio = beff > 0 ? val.err / beff : (val.err > 0 ? HUGE_VAL : 0);
-          r.max_error_over_bound = std::max(r.max_error_over_bound, ratio);
-          term.max_error_over_bound = std::max(term.max_error_over_bound, ratio);
-        }
-      }
-    }
-    // Pass 2: "colours are clamped only after lighting" is broken when the clamped-input
-    // model explains every failing value of the term and every value where the two differ.
-    if (!a.alt.empty()) {
-      bool any_unstable = false, consistent = true;
-      for (size_t i = 0; i < n; ++i)
-        for (int k = 0; k < channelsOf(tid); ++k) {
-          const Value& val = vals[4 * i + size_t(k)];
-          if (!val.defined) continue;
-          if (val.v == Verdict::Unstable) {
-            any_unstable = true;
-            consistent = consistent && val.alt_match;
-          }
-          if (val.distinguishing) consistent = consistent && val.alt_match;
-        }
-      if (any_unstable && consistent) {
-        for (size_t i = 0; i < n; ++i)
-          for (int k = 0; k < channelsOf(tid); ++k) {
-            Value& val = vals[4 * i + size_t(k)];
-            if (val.defined && val.v == Verdict::Unstable) val.v = Verdict::Deviation;
-          }
-        devs.insert("colours clamped to [0,1] before lighting (GL 2.1: colours are unrestricted, clamped after lighting)");
-      }
-    }
-    // Pass 3: a known, named deviation (the core check's rules) that explains every
-    // deviating and unstable value of the term names them, and its unstable values
-    // become deviations.
-    {
-      std::vector<FailingValue> failing;
-      for (size_t i = 0; i < n; ++i)
-        for (int k = 0; k < channelsOf(tid); ++k) {
-          const size_t j = 4 * i + size_t(k);
-          const Value& val = vals[j];
-          if (!val.defined || !(val.v == Verdict::Deviation || val.v == Verdict::Unstable)) continue;
-          failing.push_back({i, k, double(out.passes[t][j]), a.d.values[t][j], std::max(a.bound[t][j], a.bound_wc[t][j])});
-        }
-      const std::string name = explainDeviation(c.scene, c.samples, a.d, t, failing, id, kind);
-      if (!name.empty()) {
-        for (size_t i = 0; i < n; ++i)
-          for (int k = 0; k < channelsOf(tid); ++k) {
-            Value& val = vals[4 * i + size_t(k)];
-            if (val.defined && val.v == Verdict::Unstable) val.v = Verdict::Deviation;
-          }
-        if (std::find(r.deviation_names.begin(), r.deviation_names.end(), name) == r.deviation_names.end())
-          r.deviation_names.push_back(name);
-      }
-    }
-    // Aggregate.
-    for (size_t i = 0; i < n; ++i) {
-      for (int k = 0; k < channelsOf(tid); ++k) {
-        const Value& val = vals[4 * i + size_t(k)];
-        if (!val.defined) continue;
-        ++r.counts[size_t(val.v)];
-        tv = worse(tv, val.v);
-        sample_worst[i] = worse(sample_worst[i], val.v);
-        if (int(t) == a.focus) {
-          double& se = r.sample_error[i];
-          if (val.v == Verdict::NonFinite) se = std::numeric_limits<double>::quiet_NaN();
-          else if (!std::isnan(se)) se = std::max(se, val.err);
-        }
-      }
-      if (int(t) == a.focus)
-        for (int k = 0; k < 4; ++k) r.sample_value[i][size_t(k)] = out.passes[t][4 * i + size_t(k)];
-    }
-    term.verdict = term_defined ? tv : Verdict::Undefined;
-    if (term_defined) {
-      any_defined = true;
-      overall = worse(overall, tv);
-    }
-    r.terms.push_back(term);
-  }
-  for (size_t i = 0; i < n; ++i) r.sample_verdict[i] = sample_defined[i] ? sample_worst[i] : Verdict::Undefined;
-  r.verdict = any_defined ? overall : Verdict::Undefined;
-  r.deviations.assign(devs.begin(), devs.end());
-  return r;
-}
-
-// ---- running the catalogue -------------------------------------------------------------------------
-
-namespace {
-
-/// Runs f(0..count-1) on `jobs` threads.
-template <class F> void parallelFor(size_t count, unsigned jobs, F&& f) {
-  jobs = gl::forkSafeThreads(jobs);  // 1 in sanitized builds (kForkUnsafeAllocator)
-  jobs = std::max(1u, std::min<unsigned>(jobs, unsigned(std::max<size_t>(count, 1))));
-  std::atomic<size_t> next{0};
-  auto worker = [&] {
-    for (size_t k; (k = next.fetch_add(1)) < count;) f(k);
-  };
-  if (jobs == 1) {
-    worker();
-    return;
-  }
-  std::vector<std::thread> pool;
-  for (unsigned j = 0; j < jobs; ++j) pool.emplace_back(worker);
-  for (auto& th : pool) th.join();
-}
-
-CaseResult summarize(const Case& c, const CaseAnalysis& a) {
-  CaseResult cr;
-  cr.name = c.name;
-  cr.group = c.group;
-  cr.description = c.description;
-  cr.axis = c.axis;
-  cr.axis_log = c.axis_log;
-  cr.scene_file = c.scene_file;
-  cr.samples = c.samples.size();
-  cr.notes = c.notes;
-  cr.notes_text = c.notes_text;
-  cr.reference = a.refcheck;
-  cr.analysis_ms = a.analysis_ms;
-  for (const TermId& t : a.d.terms) cr.terms.push_back(t.label());
-  const size_t T = a.d.terms.size(), n = a.n;
-  cr.term_bound_max.assign(T, 0.0);
-  for (size_t t = 0; t < T; ++t)
-    for (size_t i = 0; i < n; ++i) {
-      if (a.undefined[t][i]) continue;
-      for (int k = 0; k < channelsOf(a.d.terms[t]); ++k)
-        cr.term_bound_max[t] = std::max(cr.term_bound_max[t], std::max(a.bound[t][4 * i + size_t(k)], a.bound_wc[t][4 * i + size_t(k)]));
-      for (int k = 0; k < channelsOf(a.d.terms[t]); ++k) {
-        const size_t j = 4 * i + size_t(k);
-        const double r = std::abs(a.d.values[t][j]);
-        if (r >= a.peak[t][size_t(k)] * 0x1p-10 && r > 0) {
-          cr.kappa_max = std::max(cr.kappa_max, a.kappa[t][j]);
-          cr.bound_max_rel = std::max(cr.bound_max_rel, a.bound[t][j] / r);
-        }
-        cr.bound_max_abs = std::max(cr.bound_max_abs, a.bound[t][j]);
-      }
-    }
-  const size_t f = size_t(a.focus);
-  cr.sample_ref.resize(n);
-  cr.sample_kappa.assign(n, 0);
-  cr.sample_bound.assign(n, 0);
-  cr.sample_bound_wc.assign(n, 0);
-  cr.sample_undefined.assign(n, 0);
-  for (size_t i = 0; i < n; ++i) {
-    cr.sample_undefined[i] = a.undefined[f][i];
-    cr.undefined_samples += a.undefined[f][i];
-    for (int k = 0; k < 4; ++k) cr.sample_ref[i][size_t(k)] = a.d.values[f][4 * i + size_t(k)];
-    for (int k = 0; k < channelsOf(a.d.terms[f]); ++k) {
-      const size_t j = 4 * i + size_t(k);
-      cr.sample_kappa[i] = std::max(cr.sample_kappa[i], a.kappa[f][j]);
-      cr.sample_bound[i] = std::max(cr.sample_bound[i], std::max(a.bound[f][j], a.bound_wc[f][j]));
-      cr.sample_bound_wc[i] = std::max(cr.sample_bound_wc[i], a.bound_wc[f][j]);
-    }
-  }
-  if (!c.per_light_axis.empty()) {
-    for (size_t k = 0; k < c.per_light_axis.size(); ++k) {
-      int idx = -1;
-      for (size_t t = 0; t < T; ++t)
-        if (a.d.terms[t].kind == c.focus && a.d.terms[t].light == int(k)) idx = int(t);
-      cr.per_light_axis.push_back(c.per_light_axis[k]);
-      cr.per_light_index.push_back(idx);
-    }
-  }
-  return cr;
-}
-
-}  // namespace
-
-std::vector<CaseResult> runCatalogue(const std::vector<Case>& cases, const std::vector<Backend*>& backends,
-                                     const Options& options) {
-  std::mutex mu;
-  size_t done = 0;
-  auto progress = [&](const std::string& what) {
-    if (!options.progress) return;
-    std::lock_guard<std::mutex> lock(mu);
-    options.progress(what);
-  };
-  // 1. Which evaluators can run here (each probe is one isolated child).
-  std::vector<std::optional<std::string>> unavailable(backends.size());
-  parallelFor(backends.size(), options.jobs, [&](size_t k) {
-    try {
-      unavailable[k] = backends[k]->unavailableReason();
-    } catch (const std::exception& e) {
-      unavailable[k] = std::string(e.what());
-    }
-    progress("probed " + backends[k]->id());
-  });
-  // 2. The analyses (CPU only; no child processes meanwhile).
-  std::vector<std::shared_ptr<CaseAnalysis>> analyses(cases.size());
-  parallelFor(cases.size(), options.jobs, [&](size_t k) {
-    analyses[k] = analyze(cases[k], options.trials);
-    progress("analysed " + cases[k].name);
-  });
-  // 3. The renders.
-  struct Job {
-    size_t c, b;
-  };
-  std::vector<Job> jobs;
-  for (size_t c = 0; c < cases.size(); ++c)
-    for (size_t b = 0; b < backends.size(); ++b)
-      if (!unavailable[b] && !backends[b]->notApplicable(cases[c].scene)) jobs.push_back({c, b});
-  std::vector<std::optional<RenderOutput>> outputs(cases.size() * backends.size());
-  std::vector<std::string> errors(cases.size() * backends.size());
-  std::vector<uint8_t> skipped(cases.size() * backends.size(), 0);
-  parallelFor(jobs.size(), options.jobs, [&](size_t k) {
-    const Job& j = jobs[k];
-    const size_t slot = j.c * backends.size() + j.b;
-    try {
-      Backend& b = *backends[j.b];
-      Attempt<RenderOutput> at = attemptRender<RenderOutput>(
-          b, cases[j.c].scene, [&] { return b.render(cases[j.c].scene, cases[j.c].samples, analyses[j.c]->passes); });
-      if (at.rendered()) {
-        outputs[slot] = std::move(*at.output);
-      } else {
-        skipped[slot] = at.outcome == Outcome::Skip;
-        errors[slot] = at.reason;
-      }
-    } catch (const std::exception& e) {  // anything else the render throws is an error of this case
-      errors[slot] = e.what();
-    }
-    size_t d;
-    {
-      std::lock_guard<std::mutex> lock(mu);
-      d = ++done;
-    }
-    progress("[" + std::to_string(d) + "/" + std::to_string(jobs.size()) + "] " + cases[j.c].name + " " +
-             backends[j.b]->id());
-  });
-  // 4. Verdicts.
-  std::vector<CaseResult> results;
-  for (size_t c = 0; c < cases.size(); ++c) {
-    CaseResult cr = summarize(cases[c], *analyses[c]);
-    for (size_t b = 0; b < backends.size(); ++b) {
-      const size_t slot = c * backends.size() + b;
-      EvaluatorResult er;
-      er.id = backends[b]->id();
-      er.description = backends[b]->description();
-      if (unavailable[b]) {
-        er.verdict = Verdict::Skip;
-        er.reason = *unavailable[b];
-      } else if (auto why = backends[b]->notApplicable(cases[c].scene)) {
-        er.verdict = Verdict::NotApplicable;
-        er.reason = *why;
-      } else if (outputs[slot]) {
-        er = judge(cases[c], *analyses[c], *outputs[slot], er.id, backends[b]->kind());
-        er.description = backends[b]->description();
-      } else {
-        er.verdict = skipped[slot] ? Verdict::Skip : Verdict::Error;
-        er.reason = errors[slot];
-      }
-      cr.evaluators.push_back(std::move(er));
-    }
-    results.push_back(std::move(cr));
-  }
-  return results;
-}
 
 }  // namespace glp::stability
