@@ -50,9 +50,10 @@ OUTCOME_SPELLERS = {"src/core/outcome.cpp",
 
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"')
 CAST = re.compile(r"dynamic_cast\s*<\s*(?:const\s+)?([\w:]*)")
+# A quoted prefix may end in ':' ("user-glsl:", "ff-egl-device:"): an id's kind all the same.
 ID_PREFIX = re.compile(
-    r'(rfind|find|starts_with|compare|substr|rfind)\s*\([^;]*"(ff|glsl|reference|user-glsl)(-[a-z0-9-]*)?"'
-    r'|"(ff|glsl|reference|user-glsl)(-[a-z0-9-]*)?"\s*[^;]*\.(rfind|starts_with)\s*\(')
+    r'(rfind|find|starts_with|compare|substr|rfind)\s*\([^;]*"(ff|glsl|reference|user-glsl)(-[a-z0-9-]*)?:?"'
+    r'|"(ff|glsl|reference|user-glsl)(-[a-z0-9-]*)?:?"\s*[^;]*\.(rfind|starts_with)\s*\(')
 STATUS_FROM_TEXT = re.compile(r'find\s*\(\s*"[^"]*(crash|signal|timed out|timeout|hung)[^"]*"', re.I)
 STATUS_AS_STRING = re.compile(r'[=!]=\s*"(pass|fail|skip|n/a|deviation|crash|timeout)"'
                               r'|"(pass|fail|skip|n/a|deviation|crash|timeout)"\s*[=!]=')
@@ -160,6 +161,10 @@ PLANTS = [
      "static void f(glp::Backend* b) { (void)dynamic_cast<glp::gl::FixedFunctionBackend*>(b); }"),
     ("id-prefix", "src/cli/cmd_run.cpp",
      'static bool isFf(const std::string& id) { return id.rfind("ff-", 0) == 0; }'),
+    ("id-prefix", "src/tools/sweep/sweep_backends.cpp",
+     'static bool isUser(const std::string& id) { return id.rfind("user-glsl:", 0) == 0; }'),
+    ("id-prefix", "src/tools/stability/stability_catalogue.cpp",
+     'static bool onDevice(const std::string& id) { return id.starts_with("ff-egl-device:"); }'),
     ("status-from-text", "src/tools/sweep/sweep.cpp",
      'static bool crashed(const std::string& m) { return m.find("crashed with signal") != std::string::npos; }'),
     ("status-as-string", "src/tools/sweep/sweep_output.cpp",

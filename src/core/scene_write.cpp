@@ -2,6 +2,10 @@
 
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
+
+#include "core/errors.hpp"
+#include "core/scene_json.hpp"
 
 namespace glp {
 namespace {
@@ -122,6 +126,43 @@ json sceneToJson(const Scene& scene, const json& mesh, const std::string& descri
   j["clamp_color"] = s.clamp_color;
   j["specular_model"] = s.specular_model == SpecularModel::Phong ? "phong" : "blinn";
   return j;
+}
+
+std::vector<json> sceneMeshObjects(const std::string& json_text, const std::string& path) {
+  namespace fs = std::filesystem;
+  const json root = scene_detail::parseJsonText(json_text, path);
+  if (!root.is_object()) throw InputError(path, "/", "a scene file holds a JSON object");
+  auto absolute = [&](json mesh) {
+    if (!mesh.is_object()) return mesh;
+    auto p = mesh.find("path");
+    if (p == mesh.end() || !p->is_string()) return mesh;
+    const fs::path given = p->get<std::string>();
+    if (given.empty() || !given.is_relative()) return mesh;  // an empty path is refused, with its place, by parseScene
+    std::error_code ec;
+    const fs::path dir = fs::absolute(sceneDirectory(path), ec);
+    if (ec) throw InputError(path, "/mesh/path", "cannot resolve the mesh path against the current directory: " + ec.message());
+    *p = (dir / given).lexically_normal().string();
+    return mesh;
+  };
+  auto meshOf = [](const json& scene) { return scene.contains("mesh") ? scene["mesh"] : json(); };
+  std::vector<json> out;
+  auto variants = root.find("variants");
+  if (variants == root.end() || !variants->is_array()) {
+    out.push_back(absolute(meshOf(root)));
+    return out;
+  }
+  json base = root;
+  base.erase("variants");
+  for (const json& v : *variants) {
+    json merged = base;
+    if (v.is_object()) {
+      json patch = v;
+      patch.erase("name");
+      merged.merge_patch(patch);  // as parseScene merges a variant (RFC 7396)
+    }
+    out.push_back(absolute(meshOf(merged)));
+  }
+  return out;
 }
 
 json meshToJson(const Mesh& m) {

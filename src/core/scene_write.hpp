@@ -9,6 +9,7 @@
 // receives, written as the shortest decimal that reads back as the same double.
 #pragma once
 #include <string>
+#include <vector>
 #include <nlohmann/json.hpp>
 #include "core/scene.hpp"
 
@@ -19,6 +20,13 @@ namespace glp {
 /// the JSON will be written (for a mesh that no spec builds, write meshToJson() to a
 /// file and name it here).
 nlohmann::json sceneToJson(const Scene& scene, const nlohmann::json& mesh, const std::string& description = "");
+
+/// The "mesh" object of each scene that parseScene(json_text, path) yields, in the same
+/// order (variants merged as the reader merges them), with a relative "path" made
+/// absolute against the folder the reader resolves it in: what sceneToJson needs to
+/// write a scene of that file anywhere. A scene without a "mesh" object gets null.
+/// Throws InputError for text that is not a JSON object.
+std::vector<nlohmann::json> sceneMeshObjects(const std::string& json_text, const std::string& path);
 
 /// A JSON mesh file (positions, cells, normals, colors) holding `mesh` exactly.
 nlohmann::json meshToJson(const Mesh& mesh);

@@ -41,6 +41,20 @@ std::vector<std::string> plantedBugNames() {
   return v;
 }
 
+EvaluatorItem parseEvaluatorItem(const std::string& item) {
+  static const std::string kUser = "user-glsl:", kDevice = "ff-egl-device:";
+  EvaluatorItem e;
+  if (item.compare(0, kUser.size(), kUser) == 0) {
+    e.kind = EvaluatorItem::Kind::UserGlsl;
+    e.name = item.substr(kUser.size());
+  } else if (item.compare(0, kDevice.size(), kDevice) == 0) {
+    e.kind = EvaluatorItem::Kind::EglDevice;
+    e.name = item.substr(kDevice.size());
+    if (e.name.empty()) throw InputError("--backends", item, "name the EGL device (see `glparity devices`)");
+  }
+  return e;
+}
+
 BackendSelection selectBackends(const std::string& spec_in) {
   BackendSelection sel;
   const std::string spec = trim(spec_in);

@@ -22,6 +22,18 @@ struct BackendSelection {
 };
 BackendSelection selectBackends(const std::string& spec);
 
+/// One item of a sweep's --backends: an id or glob for selectBackends, a user's GLSL
+/// ("user-glsl:<name>", a --user-glsl file) or the fixed-function evaluator on a named
+/// EGL device ("ff-egl-device:<device>", see `glparity devices`).
+struct EvaluatorItem {
+  enum class Kind { Selection, UserGlsl, EglDevice };
+  Kind kind = Kind::Selection;
+  std::string name;  // the user GLSL name or the EGL device; "" for a Selection
+};
+/// Which kind of item `item` is. Throws InputError("--backends", item, ...) for
+/// "ff-egl-device:" without a device.
+EvaluatorItem parseEvaluatorItem(const std::string& item);
+
 /// The opt-in evaluators, taken by exact id only (never by a glob): the uber-shader and
 /// robust GLSL variants (backend_glsl.hpp).
 std::vector<std::unique_ptr<Backend>> makeOptInBackends();

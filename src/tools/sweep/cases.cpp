@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "core/scene_write.hpp"
 
 namespace glp::cases {
 namespace {
@@ -24,57 +25,31 @@ std::string readText(const std::string& path, const std::string& what) {
   return ss.str();
 }
 
-/// A mesh file path relative to the scene file becomes absolute, so the case can be
-/// parsed (and its reproducer written) anywhere. The folder is the one parseScene reads
-/// meshes from (sceneDirectory: "." for a bare file name, whose parent path is empty).
-void absoluteMeshPath(json& scene, const fs::path& scene_file) {
-  auto m = scene.find("mesh");
-  if (m == scene.end() || !m->is_object()) return;
-  auto p = m->find("path");
-  if (p == m->end() || !p->is_string()) return;
-  const fs::path given = p->get<std::string>();
-  if (given.empty() || !given.is_relative()) return;  // an empty path is refused, with its place, by parseScene
-  std::error_code ec;
-  const fs::path dir = fs::absolute(sceneDirectory(scene_file.string()), ec);
-  if (ec) throw InputError(scene_file.string(), "/mesh/path", "cannot resolve the mesh path against the current directory: " + ec.message());
-  *p = (dir / given).lexically_normal().string();
-}
-
 void addSceneFile(const fs::path& file, const std::string& prefix, bool skip_non_scenes, std::vector<Case>& out,
                   std::set<std::string>& names) {
   const std::string text = readText(file.string(), "scene file");
-  json root;
-  try {
-    root = json::parse(text);
-  } catch (const json::exception& e) {
-    throw InputError(file.string(), "", std::string("not valid JSON: ") + e.what());
+  if (skip_non_scenes) {
+    // Mesh files (scenes/bunny.json) sit beside the scenes: a scene has a "mesh".
+    json root;
+    try {
+      root = json::parse(text);
+    } catch (const json::exception& e) {
+      throw InputError(file.string(), "", std::string("not valid JSON: ") + e.what());
+    }
+    if (!root.is_object() || !root.contains("mesh")) return;
   }
-  // Mesh files (scenes/bunny.json) sit beside the scenes: a scene has a "mesh".
-  if (skip_non_scenes && (!root.is_object() || !root.contains("mesh"))) return;
-  if (!root.is_object()) throw InputError(file.string(), "", "a scene file holds a JSON object");
+  // The one reader, once per file: variants are merged there.
+  std::vector<Scene> scenes = parseScene(text, file.string());
+  const std::vector<json> meshes = sceneMeshObjects(text, file.string());
+  if (meshes.size() != scenes.size()) throw std::logic_error("sceneMeshObjects and parseScene disagree on " + file.string());
   std::string base = prefix + "." + nameComponent(file.stem().string());
   for (int k = 2; names.count(base); ++k) base = prefix + "." + nameComponent(file.stem().string()) + "_" + std::to_string(k);
-  auto add = [&](std::string name, json scene) {
-    absoluteMeshPath(scene, file);
+  for (size_t k = 0; k < scenes.size(); ++k) {
+    const std::string variant = variantName(scenes[k]);
+    std::string name = variant.empty() ? base : base + "." + nameComponent(variant);
     names.insert(name);
-    out.push_back(Case{std::move(name), std::move(scene), file.string()});
-  };
-  auto variants = root.find("variants");
-  if (variants == root.end() || !variants->is_array()) {
-    add(base, root);
-    return;
-  }
-  json plain = root;
-  plain.erase("variants");
-  for (const json& v : *variants) {
-    if (!v.is_object() || !v.contains("name") || !v["name"].is_string())
-      throw InputError(file.string(), "/variants", "every variant needs a \"name\"");
-    json patch = v;
-    const std::string vname = patch["name"];
-    patch.erase("name");
-    json merged = plain;
-    merged.merge_patch(patch);  // as parseScene merges variants (RFC 7396)
-    add(base + "." + nameComponent(vname), merged);
+    scenes[k].name = name;
+    out.push_back(Case{std::move(name), std::move(scenes[k]), meshes[k], file.string()});
   }
 }
 
@@ -141,25 +116,29 @@ std::vector<Case> buildCatalogue(const CatalogueOptions& o) {
   if (o.families) {
     const std::vector<Feature>& fs = features();
     const std::vector<int> baseline(fs.size(), 0);
-    out.push_back(Case{"lighting.baseline", generatedScene(baseline, o.image), ""});
+    auto add = [&](const std::string& name, const GeneratedScene& g) {
+      out.push_back(Case{name, buildScene(g, name), g.mesh, ""});
+    };
+    add("lighting.baseline", generatedScene(baseline, o.image));
     for (size_t k = 0; k < fs.size(); ++k)
-      for (size_t l = 1; l < fs[k].levels.size(); ++l) {
-        out.push_back(Case{"lighting." + fs[k].name + "." + fs[k].levels[l].name,
-                           generatedScene(oneFeatureLevels(k, l), o.image), ""});
-      }
+      for (size_t l = 1; l < fs[k].levels.size(); ++l)
+        add("lighting." + fs[k].name + "." + fs[k].levels[l].name, generatedScene(oneFeatureLevels(k, l), o.image));
     // The spot cone's edge crossing a plane, at exponents whose factor jumps from 1,
     // cos^1 and cos^128 of the cutoff to 0 there (docs/lighting-facts.md §7).
     for (int e : {0, 1, 128}) {
-      json s = generatedScene(baseline, o.image);
-      s["mesh"] = {{"type", "plane"}, {"level", 6}, {"colors", "position"}};
-      s["lights"] = json::array({{{"ambient", {0.1, 0.1, 0.1, 1}},
-                                  {"diffuse", {1, 1, 1, 1}},
-                                  {"specular", {1, 1, 1, 1}},
-                                  {"position", {0.1, 0.0, 2.0, 1}},
-                                  {"spot_direction", {0.0, 0.05, -1.0}},
-                                  {"spot_cutoff", 20},
-                                  {"spot_exponent", e}}});
-      out.push_back(Case{"lighting.spot.cutoff_edge.exp" + std::to_string(e), s, ""});
+      GeneratedScene g = generatedScene(baseline, o.image);
+      g.mesh = {{"type", "plane"}, {"level", 6}, {"colors", "position"}};
+      const LightingState defaults = defaultLightingState();
+      g.state.lights = defaults.lights;
+      Light& l = g.state.lights[0];
+      l.enabled = true;
+      l.ambient = glFloat(glm::dvec4(0.1, 0.1, 0.1, 1));
+      l.diffuse = l.specular = glm::dvec4(1, 1, 1, 1);
+      l.position = glFloat(glm::dvec4(0.1, 0.0, 2.0, 1));
+      l.spot_direction = glFloat(glm::dvec3(0.0, 0.05, -1.0));
+      l.spot_cutoff = 20;
+      l.spot_exponent = e;
+      add("lighting.spot.cutoff_edge.exp" + std::to_string(e), g);
     }
     // A plane seen from behind, lit from the far side, shininess 0: n.VP > 0 >= n.h at
     // every sample, where 0^0 = 1 matters (docs/lighting-facts.md §6, the first bug class).
@@ -170,9 +149,10 @@ std::vector<Case> buildCatalogue(const CatalogueOptions& o) {
           if ((fs[k].name == "geometry" && fs[k].levels[l].name == "plane_back") ||
               (fs[k].name == "shininess" && fs[k].levels[l].name == "s0"))
             lv[k] = int(l);
-      json s = generatedScene(lv, o.image);
-      for (json& light : s["lights"]) light["position"][2] = -light["position"][2].get<double>();  // to the far side
-      out.push_back(Case{"lighting.shininess.s0_backlit", s, ""});
+      GeneratedScene g = generatedScene(lv, o.image);
+      for (Light& light : g.state.lights)
+        if (light.enabled) light.position.z = -light.position.z;  // to the far side
+      add("lighting.shininess.s0_backlit", g);
     }
     std::vector<int> counts;
     for (const Feature& ft : fs) counts.push_back(int(ft.levels.size()));
@@ -180,7 +160,7 @@ std::vector<Case> buildCatalogue(const CatalogueOptions& o) {
     for (size_t r = 0; r < rows.size(); ++r) {
       char num[32];
       std::snprintf(num, sizeof num, "%03zu", r);
-      out.push_back(Case{std::string("pairwise.") + num, generatedScene(rows[r], o.image), ""});
+      add(std::string("pairwise.") + num, generatedScene(rows[r], o.image));
     }
   }
   if (o.random > 0)
@@ -196,18 +176,9 @@ std::vector<Case> sceneFileCases(const std::vector<std::string>& paths, const st
 }
 
 Scene materialize(const Case& c) {
-  // The path names the case in messages and places relative mesh paths (none are
-  // left: they were made absolute) and the "bunny" lookup next to the origin.
-  const std::string path = c.origin.empty() ? c.name + ".json" : c.origin;
-  std::vector<Scene> scenes;
-  try {
-    scenes = parseScene(c.scene.dump(), path);
-  } catch (const InputError& e) {
-    throw InputError(c.name, e.where, e.reason + (c.origin.empty() ? "" : " (from " + c.origin + ")"));
-  }
-  if (scenes.size() != 1) throw InputError(c.name, "", "a case must hold exactly one scene");
-  scenes[0].name = c.name;
-  return std::move(scenes[0]);
+  Scene s = c.scene;
+  s.name = c.name;
+  return s;
 }
 
 std::vector<Case> selectCases(std::vector<Case> all, const std::vector<std::string>& include,

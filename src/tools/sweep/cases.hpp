@@ -1,5 +1,5 @@
 // The case tree of `glparity list` and `glparity sweep`: dotted lowercase names such as
-// `lighting.spot.cutoff_edge.exp128`, each a scene-file object.
+// `lighting.spot.cutoff_edge.exp128`, each a Scene (read from a scene file or built).
 //
 //   corpus.<file stem>[.<variant>]   the shipped scenes (tests/scenes/, scenes/)
 //   lighting.<feature>.<level>       one feature of the lighting state at one level, the
@@ -12,6 +12,7 @@
 // The generated scenes are 64 x 64 (CatalogueOptions::image) so that a sweep is fast.
 #pragma once
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 #include <nlohmann/json.hpp>
@@ -21,7 +22,9 @@ namespace glp::cases {
 
 struct Case {
   std::string name;       // dotted, lowercase: [a-z0-9_-] components
-  nlohmann::json scene;   // scene-file object (variants merged, mesh paths absolute)
+  Scene scene;            // what the evaluators get (read once from `origin`, or built)
+  nlohmann::json mesh;    // the "mesh" object that builds scene.mesh, as a reproducer names
+                          // it (sceneToJson): a built-in mesh, or a file path made absolute
   std::string origin;     // the scene file it came from ("" = generated)
 };
 
@@ -48,7 +51,7 @@ std::vector<Case> buildCatalogue(const CatalogueOptions& options);
 /// twice gets "_2", ...). Throws InputError for an unreadable file.
 std::vector<Case> sceneFileCases(const std::vector<std::string>& paths, const std::string& prefix = "file");
 
-/// The scene of a case (its name set to the case name). Throws InputError naming the case.
+/// The scene of a case (its name set to the case name).
 Scene materialize(const Case& c);
 
 /// Which cases run: names matching any include glob (all when none) and no exclude
@@ -87,8 +90,44 @@ const std::vector<Feature>& features();
 /// lighting needs visible back faces: the hemisphere).
 std::vector<int> oneFeatureLevels(size_t feature, size_t level);
 
+/// Which modelview is current when a generated scene's lights are placed (a scene
+/// file's "light_space").
+enum class LightSpace { World, Eye, Object };
+
+/// A generated scene before its geometry is derived: the built-in mesh, the object's
+/// transform (worldFromObject = R * S), the camera (unset parts frame the mesh as a
+/// scene file's defaults do: docs/scene-format.md) and the lighting state. Every number
+/// in `state` that the generator sets is already the float GL receives (glFloat); the
+/// ones it leaves are GL's defaults, as a scene file that omits them gets.
+struct GeneratedScene {
+  nlohmann::json mesh;                     // a built-in mesh object (sphere or plane)
+  int image = 64;                          // width and height
+  std::optional<glm::dvec3> scale;         // as given (rounded to float when built)
+  std::optional<glm::dvec4> rotate_deg;    // axis x, y, z, angle in degrees
+  std::optional<glm::dvec3> eye, target, up;
+  LightSpace light_space = LightSpace::World;
+  LightingState state = defaultLightingState();
+};
+
+/// The value GL receives for `x` (glLightfv and friends take floats), as a double.
+/// Out of line and through a volatile float: inlined into the generators, GCC 12 at -O2
+/// was seen to store a dvec3's x and y unrounded.
+double glFloat(double x);
+inline glm::dvec4 glFloat(const glm::dvec4& v) { return {glFloat(v.x), glFloat(v.y), glFloat(v.z), glFloat(v.w)}; }
+inline glm::dvec3 glFloat(const glm::dvec3& v) { return {glFloat(v.x), glFloat(v.y), glFloat(v.z)}; }
+
+/// The Scene of `g` (named `name`): the mesh built by the scene reader from `g.mesh`,
+/// the matrices derived as the reader derives them from the same transform and camera.
+/// Throws InputError for a mesh object the reader refuses.
+Scene buildScene(const GeneratedScene& g, const std::string& name);
+
+/// A colour-material mode or face by its scene-file name ("ambient_and_diffuse",
+/// "front_and_back", ...).
+ColorMaterialMode colorMaterialModeOf(const std::string& name);
+Face faceOf(const std::string& name);
+
 /// The generated scene for one level index per feature (levels[k] for features()[k]).
-nlohmann::json generatedScene(const std::vector<int>& levels, int image);
+GeneratedScene generatedScene(const std::vector<int>& levels, int image);
 
 /// A covering array of strength 2: rows of level indices (row[k] < level_counts[k])
 /// such that every pair of levels of every two features is in at least one row.

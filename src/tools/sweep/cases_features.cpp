@@ -16,7 +16,8 @@ Feature f(const char* name, std::initializer_list<const char*> levels) {
   return ft;
 }
 
-json rgba(double r, double g, double b, double a = 1) { return json::array({r, g, b, a}); }
+/// A colour or position as GL receives it (floats).
+glm::dvec4 rgba(double r, double g, double b, double a = 1) { return glFloat(glm::dvec4(r, g, b, a)); }
 
 /// Where light k of n sits (before the position feature decides w): around the
 /// object, tilted up, a different colour each.
@@ -25,8 +26,6 @@ glm::dvec3 lightPoint(int k, int n) {
   const glm::dvec3 p(1.5, 2.0, 3.0);
   return {p.x * std::cos(a) + p.z * std::sin(a), p.y - 0.4 * k, -p.x * std::sin(a) + p.z * std::cos(a)};
 }
-
-json vec(const glm::dvec3& v) { return json::array({v.x, v.y, v.z}); }
 
 }  // namespace
 
@@ -81,7 +80,17 @@ std::vector<int> oneFeatureLevels(size_t feature, size_t level) {
   return lv;
 }
 
-json generatedScene(const std::vector<int>& lv, int image) {
+ColorMaterialMode colorMaterialModeOf(const std::string& m) {
+  return m == "ambient"    ? ColorMaterialMode::Ambient
+         : m == "diffuse"  ? ColorMaterialMode::Diffuse
+         : m == "specular" ? ColorMaterialMode::Specular
+         : m == "emission" ? ColorMaterialMode::Emission
+                           : ColorMaterialMode::AmbientAndDiffuse;
+}
+
+Face faceOf(const std::string& f) { return f == "front" ? Face::Front : f == "back" ? Face::Back : Face::FrontAndBack; }
+
+GeneratedScene generatedScene(const std::vector<int>& lv, int image) {
   const std::vector<Feature>& fs = features();
   if (lv.size() != fs.size()) throw std::invalid_argument("generatedScene: one level per feature expected");
   std::map<std::string, std::string> L;
@@ -90,7 +99,8 @@ json generatedScene(const std::vector<int>& lv, int image) {
     L[fs[k].name] = fs[k].levels[size_t(lv[k])].name;
   }
 
-  json s = json::object();
+  GeneratedScene g;
+  g.image = image;
   // Geometry: a sphere seen from outside, an open hemisphere whose inside (back faces)
   // shows, or a plane seen from behind (every sample a back face).
   json mesh = {{"type", "sphere"}, {"level", 6}, {"colors", "normal"}};
@@ -101,92 +111,90 @@ json generatedScene(const std::vector<int>& lv, int image) {
   // colour that a term pass zeroes would be 0 * inf = NaN in every float evaluator.
   if (L["normals.length"] == "long") mesh["normal_length"] = 1.4;
   if (L["normals.length"] == "short") mesh["normal_length"] = 0.5;
-  s["mesh"] = mesh;
-  s["image"] = {{"width", image}, {"height", image}};
+  g.mesh = mesh;
   const bool back_view = L["geometry"] == "plane_back";
-  if (back_view) s["camera"] = {{"eye", {0, 0, -4}}, {"target", {0, 0, 0}}};
-  if (L["transform"] == "uniform_scale") s["transform"] = {{"scale", 0.8}};
-  if (L["transform"] == "nonuniform") s["transform"] = {{"scale", {1.0, 0.8, 1.25}}, {"rotate_deg", {1, 1, 0, 35}}};
+  if (back_view) g.eye = glm::dvec3(0, 0, -4), g.target = glm::dvec3(0, 0, 0);
+  if (L["transform"] == "uniform_scale") g.scale = glm::dvec3(0.8);
+  if (L["transform"] == "nonuniform") g.scale = glm::dvec3(1.0, 0.8, 1.25), g.rotate_deg = glm::dvec4(1, 1, 0, 35);
 
   // Lights.
+  LightingState& st = g.state;
   const std::string count = L["lights.count"];
   const int n = count == "n1" ? 1 : count == "n2" ? 2 : count == "n3" ? 3 : 8;
   const bool loud = L["colors"] == "out_of_range";
-  json lights = json::array();
   for (int k = 0; k < n; ++k) {
     glm::dvec3 p = lightPoint(k, n);
     if (back_view) p.z = -p.z;
     const std::string pos = L["light.position"];
-    json light = json::object();
+    Light& light = st.lights[size_t(k)];
+    light.enabled = true;
     const double scale = 1.0 / std::sqrt(double(n));  // several lights share the brightness
     const glm::dvec3 tint(1.0 - 0.15 * (k % 3), 0.9 - 0.1 * (k % 2), 0.8 + 0.05 * (k % 4));
     const glm::dvec3 d = tint * scale * (loud ? 1.8 : 1.0);
-    light["ambient"] = loud ? rgba(-0.2, 0.3, 1.5) : rgba(0.1, 0.1, 0.1);
-    light["diffuse"] = rgba(d.x, d.y, d.z);
-    light["specular"] = rgba(scale, scale, scale * 0.9);
+    light.ambient = loud ? rgba(-0.2, 0.3, 1.5) : rgba(0.1, 0.1, 0.1);
+    light.diffuse = rgba(d.x, d.y, d.z);
+    light.specular = rgba(scale, scale, scale * 0.9);
     glm::dvec3 point = p;
     if (pos == "near") point = 1.25 * glm::normalize(p);
-    if (pos == "directional") light["position"] = rgba(p.x, p.y, p.z, 0);
-    else if (pos == "grazing") light["position"] = rgba(p.x, p.y, 0, 0);
-    else if (pos == "w2") light["position"] = rgba(2 * point.x, 2 * point.y, 2 * point.z, 2);
-    else light["position"] = rgba(point.x, point.y, point.z, 1);
+    if (pos == "directional") light.position = rgba(p.x, p.y, p.z, 0);
+    else if (pos == "grazing") light.position = rgba(p.x, p.y, 0, 0);
+    else if (pos == "w2") light.position = rgba(2 * point.x, 2 * point.y, 2 * point.z, 2);
+    else light.position = rgba(point.x, point.y, point.z, 1);
     const std::string cutoff = L["spot.cutoff"];
     if (cutoff != "c180") {
-      light["spot_cutoff"] = std::stod(cutoff.substr(1));
-      light["spot_exponent"] = std::stod(L["spot.exponent"].substr(1));
+      light.spot_cutoff = glFloat(std::stod(cutoff.substr(1)));
+      light.spot_exponent = glFloat(std::stod(L["spot.exponent"].substr(1)));
       // Aimed at the object's centre, a little off, so that narrow cones cut across it.
       glm::dvec3 dir = glm::normalize(-point) + glm::dvec3(0.05, 0.03, 0.0);
       if (L["spot.direction"] == "nonunit") dir *= 3.0;
       // Aimed away from the object: every sample is behind the light (−VP·ŝ < 0), those
       // within the cutoff of straight behind it where |−VP·ŝ| would be inside the cone.
       if (L["spot.direction"] == "away") dir = -dir;
-      light["spot_direction"] = vec(dir);
+      light.spot_direction = glFloat(dir);
     }
     const std::string att = L["attenuation"];
-    if (att == "constant") light["constant_attenuation"] = 2.0;
-    if (att == "linear") light["constant_attenuation"] = 0.5, light["linear_attenuation"] = 0.3;
-    if (att == "quadratic") light["constant_attenuation"] = 0.2, light["quadratic_attenuation"] = 0.15;
-    if (att == "weak") light["constant_attenuation"] = 1500.0;  // att < 1e-3: still lit (§2.14.1)
-    lights.push_back(light);
+    if (att == "constant") light.constant_attenuation = glFloat(2.0);
+    if (att == "linear") light.constant_attenuation = glFloat(0.5), light.linear_attenuation = glFloat(0.3);
+    if (att == "quadratic") light.constant_attenuation = glFloat(0.2), light.quadratic_attenuation = glFloat(0.15);
+    if (att == "weak") light.constant_attenuation = glFloat(1500.0);  // att < 1e-3: still lit (§2.14.1)
   }
-  s["lights"] = lights;
-  if (L["light_space"] != "world") s["light_space"] = L["light_space"];
+  if (L["light_space"] == "eye") g.light_space = LightSpace::Eye;
+  if (L["light_space"] == "object") g.light_space = LightSpace::Object;
 
   // Materials: distinct faces, so that two-sided lighting shows which one is used.
-  const double shininess = std::stod(L["shininess"].substr(1));
+  const double shininess = glFloat(std::stod(L["shininess"].substr(1)));
   // Out of range: the lit alpha (d_cm's) above 1 on the front, below 0 on the back,
   // which GL_CLAMP_VERTEX_COLOR clamps.
   const double alpha_front = L["alpha"] == "translucent" ? 0.5 : L["alpha"] == "out_of_range" ? 1.5 : 1.0;
   const double alpha_back = L["alpha"] == "translucent" ? 0.25 : L["alpha"] == "out_of_range" ? -0.5 : 1.0;
-  json front = {{"ambient", rgba(0.2, 0.2, 0.2)},
-                {"diffuse", rgba(0.7, 0.5, 0.3, alpha_front)},
-                {"specular", loud ? rgba(1.4, 0.9, -0.3) : rgba(0.8, 0.8, 0.8)},
-                {"shininess", shininess}};
-  json back = {{"ambient", rgba(0.3, 0.1, 0.1)},
-               {"diffuse", rgba(0.2, 0.4, 0.9, alpha_back)},
-               {"specular", rgba(0.9, 0.9, 0.5)},
-               {"shininess", shininess}};
+  st.front.ambient = rgba(0.2, 0.2, 0.2);
+  st.front.diffuse = rgba(0.7, 0.5, 0.3, alpha_front);
+  st.front.specular = loud ? rgba(1.4, 0.9, -0.3) : rgba(0.8, 0.8, 0.8);
+  st.front.shininess = shininess;
+  st.back.ambient = rgba(0.3, 0.1, 0.1);
+  st.back.diffuse = rgba(0.2, 0.4, 0.9, alpha_back);
+  st.back.specular = rgba(0.9, 0.9, 0.5);
+  st.back.shininess = shininess;
   if (L["emission"] == "nonzero") {
-    front["emission"] = rgba(0.1, 0.05, 0.0);
-    back["emission"] = rgba(0.0, 0.05, 0.1);
+    st.front.emission = rgba(0.1, 0.05, 0.0);
+    st.back.emission = rgba(0.0, 0.05, 0.1);
   }
-  s["front_material"] = front;
-  s["back_material"] = back;
 
-  json model = json::object();
-  if (L["scene_ambient"] == "zero") model["ambient"] = rgba(0, 0, 0);
-  if (L["scene_ambient"] == "bright") model["ambient"] = rgba(0.6, 0.5, 0.4);
-  if (L["viewer"] == "local") model["local_viewer"] = true;
-  if (L["two_side"] == "on") model["two_side"] = true;
-  if (L["separate_specular"] == "on") model["separate_specular"] = true;
-  if (!model.empty()) s["light_model"] = model;
-  if (L["color_material.mode"] != "off")
-    s["color_material"] = {{"mode", L["color_material.mode"]}, {"face", L["color_material.face"]}};
+  if (L["scene_ambient"] == "zero") st.model.ambient = rgba(0, 0, 0);
+  if (L["scene_ambient"] == "bright") st.model.ambient = rgba(0.6, 0.5, 0.4);
+  if (L["viewer"] == "local") st.model.local_viewer = true;
+  if (L["two_side"] == "on") st.model.two_side = true;
+  if (L["separate_specular"] == "on") st.model.separate_specular = true;
+  if (L["color_material.mode"] != "off") {
+    st.color_material.enabled = true;
+    st.color_material.mode = colorMaterialModeOf(L["color_material.mode"]);
+    st.color_material.face = faceOf(L["color_material.face"]);
+  }
   const std::string nm = L["normals.mode"];
-  if (nm == "normalize" || nm == "both") s["normalize"] = true;
-  if (nm == "rescale" || nm == "both") s["rescale_normal"] = true;
-  if (L["clamp"] == "off") s["clamp_color"] = false;
-  return s;
+  if (nm == "normalize" || nm == "both") st.normalize = true;
+  if (nm == "rescale" || nm == "both") st.rescale_normal = true;
+  if (L["clamp"] == "off") st.clamp_color = false;
+  return g;
 }
 
 }  // namespace glp::cases

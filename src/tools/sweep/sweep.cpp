@@ -60,23 +60,7 @@ CaseOutcome checkOne(const cases::Case& c, const std::vector<Backend*>& evaluato
   out.name = c.name;
   out.group = cases::groupOf(c.name);
   out.origin = c.origin;
-  Scene scene;
-  try {
-    scene = cases::materialize(c);
-  } catch (const InputError& e) {
-    // Generated cases are valid by construction (the tests parse whole seeds); a
-    // failure here is glparity's own bug, reported on the case rather than ending the sweep.
-    out.error = e.what();
-    for (Backend* b : evaluators) {
-      EvaluatorResult r;
-      r.evaluator = b->id();
-      r.outcome = Outcome::Fail;
-      r.reason = "the case does not parse: " + out.error;
-      out.evaluators.push_back(r);
-    }
-    out.wall_ms = msSince(t0);
-    return out;
-  }
+  const Scene scene = cases::materialize(c);
   out.prepare_ms = msSince(t0);
   CheckData data;
   const CaseResult checked = checkScene(scene, evaluators, CheckOptions{}, counts ? &data : nullptr);
@@ -224,9 +208,6 @@ unsigned sweepJobs(unsigned requested) {
 SweepResult runSweep(const std::vector<cases::Case>& all, const std::vector<Backend*>& evaluators,
                      const SweepOptions& o) {
   const auto t_start = clock_type::now();
-  // A scene file that does not parse is bad input: refuse before anything runs.
-  for (const cases::Case& c : all)
-    if (!c.origin.empty()) (void)cases::materialize(c);
   for (Backend* b : evaluators) {
     b->setTimeout(o.timeout_s);
   }
@@ -255,11 +236,10 @@ SweepResult runSweep(const std::vector<cases::Case>& all, const std::vector<Back
     o.progress(prog);
   });
   res.wall_ms = msSince(t_start);
-  for (size_t k = 0; k < counts.size(); ++k)
-    if (res.cases[k].error.empty()) {
-      res.coverage.add(counts[k]);
-      res.coverage_ms += coverage_ms[k];
-    }
+  for (size_t k = 0; k < counts.size(); ++k) {
+    res.coverage.add(counts[k]);
+    res.coverage_ms += coverage_ms[k];
+  }
 
   // Failing cases: new ones first (not in the baseline), real failures before deviations.
   struct Failing {
@@ -281,13 +261,13 @@ SweepResult runSweep(const std::vector<cases::Case>& all, const std::vector<Back
   std::map<size_t, json> repro;  // case index -> its full scene file
   for (const Failing& f : failing) {
     CaseOutcome& co = res.cases[f.c];
-    if (repro.count(f.c) || !co.error.empty()) continue;
+    if (repro.count(f.c)) continue;
     const Scene scene = cases::materialize(all[f.c]);
-    json j = sceneToJson(scene, all[f.c].scene.at("mesh"),
+    json j = sceneToJson(scene, all[f.c].mesh,
                          "glparity sweep reproducer of case " + co.name + ": `glparity run " +
                              (repro_dir / (fileSafe(co.name) + ".json")).string() + "` replays it");
     // The reproducer must read back as the very scene that failed.
-    const Scene back = cases::materialize(cases::Case{co.name, j, ""});
+    const Scene back = parseScene(j.dump(), co.name + ".json").at(0);
     const std::string diff = sceneDifference(scene, back);
     if (!diff.empty()) throw std::logic_error("reproducer of " + co.name + " does not read back: " + diff);
     co.reproducer = (repro_dir / (fileSafe(co.name) + ".json")).string();

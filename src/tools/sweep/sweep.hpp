@@ -63,10 +63,9 @@ struct EvaluatorResult {
 struct CaseOutcome {
   std::string name, group, origin;
   size_t samples = 0;
-  double prepare_ms = 0;    // scene parse and sample rasterization
+  double prepare_ms = 0;    // taking the case's scene (read or built with the catalogue)
   double reference_ms = 0;  // the double reference
   double wall_ms = 0;       // the whole case, every evaluator
-  std::string error;        // the case could not be built (InputError text), else ""
   std::string reproducer;   // path of the reproducer ("" unless some evaluator failed)
   std::vector<EvaluatorResult> evaluators;
 };
@@ -133,8 +132,8 @@ unsigned sweepJobs(unsigned requested);
 bool keepFreedMemory();
 
 /// Runs the cases. The evaluators must have been probed (unavailableReason) by the
-/// caller; they are used from several threads. Throws InputError for a case that
-/// comes from a scene file and does not parse (before anything runs).
+/// caller; they are used from several threads. (A case's scene was read or built with
+/// the catalogue: a scene file that does not parse is refused there.)
 SweepResult runSweep(const std::vector<cases::Case>& cases, const std::vector<Backend*>& evaluators,
                      const SweepOptions& options);
 

@@ -55,18 +55,16 @@ EvaluatorSelection selectSweepEvaluators(const std::string& spec, const std::vec
   const bool explicit_spec = !split(spec).empty();
   const std::string effective = explicit_spec ? spec : (users.empty() ? kDefaultSweepBackends : "");
   for (const std::string& item : split(effective)) {
-    if (item.rfind("user-glsl:", 0) == 0) {
+    const EvaluatorItem what = parseEvaluatorItem(item);
+    if (what.kind == EvaluatorItem::Kind::UserGlsl) {
       auto it = users.find(item);
-      if (it == users.end())
-        throw InputError("--backends", item, "no --user-glsl file is named \"" + item.substr(10) + "\"");
+      if (it == users.end()) throw InputError("--backends", item, "no --user-glsl file is named \"" + what.name + "\"");
       push(std::move(it->second), true);
       users.erase(it);
       continue;
     }
-    if (item.rfind("ff-egl-device:", 0) == 0) {
-      const std::string device = item.substr(14);
-      if (device.empty()) throw InputError("--backends", item, "name the EGL device (see `glparity devices`)");
-      push(std::make_unique<FixedFunctionBackend>(FixedFunctionBackend::Platform::Egl, "", device), explicit_spec);
+    if (what.kind == EvaluatorItem::Kind::EglDevice) {
+      push(std::make_unique<FixedFunctionBackend>(FixedFunctionBackend::Platform::Egl, "", what.name), explicit_spec);
       continue;
     }
     BackendSelection one = selectBackends(item);

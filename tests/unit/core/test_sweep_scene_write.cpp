@@ -27,7 +27,7 @@ TEST(SweepSceneWrite, EveryCaseReadsBackAsTheSameScene) {
   size_t n = 0;
   for (const cases::Case& c : cases::buildCatalogue(o)) {
     const Scene s = cases::materialize(c);
-    EXPECT_EQ(sceneDifference(s, reread(s, c.scene.at("mesh"))), "") << c.name;
+    EXPECT_EQ(sceneDifference(s, reread(s, c.mesh)), "") << c.name;
     ++n;
   }
   EXPECT_GT(n, 400u);

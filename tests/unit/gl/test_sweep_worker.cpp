@@ -57,8 +57,8 @@ class FakeEvaluator : public Backend {
 /// Renders a small case with shininess `s` through `e`, checks the values against the
 /// float reference, and returns the renderer text (which names the rendering pid).
 std::string renderCase(FakeEvaluator& e, double shininess) {
-  Scene s = cases::materialize(cases::Case{"t", nlohmann::json::parse(R"({"mesh": {"type": "sphere", "level": 3},
-      "image": {"width": 16, "height": 16}, "lights": [{}], "material": {"specular": [1, 1, 1]}})"), ""});
+  Scene s = parseScene(R"({"mesh": {"type": "sphere", "level": 3},
+      "image": {"width": 16, "height": 16}, "lights": [{}], "material": {"specular": [1, 1, 1]}})", "t.json").at(0);
   s.state.front.shininess = s.state.back.shininess = shininess;
   const SampleSet samples = rasterizeSamples(s.mesh, s.eyeFromObject, s.clipFromEye, s.width, s.height);
   const RenderOutput out = e.render(s, samples, makePasses(s.state));

@@ -145,10 +145,6 @@ void record(const std::vector<cases::Case>& cases, const sweep::SweepResult& res
     for (const sweep::EvaluatorResult& r : c.evaluators) {
       Verdict& v = out.by_evaluator[r.evaluator];
       ++v.cases;
-      if (!c.error.empty()) {
-        v.not_passing[c.name] = "case error: " + c.error;
-        continue;
-      }
       // The Phong R.V model has no fixed-function counterpart: the GL evaluators (a
       // user's shader among them) are n/a there, as in the corpus test.
       if (r.outcome == Outcome::NotApplicable &&

@@ -12,6 +12,7 @@
 
 #include "tools/sweep/cases.hpp"
 #include "core/errors.hpp"
+#include "core/scene_write.hpp"
 
 namespace glp::cases {
 namespace {
@@ -86,7 +87,10 @@ TEST(SweepCases, PairwiseCasesAreTheRowsScenes) {
   for (Case& c : catalogue())
     if (c.name.rfind("pairwise.", 0) == 0) pw.push_back(std::move(c));
   ASSERT_EQ(pw.size(), rows.size());
-  EXPECT_EQ(pw[3].scene, generatedScene(rows[3], 64));
+  const GeneratedScene g = generatedScene(rows[3], 64);
+  EXPECT_EQ(pw[3].mesh, g.mesh);
+  EXPECT_EQ(sceneDifference(pw[3].scene, buildScene(g, "pairwise.003")), "");
+  EXPECT_NE(sceneDifference(pw[3].scene, buildScene(generatedScene(rows[4], 64), "pairwise.004")), "");
 }
 
 TEST(SweepCases, RandomStatesAreDeterministicPerSeedAndCase) {
@@ -94,10 +98,11 @@ TEST(SweepCases, RandomStatesAreDeterministicPerSeedAndCase) {
   const auto longer = randomCases(42, 200, 64);
   size_t differ = 0;
   for (size_t k = 0; k < a.size(); ++k) {
-    EXPECT_EQ(a[k].scene, b[k].scene) << k;
-    EXPECT_EQ(a[k].scene, longer[k].scene) << "case " << k << " must not depend on the count";
+    EXPECT_EQ(sceneDifference(a[k].scene, b[k].scene), "") << k;
+    EXPECT_EQ(a[k].mesh, b[k].mesh) << k;
+    EXPECT_EQ(sceneDifference(a[k].scene, longer[k].scene), "") << "case " << k << " must not depend on the count";
     EXPECT_EQ(a[k].name, longer[k].name);
-    differ += a[k].scene != c[k].scene;
+    differ += sceneDifference(a[k].scene, c[k].scene) != "";
   }
   EXPECT_EQ(differ, a.size()) << "another seed gives other states";
 }
@@ -110,7 +115,7 @@ TEST(SweepCases, EveryGeneratedCaseIsAValidScene) {
   size_t lights_total = 0, two_side = 0, cm = 0, spots = 0, w_other = 0, s0 = 0;
   for (const Case& c : all) {
     Scene s;
-    ASSERT_NO_THROW(s = materialize(c)) << c.name << ": " << c.scene.dump();
+    ASSERT_NO_THROW(s = materialize(c)) << c.name;
     EXPECT_EQ(s.name, c.name);
     for (const Light& l : s.state.lights) {
       lights_total += l.enabled;
@@ -128,6 +133,54 @@ TEST(SweepCases, EveryGeneratedCaseIsAValidScene) {
   EXPECT_GT(spots, all.size() / 4);
   EXPECT_GT(w_other, 20u);
   EXPECT_GT(s0, 20u);
+}
+
+TEST(SweepCases, GeneratedScenesReadBackThroughTheOneWriterAndReader) {
+  // The Scene a generated case carries, written by sceneToJson (as its reproducer is)
+  // and read by parseScene, is the same Scene: every value the generator set is the
+  // float GL receives, and every matrix is the one the reader derives from the same
+  // mesh. And the text is a fixed point: writing what was read gives the same text.
+  size_t lighting = 0, pairwise = 0, random = 0;
+  for (const Case& c : catalogue(300, 1)) {
+    if (!c.origin.empty()) continue;
+    lighting += c.name.rfind("lighting.", 0) == 0;
+    pairwise += c.name.rfind("pairwise.", 0) == 0;
+    random += c.name.rfind("random.", 0) == 0;
+    const nlohmann::json written = sceneToJson(c.scene, c.mesh);
+    std::vector<Scene> back;
+    ASSERT_NO_THROW(back = parseScene(written.dump(), c.name + ".json")) << c.name << ": " << written.dump();
+    ASSERT_EQ(back.size(), 1u) << c.name;
+    EXPECT_EQ(sceneDifference(c.scene, back[0]), "") << c.name << ": " << written.dump();
+    EXPECT_EQ(sceneToJson(back[0], c.mesh).dump(), written.dump()) << c.name;
+  }
+  EXPECT_GT(lighting, 50u);
+  EXPECT_GT(pairwise, 20u);
+  EXPECT_EQ(random, 300u);
+}
+
+TEST(SweepCases, CorpusCasesAreTheReadersScenesWithTheirMeshObjects) {
+  // A corpus file is read once by the one reader; each variant is one case, and the
+  // mesh object (what a reproducer names) is the variant's, with an absolute path.
+  std::map<std::string, const Case*> by_name;
+  const std::vector<Case> all = catalogue();
+  for (const Case& c : all) by_name[c.name] = &c;
+  const std::string variants_file = std::string(GLP_SOURCE_DIR) + "/tests/scenes/variants.json";
+  const std::vector<Scene> scenes = loadSceneFile(variants_file);
+  ASSERT_GT(scenes.size(), 1u);
+  for (const Scene& s : scenes) {
+    const std::string name = "corpus.variants." + nameComponent(variantName(s));
+    ASSERT_TRUE(by_name.count(name)) << name;
+    const Case& c = *by_name[name];
+    EXPECT_EQ(c.origin, variants_file);
+    EXPECT_EQ(sceneDifference(c.scene, s), "") << name;
+    EXPECT_EQ(c.scene.name, name);
+    const std::vector<Scene> back = parseScene(sceneToJson(c.scene, c.mesh).dump(), name + ".json");
+    EXPECT_EQ(sceneDifference(c.scene, back.at(0)), "") << name;
+  }
+  for (const Case& c : all) {
+    if (c.origin.empty() || !c.mesh.contains("path")) continue;
+    EXPECT_TRUE(fs::path(c.mesh["path"].get<std::string>()).is_absolute()) << c.name;
+  }
 }
 
 TEST(SweepCases, SelectionByGlobsAndCaseList) {

@@ -123,7 +123,7 @@ cases::Case planeCase(const json& light, const json& extra = json::object()) {
             {"image", {{"width", 32}, {"height", 32}}},
             {"lights", json::array({light})}};
   s.merge_patch(extra);
-  return cases::Case{"test.plane", s, ""};
+  return cases::Case{"test.plane", parseScene(s.dump(), "test.plane.json").at(0), s["mesh"], ""};
 }
 
 TEST(SweepCoverage, APlaneLitEdgeOnSitsOnTheTerminatorAtEverySample) {
