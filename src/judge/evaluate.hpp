@@ -11,7 +11,7 @@
 //
 // run (samples and mesh mode, and so sweep), explain, timing and stability take this
 // step; the comparison and the report come after it. `run --gl-errors` sends calls, not
-// renders, and reads BackendError::outcome the same way.
+// renders, through the same step (attempt: no scene, so no n/a).
 #pragma once
 #include <optional>
 #include <string>
@@ -30,18 +30,13 @@ struct Attempt {
   bool rendered() const { return output.has_value(); }
 };
 
-/// Runs `render()` (which calls b.render or b.renderMesh) unless the evaluator cannot
-/// express `scene`; never throws BackendUnavailable or BackendError.
-template <class Output, class Render>
-Attempt<Output> attemptRender(Backend& b, const Scene& scene, Render&& render) {
+/// The step for any request to an evaluator (a render, or the GL calls of
+/// `run --gl-errors`): runs `call()`; never throws BackendUnavailable or BackendError.
+template <class Output, class Call>
+Attempt<Output> attempt(Backend& b, Call&& call) {
   Attempt<Output> a;
-  if (auto why = b.notApplicable(scene)) {
-    a.outcome = Outcome::NotApplicable;
-    a.reason = *why;
-    return a;
-  }
   try {
-    a.output.emplace(std::forward<Render>(render)());
+    a.output.emplace(std::forward<Call>(call)());
   } catch (const BackendUnavailable& e) {
     a.outcome = Outcome::Skip;
     a.reason = e.what();
@@ -55,6 +50,19 @@ Attempt<Output> attemptRender(Backend& b, const Scene& scene, Render&& render) {
     }
   }
   return a;
+}
+
+/// Runs `render()` (which calls b.render or b.renderMesh) unless the evaluator cannot
+/// express `scene`; never throws BackendUnavailable or BackendError.
+template <class Output, class Render>
+Attempt<Output> attemptRender(Backend& b, const Scene& scene, Render&& render) {
+  if (auto why = b.notApplicable(scene)) {
+    Attempt<Output> a;
+    a.outcome = Outcome::NotApplicable;
+    a.reason = *why;
+    return a;
+  }
+  return attempt<Output>(b, std::forward<Render>(render));
 }
 
 }  // namespace glp

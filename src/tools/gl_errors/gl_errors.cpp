@@ -10,6 +10,7 @@
 
 #include "core/errors.hpp"
 #include "core/scene.hpp"
+#include "judge/evaluate.hpp"
 
 namespace glp {
 namespace {
@@ -260,35 +261,20 @@ GlErrorReport checkGlErrors(const std::vector<Backend*>& backends, const std::ve
       continue;
     }
     rep.backends.push_back(b->id());
-    std::vector<GlCallObservation> obs;
-    std::string renderer, skip, failure;
-    Outcome failure_outcome = Outcome::Fail;
-    if (auto why = ff->unavailableReason()) {
-      skip = *why;
-    } else {
-      try {
-        obs = ff->probeCalls(probes, &renderer);
-      } catch (const BackendUnavailable& e) {
-        skip = e.what();
-      } catch (const BackendError& e) {
-        failure = e.what();
-        failure_outcome = e.outcome;
-      }
-    }
+    std::string renderer;
+    const Attempt<std::vector<GlCallObservation>> sent =
+        attempt<std::vector<GlCallObservation>>(*b, [&] { return ff->probeCalls(probes, &renderer); });
     rep.renderers.push_back(renderer);
     for (size_t k = 0; k < rep.cases.size(); ++k) {
       const GlErrorCase& c = rep.cases[k];
       GlErrorResult res;
       res.case_name = c.name;
       res.backend = b->id();
-      if (!skip.empty()) {
-        res.status = Outcome::Skip;
-        res.reason = skip;
-      } else if (!failure.empty()) {
-        res.status = failure_outcome;
-        res.reason = failure;
+      if (!sent.rendered()) {
+        res.status = sent.outcome;
+        res.reason = sent.reason;
       } else {
-        const GlCallObservation& o = obs[k];
+        const GlCallObservation& o = (*sent.output)[k];
         res.observed = true;
         res.setup_error = o.setup_error;
         res.error = o.error;

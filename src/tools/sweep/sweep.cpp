@@ -211,6 +211,12 @@ SweepResult runSweep(const std::vector<cases::Case>& all, const std::vector<Back
   for (Backend* b : evaluators) {
     b->setTimeout(o.timeout_s);
   }
+  // Persistent workers for this sweep only: whoever called keeps the setting it had (a
+  // later render in the same process must not land in a worker it did not ask for).
+  struct RestoreWorkers {
+    bool was = gl::persistentWorkersEnabled();
+    ~RestoreWorkers() { gl::setPersistentWorkers(was); }
+  } restore_workers;
   gl::setPersistentWorkers(o.persistent_workers);
   const gl::WorkerStats stats0 = gl::workerStats();
   const unsigned jobs = sweepJobs(o.jobs);
