@@ -6,7 +6,6 @@
 #include <chrono>
 #include <cstdlib>
 #include <optional>
-#include <glm/gtc/type_ptr.hpp>
 
 #include "gl/common_context.hpp"
 #include "gl/common_devices.hpp"
@@ -15,6 +14,7 @@
 #include "gl/common_mesh.hpp"
 #include "gl/common_passes.hpp"
 #include "gl/common_worker.hpp"
+#include "gl/gl_calls.hpp"
 #include "core/errors.hpp"
 
 namespace glp {
@@ -27,30 +27,6 @@ double msSince(clock_type::time_point t0) {
   return std::chrono::duration<double, std::milli>(clock_type::now() - t0).count();
 }
 
-std::array<float, 4> f4(const dvec4& v) {
-  return {float(v.x), float(v.y), float(v.z), float(v.w)};
-}
-
-GLenum glFace(Face f) {
-  switch (f) {
-    case Face::Front: return GL_FRONT;
-    case Face::Back: return GL_BACK;
-    case Face::FrontAndBack: return GL_FRONT_AND_BACK;
-  }
-  return GL_FRONT_AND_BACK;
-}
-
-GLenum glColorMaterialMode(ColorMaterialMode m) {
-  switch (m) {
-    case ColorMaterialMode::Emission: return GL_EMISSION;
-    case ColorMaterialMode::Ambient: return GL_AMBIENT;
-    case ColorMaterialMode::Diffuse: return GL_DIFFUSE;
-    case ColorMaterialMode::Specular: return GL_SPECULAR;
-    case ColorMaterialMode::AmbientAndDiffuse: return GL_AMBIENT_AND_DIFFUSE;
-  }
-  return GL_AMBIENT_AND_DIFFUSE;
-}
-
 /// Throws BackendError naming `where` when glGetError reports anything.
 void checkGl(const Api& g, const std::string& where) {
   GLenum e = g.GetError();
@@ -60,69 +36,24 @@ void checkGl(const Api& g, const std::string& where) {
   throw BackendError("gl", "GL error after " + where + ": " + all);
 }
 
-void loadMatrix(const Api& g, GLenum mode, const dmat4& m) {
-  const glm::mat4 f(m);  // GL stores matrices in float: round once, here
-  g.MatrixMode(mode);
-  g.LoadMatrixf(glm::value_ptr(f));
+/// The calls of each pass (gl/gl_calls.hpp: the ones `glparity state` prints), built once
+/// per render.
+std::vector<gl::GlCallList> passCalls(const Scene& scene, const std::vector<Pass>& passes) {
+  std::vector<gl::GlCallList> calls;
+  calls.reserve(passes.size());
+  for (const Pass& pass : passes) calls.push_back(gl::lightingCalls(pass.state, scene.clipFromEye, scene.eyeFromObject));
+  return calls;
 }
 
-void setMaterial(const Api& g, GLenum face, const Material& m) {
-  g.Materialfv(face, GL_AMBIENT, f4(m.ambient).data());
-  g.Materialfv(face, GL_DIFFUSE, f4(m.diffuse).data());
-  g.Materialfv(face, GL_SPECULAR, f4(m.specular).data());
-  g.Materialfv(face, GL_EMISSION, f4(m.emission).data());
-  g.Materialf(face, GL_SHININESS, float(m.shininess));
-}
-
-/// Sets the whole legacy lighting state of one pass with the real GL calls.
-void setLightingState(const Api& g, const LightingState& s, bool clamp) {
-  g.Enable(GL_LIGHTING);
-  // Positions and spot directions go through the modelview current at glLight time.
-  loadMatrix(g, GL_MODELVIEW, s.eyeFromLight);
-  for (int i = 0; i < kMaxLights; ++i) {
-    const GLenum id = GLenum(GL_LIGHT0 + i);
-    const Light& L = s.lights[i];
-    if (!L.enabled) {
-      g.Disable(id);
-      continue;
-    }
-    g.Enable(id);
-    g.Lightfv(id, GL_AMBIENT, f4(L.ambient).data());
-    g.Lightfv(id, GL_DIFFUSE, f4(L.diffuse).data());
-    g.Lightfv(id, GL_SPECULAR, f4(L.specular).data());
-    g.Lightfv(id, GL_POSITION, f4(L.position).data());
-    const float dir[3] = {float(L.spot_direction.x), float(L.spot_direction.y), float(L.spot_direction.z)};
-    g.Lightfv(id, GL_SPOT_DIRECTION, dir);
-    g.Lightf(id, GL_SPOT_EXPONENT, float(L.spot_exponent));
-    g.Lightf(id, GL_SPOT_CUTOFF, float(L.spot_cutoff));
-    g.Lightf(id, GL_CONSTANT_ATTENUATION, float(L.constant_attenuation));
-    g.Lightf(id, GL_LINEAR_ATTENUATION, float(L.linear_attenuation));
-    g.Lightf(id, GL_QUADRATIC_ATTENUATION, float(L.quadratic_attenuation));
-  }
-  // Colour material off first: with it on, glMaterial on tracked properties would be
-  // overwritten by the current colour. Then glColorMaterial before the enable.
-  g.Disable(GL_COLOR_MATERIAL);
-  setMaterial(g, GL_FRONT, s.front);
-  setMaterial(g, GL_BACK, s.back);
-  if (s.color_material.enabled) {
-    g.ColorMaterial(glFace(s.color_material.face), glColorMaterialMode(s.color_material.mode));
-    g.Enable(GL_COLOR_MATERIAL);
-  }
-  g.LightModelfv(GL_LIGHT_MODEL_AMBIENT, f4(s.model.ambient).data());
-  g.LightModeli(GL_LIGHT_MODEL_LOCAL_VIEWER, s.model.local_viewer ? 1 : 0);
-  g.LightModeli(GL_LIGHT_MODEL_TWO_SIDE, s.model.two_side ? 1 : 0);
-  g.LightModeli(GL_LIGHT_MODEL_COLOR_CONTROL,
-                s.model.separate_specular ? GL_SEPARATE_SPECULAR_COLOR : GL_SINGLE_COLOR);
-  if (s.normalize) g.Enable(GL_NORMALIZE);
-  else g.Disable(GL_NORMALIZE);
-  if (s.rescale_normal) g.Enable(GL_RESCALE_NORMAL);
-  else g.Disable(GL_RESCALE_NORMAL);
-  // Term passes read raw, unclamped terms; a clamping Sum pass clamps the lit colours
-  // (vertex clamp) and the primary + secondary colour sum (fragment clamp), as GL 2.1
-  // does. The read clamp is on for it too: Mesa 22 OSMesa treats its GL_FLOAT buffer
-  // as fixed point and so skips the fragment clamp (measured: the sum with separate
-  // specular reached 1.27); clamping on read restores what an 8-bit buffer would
-  // hold and is a no-op where the fragment clamp works (EGL RGBA32F FBO).
+/// Sets the whole legacy state of one pass: the scene's call list, then the colour clamps
+/// the pass reads with. Term passes read raw, unclamped terms; a clamping Sum pass clamps
+/// the lit colours (vertex clamp) and the primary + secondary colour sum (fragment clamp),
+/// as GL 2.1 does. The read clamp is on for it too: Mesa 22 OSMesa treats its GL_FLOAT
+/// buffer as fixed point and so skips the fragment clamp (measured: the sum with separate
+/// specular reached 1.27); clamping on read restores what an 8-bit buffer would hold and
+/// is a no-op where the fragment clamp works (EGL RGBA32F FBO).
+void setPassState(const Api& g, const gl::GlCallList& calls, bool clamp) {
+  gl::makeCalls(g, calls);
   g.ClampColor(gl::kClampVertexColor, clamp ? GL_TRUE : GL_FALSE);
   g.ClampColor(gl::kClampFragmentColor, clamp ? GL_TRUE : GL_FALSE);
   g.ClampColor(gl::kClampReadColor, clamp ? GL_TRUE : GL_FALSE);
@@ -299,14 +230,13 @@ void FixedFunctionBackend::drawPasses(gl::ChildOutput& out, const Scene& scene, 
   checkGl(g, mesh ? "mesh mode state setup" : "fixed state setup");
   out.setup_ms += msSince(t_setup);
   const size_t per_pass = target.floatsPerPass();
+  const std::vector<gl::GlCallList> calls = passCalls(scene, passes);
 
   for (size_t k = 0; k < passes.size(); ++k) {
     const Pass& pass = passes[k];
     const std::string label = target.passLabel(k, pass);
     const auto t0 = clock_type::now();
-    loadMatrix(g, GL_PROJECTION, scene.clipFromEye);
-    setLightingState(g, pass.state, pass.clamp);
-    loadMatrix(g, GL_MODELVIEW, scene.eyeFromObject);
+    setPassState(g, calls[k], pass.clamp);
     beforeDraw(g, scene, pass);
     const VertexSet* v = &vertices;
     if (pass.zero_vertex_color) {
@@ -336,9 +266,7 @@ void FixedFunctionBackend::drawPasses(gl::ChildOutput& out, const Scene& scene, 
       out, timing_warmup_, timing_repeats_, passes.size(),
       [&](size_t k) {
         const Pass& pass = passes[k];
-        loadMatrix(g, GL_PROJECTION, scene.clipFromEye);
-        setLightingState(g, pass.state, pass.clamp);
-        loadMatrix(g, GL_MODELVIEW, scene.eyeFromObject);
+        setPassState(g, calls[k], pass.clamp);
         const VertexSet* v = pass.zero_vertex_color ? &*black : &vertices;
         pointAt(g, *v);
         g.Clear(target.clearBits());
@@ -370,15 +298,6 @@ MeshRenderOutput FixedFunctionBackend::renderMesh(const Scene& scene, const std:
 
 namespace {
 
-void makeCall(const Api& g, const GlCall& c) {
-  switch (c.fn) {
-    case GlCall::Fn::Lightf: g.Lightf(GLenum(c.a), GLenum(c.b), float(c.value)); break;
-    case GlCall::Fn::Materialf: g.Materialf(GLenum(c.a), GLenum(c.b), float(c.value)); break;
-    case GlCall::Fn::LightModeli: g.LightModeli(GLenum(c.a), GLint(c.value)); break;
-    case GlCall::Fn::ColorMaterial: g.ColorMaterial(GLenum(c.a), GLenum(c.b)); break;
-  }
-}
-
 double query(const Api& g, const GlQuery& q) {
   GLfloat f[4] = {0, 0, 0, 0};
   GLint i[4] = {0, 0, 0, 0};
@@ -406,10 +325,10 @@ std::vector<GlCallObservation> FixedFunctionBackend::probeCalls(const std::vecto
     checkGl(g, "context creation");
     for (size_t k = 0; k < probes.size(); ++k) {
       float* o = out.data + k * kFloats;
-      makeCall(g, probes[k].setup);
+      gl::makeCall(g, probes[k].setup);
       o[0] = float(g.GetError());
       o[3] = float(query(g, probes[k].query));
-      makeCall(g, probes[k].call);
+      gl::makeCall(g, probes[k].call);
       const GLenum e = g.GetError();
       o[1] = float(e);
       int more = 0;

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 #include "core/backend.hpp"
+#include "gl/gl_calls.hpp"
 
 namespace glp {
 namespace gl {
@@ -16,14 +17,8 @@ struct Api;
 struct ChildOutput;
 }
 
-/// One legacy GL call with raw enums, for the GL error parity check (`run --gl-errors`).
-struct GlCall {
-  enum class Fn { Lightf, Materialf, LightModeli, ColorMaterial };
-  Fn fn = Fn::Lightf;
-  unsigned a = 0, b = 0;  // Lightf: light, pname; Materialf: face, pname; LightModeli: pname;
-                          // ColorMaterial: face, mode
-  double value = 0;       // Lightf, Materialf: the value; LightModeli: the parameter (an int)
-};
+/// One legacy GL call (gl/gl_calls.hpp); the GL error parity check (`run --gl-errors`) probes with it.
+using gl::GlCall;
 /// The state query that shows what a GlCall changed: glGetLightfv(a, b), glGetMaterialfv(a, b)
 /// or glGetIntegerv(a); the first component.
 struct GlQuery {

@@ -29,12 +29,6 @@ unsigned modeEnum(ColorMaterialMode m) {
   return 0x1602;
 }
 
-std::string hex(unsigned v) {
-  char buf[16];
-  std::snprintf(buf, sizeof buf, "0x%04X", v);
-  return buf;
-}
-
 std::string infoLog(const gl::Api& g, GLuint object, bool program) {
   GLint len = 0;
   if (program) g.GetProgramiv(object, GL_INFO_LOG_LENGTH, &len);
@@ -64,8 +58,8 @@ std::string userGlslDefines(const LightingState& s) {
     << "#define GLP_NORMALIZE " << int(s.normalize) << "\n"
     << "#define GLP_RESCALE_NORMAL " << int(s.rescale_normal) << "\n"
     << "#define GLP_COLOR_MATERIAL " << int(s.color_material.enabled) << "\n"
-    << "#define GLP_COLOR_MATERIAL_FACE " << hex(faceEnum(s.color_material.face)) << "\n"
-    << "#define GLP_COLOR_MATERIAL_MODE " << hex(modeEnum(s.color_material.mode)) << "\n";
+    << "#define GLP_COLOR_MATERIAL_FACE " << gl::enumHex(faceEnum(s.color_material.face)) << "\n"
+    << "#define GLP_COLOR_MATERIAL_MODE " << gl::enumHex(modeEnum(s.color_material.mode)) << "\n";
   return d.str();
 }
 

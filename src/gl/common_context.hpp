@@ -60,5 +60,6 @@ inline constexpr GLenum kRgba32f = 0x8814;
 inline constexpr GLenum kClampVertexColor = 0x891A;
 inline constexpr GLenum kClampFragmentColor = 0x891B;
 inline constexpr GLenum kClampReadColor = 0x891C;
+inline constexpr GLenum kFixedOnly = 0x891D;  // the initial fragment and read clamp
 
 }  // namespace glp::gl

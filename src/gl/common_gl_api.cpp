@@ -29,8 +29,12 @@ std::string errorName(GLenum error) {
     case GL_OUT_OF_MEMORY: return "GL_OUT_OF_MEMORY";
     case GL_INVALID_FRAMEBUFFER_OPERATION: return "GL_INVALID_FRAMEBUFFER_OPERATION";
   }
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "0x%04X", static_cast<unsigned>(error));
+  return enumHex(error);
+}
+
+std::string enumHex(unsigned value) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "0x%04X", value);
   return buf;
 }
 

@@ -61,9 +61,7 @@ MeshFramebuffer::MeshFramebuffer(const Api& g, int width, int height, const std:
   g.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_);
   const GLenum status = g.CheckFramebufferStatus(GL_FRAMEBUFFER);
   if (status != GL_FRAMEBUFFER_COMPLETE) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "0x%04X", status);
-    throw BackendUnavailable(backend, std::string("mesh mode RGBA32F + DEPTH32F framebuffer incomplete: status ") + buf);
+    throw BackendUnavailable(backend, "mesh mode RGBA32F + DEPTH32F framebuffer incomplete: status " + enumHex(status));
   }
   const GLenum draw = GL_COLOR_ATTACHMENT0;
   g.DrawBuffers(1, &draw);

@@ -26,9 +26,7 @@ std::string eglErrorName(EGLint e) {
     case EGL_BAD_PARAMETER: return "EGL_BAD_PARAMETER";
     case EGL_BAD_SURFACE: return "EGL_BAD_SURFACE";
   }
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "0x%04X", static_cast<unsigned>(e));
-  return buf;
+  return enumHex(unsigned(e));
 }
 
 [[noreturn]] void fail(const std::string& call) {
@@ -163,9 +161,7 @@ class EglContext final : public GlContext {
     g.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rbo_);
     const GLenum status = g.CheckFramebufferStatus(GL_FRAMEBUFFER);
     if (status != GL_FRAMEBUFFER_COMPLETE) {
-      char buf[32];
-      std::snprintf(buf, sizeof buf, "0x%04X", status);
-      throw BackendUnavailable("egl", std::string("RGBA32F framebuffer incomplete: status ") + buf);
+      throw BackendUnavailable("egl", "RGBA32F framebuffer incomplete: status " + enumHex(status));
     }
     const GLenum draw = GL_COLOR_ATTACHMENT0;
     g.DrawBuffers(1, &draw);

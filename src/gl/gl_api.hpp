@@ -135,6 +135,9 @@ struct Api {
   bool load(GetProc getProc, std::vector<std::string>* missing = nullptr);
 };
 
+/// An enum value as GL headers write it, "0x0B50": the name of a value no table knows.
+std::string enumHex(unsigned value);
+
 /// Symbolic name of a glGetError() code ("GL_INVALID_ENUM", ...), hex if unknown.
 std::string errorName(GLenum error);
 

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "gl/gl_api.hpp"
 #include "core/scene.hpp"
 #include "judge/evaluate.hpp"
 
@@ -67,8 +68,8 @@ GlErrorCase lightCase(const std::string& name, unsigned pname, double value, dou
   c.call = "glLightf(GL_LIGHT0, " + std::string(lightPname(pname)) + ", " + num(value) + ")";
   c.rule = fmt(kRangeRule, lightPname(pname), range);
   c.expected = expected;
-  c.probe.setup = {GlCall::Fn::Lightf, GL_LIGHT0, pname, initial};
-  c.probe.call = {GlCall::Fn::Lightf, GL_LIGHT0, pname, value};
+  c.probe.setup = GlCall::scalar(GlCall::Fn::Lightf, GL_LIGHT0, pname, initial);
+  c.probe.call = GlCall::scalar(GlCall::Fn::Lightf, GL_LIGHT0, pname, value);
   c.probe.query = {GlQuery::Fn::GetLightfv, GL_LIGHT0, pname};
   c.scene_pointer = "/lights/0/" + std::string(sceneLightField(pname));
   c.scene_value = value;
@@ -82,8 +83,8 @@ GlErrorCase shininessCase(const std::string& name, unsigned face, double value, 
   c.call = std::string("glMaterialf(") + (back ? "GL_BACK" : "GL_FRONT") + ", GL_SHININESS, " + num(value) + ")";
   c.rule = fmt(kRangeRule, "GL_SHININESS", "[0,128]");
   c.expected = expected;
-  c.probe.setup = {GlCall::Fn::Materialf, face, GL_SHININESS, 10};
-  c.probe.call = {GlCall::Fn::Materialf, face, GL_SHININESS, value};
+  c.probe.setup = GlCall::scalar(GlCall::Fn::Materialf, face, GL_SHININESS, 10);
+  c.probe.call = GlCall::scalar(GlCall::Fn::Materialf, face, GL_SHININESS, value);
   c.probe.query = {GlQuery::Fn::GetMaterialfv, face, GL_SHININESS};
   c.scene_pointer = back ? "/back_material/shininess" : "/material/shininess";
   c.scene_value = value;
@@ -156,8 +157,8 @@ std::vector<GlErrorCase> buildCatalogue() {
     c.call = "glLightf(GL_LIGHT0 + 8, GL_SPOT_EXPONENT, 5.0f)";
     c.rule = fmt(kEnumRule, "glLight takes GL_LIGHTi for 0 <= i < GL_MAX_LIGHTS (8 here)");
     c.expected = GL_INVALID_ENUM;
-    c.probe.setup = {GlCall::Fn::Lightf, GL_LIGHT7, GL_SPOT_EXPONENT, 2};
-    c.probe.call = {GlCall::Fn::Lightf, GL_LIGHT0 + 8, GL_SPOT_EXPONENT, 5};
+    c.probe.setup = GlCall::scalar(GlCall::Fn::Lightf, GL_LIGHT7, GL_SPOT_EXPONENT, 2);
+    c.probe.call = GlCall::scalar(GlCall::Fn::Lightf, GL_LIGHT0 + 8, GL_SPOT_EXPONENT, 5);
     c.probe.query = {GlQuery::Fn::GetLightfv, GL_LIGHT7, GL_SPOT_EXPONENT};
     json lights = json::array();
     for (int i = 0; i < 9; ++i) lights.push_back({{"position", {0, 0, 1, 0}}, {"spot_exponent", 5}});
@@ -169,18 +170,18 @@ std::vector<GlErrorCase> buildCatalogue() {
   // side is checked; the colour-material enums have a scene form.
   v.push_back(enumCase("light_model.color_control.bad_enum", "glLightModeli(GL_LIGHT_MODEL_COLOR_CONTROL, GL_FRONT)",
                        "GL_LIGHT_MODEL_COLOR_CONTROL takes SINGLE_COLOR or SEPARATE_SPECULAR_COLOR",
-                       {GlCall::Fn::LightModeli, GL_LIGHT_MODEL_COLOR_CONTROL, 0, double(GL_SEPARATE_SPECULAR_COLOR)},
-                       {GlCall::Fn::LightModeli, GL_LIGHT_MODEL_COLOR_CONTROL, 0, double(GL_FRONT)},
+                       GlCall::scalar(GlCall::Fn::LightModeli, GL_LIGHT_MODEL_COLOR_CONTROL, 0, double(GL_SEPARATE_SPECULAR_COLOR)),
+                       GlCall::scalar(GlCall::Fn::LightModeli, GL_LIGHT_MODEL_COLOR_CONTROL, 0, double(GL_FRONT)),
                        GL_LIGHT_MODEL_COLOR_CONTROL, "", nullptr));
   v.push_back(enumCase("color_material.mode.shininess", "glColorMaterial(GL_FRONT, GL_SHININESS)",
                        "glColorMaterial's mode is EMISSION, AMBIENT, DIFFUSE, SPECULAR or AMBIENT_AND_DIFFUSE",
-                       {GlCall::Fn::ColorMaterial, GL_FRONT, GL_DIFFUSE, 0},
-                       {GlCall::Fn::ColorMaterial, GL_FRONT, GL_SHININESS, 0}, GL_COLOR_MATERIAL_PARAMETER,
+                       GlCall::scalar(GlCall::Fn::ColorMaterial, GL_FRONT, GL_DIFFUSE, 0),
+                       GlCall::scalar(GlCall::Fn::ColorMaterial, GL_FRONT, GL_SHININESS, 0), GL_COLOR_MATERIAL_PARAMETER,
                        "/color_material/mode", "shininess"));
   v.push_back(enumCase("color_material.face.bad_enum", "glColorMaterial(GL_LEFT, GL_DIFFUSE)",
                        "glColorMaterial's face is FRONT, BACK or FRONT_AND_BACK",
-                       {GlCall::Fn::ColorMaterial, GL_BACK, GL_DIFFUSE, 0},
-                       {GlCall::Fn::ColorMaterial, GL_LEFT, GL_DIFFUSE, 0}, GL_COLOR_MATERIAL_FACE,
+                       GlCall::scalar(GlCall::Fn::ColorMaterial, GL_BACK, GL_DIFFUSE, 0),
+                       GlCall::scalar(GlCall::Fn::ColorMaterial, GL_LEFT, GL_DIFFUSE, 0), GL_COLOR_MATERIAL_FACE,
                        "/color_material/face", "left"));
   return v;
 }
@@ -199,20 +200,7 @@ bool sameFloat(double a, double b) { return float(a) == float(b) || (std::isnan(
 
 }  // namespace
 
-std::string glErrorName(unsigned e) {
-  switch (e) {
-    case GL_NO_ERROR: return "GL_NO_ERROR";
-    case GL_INVALID_ENUM: return "GL_INVALID_ENUM";
-    case GL_INVALID_VALUE: return "GL_INVALID_VALUE";
-    case GL_INVALID_OPERATION: return "GL_INVALID_OPERATION";
-    case GL_STACK_OVERFLOW: return "GL_STACK_OVERFLOW";
-    case GL_STACK_UNDERFLOW: return "GL_STACK_UNDERFLOW";
-    case GL_OUT_OF_MEMORY: return "GL_OUT_OF_MEMORY";
-  }
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "0x%04X", e);
-  return buf;
-}
+std::string glErrorName(unsigned e) { return gl::errorName(GLenum(e)); }
 
 const std::vector<GlErrorCase>& glErrorCatalogue() {
   static const std::vector<GlErrorCase> cases = buildCatalogue();
