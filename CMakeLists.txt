@@ -1,4 +1,10 @@
 cmake_minimum_required(VERSION 3.20)
+# RelWithDebInfo with line tables only (-g1) unless the cache says otherwise: backtraces,
+# perf profiles and sanitizer reports keep function, file and line, and every compile is
+# about a third faster than with full debug info (-g), which only a debugger stepping
+# through locals needs (configure Debug for that).
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g1 -DNDEBUG" CACHE STRING "Flags of RelWithDebInfo builds")
+set(CMAKE_C_FLAGS_RELWITHDEBINFO "-O2 -g1 -DNDEBUG" CACHE STRING "Flags of RelWithDebInfo builds")
 project(glparity VERSION 0.1.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)

@@ -7,9 +7,64 @@
 #include <cstdio>
 #include <exception>
 #include <iostream>
+#include <string>
+#include <string_view>
+#include <vector>
 
 #include "cli/cli.hpp"
 #include "core/errors.hpp"
+#include "core/scene_json.hpp"
+
+namespace {
+
+/// " (did you mean 'x'?)" for the known name nearest to `name`, or "".
+std::string didYouMean(const std::string& name, const std::vector<std::string>& known) {
+  const std::vector<std::string_view> views(known.begin(), known.end());
+  const std::string near = glp::scene_detail::nearestName(name, views);
+  return near.empty() ? "" : " (did you mean '" + near + "'?)";
+}
+
+/// The first word that is not a command, as a usage error naming the nearest one; "" when
+/// the first word is an option or a command.
+std::string unknownCommand(const CLI::App& app, int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-') return "";
+  const std::string word = argv[1];
+  std::vector<std::string> names;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+    if (sub->get_name() == word) return "";
+    names.push_back(sub->get_name());
+  }
+  std::string list;
+  for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+  return "unknown command '" + word + "'" + didYouMean(word, names) + "; the commands are " + list;
+}
+
+/// For an argument `sub` does not know: the nearest of its options, as a usage error.
+std::string unknownOption(const CLI::App& sub, int argc, char** argv) {
+  std::vector<std::string> names;
+  for (const CLI::Option* o : sub.get_options()) {
+    for (const std::string& l : o->get_lnames()) names.push_back("--" + l);
+    for (const std::string& s : o->get_snames()) names.push_back("-" + s);
+  }
+  bool in_sub = false;
+  for (int i = 1; i < argc; ++i) {
+    std::string a = argv[i];
+    if (!in_sub) {
+      in_sub = a == sub.get_name();
+      continue;
+    }
+    if (a == "--") break;
+    if (a.size() < 2 || a[0] != '-') continue;
+    if (a.rfind("--", 0) == 0) a = a.substr(0, a.find('='));
+    else a = a.substr(0, 2);
+    if (std::find(names.begin(), names.end(), a) != names.end()) continue;
+    return "glparity " + sub.get_name() + ": unknown option '" + a + "'" + didYouMean(a, names) +
+           " (see glparity " + sub.get_name() + " --help)";
+  }
+  return "";
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace glp;
@@ -31,6 +86,10 @@ int main(int argc, char** argv) {
     CLI::App* sub = subs.size() > n0 ? subs.back() : nullptr;
     actions.emplace_back(sub, std::move(action));
   }
+  if (const std::string e = unknownCommand(app, argc, argv); !e.empty()) {
+    std::cerr << "glparity: error: " << e << "\n";
+    return kExitBadInput;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -39,6 +98,15 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
+  } catch (const CLI::ExtrasError& e) {
+    for (auto& [sub, action] : actions)
+      if (sub && sub->parsed())
+        if (const std::string m = unknownOption(*sub, argc, argv); !m.empty()) {
+          std::cerr << "glparity: error: " << m << "\n";
+          return kExitBadInput;
+        }
+    app.exit(e);
+    return kExitBadInput;
   } catch (const CLI::ParseError& e) {
     app.exit(e);
     return kExitBadInput;

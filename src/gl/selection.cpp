@@ -5,6 +5,7 @@
 #include "gl/backend_glsl.hpp"
 #include "gl/backend_reference.hpp"
 #include "core/errors.hpp"
+#include "core/scene_json.hpp"
 
 namespace glp {
 
@@ -130,8 +131,12 @@ BackendSelection selectBackends(const std::string& spec_in) {
       }
       if (matched) continue;
       // The evaluator may exist in general but have been left out of this build.
+      std::vector<std::string_view> every(ids.begin(), ids.end());
+      every.insert(every.end(), opt_ids.begin(), opt_ids.end());
+      const std::string near = scene_detail::nearestName(item, every);
       throw InputError("--backends", item,
-                       "matches no evaluator in this build; known: " + knownList(ids) +
+                       "matches no evaluator in this build" + (near.empty() ? "" : " (did you mean '" + near + "'?)") +
+                           "; known: " + knownList(ids) +
                            (opt_ids.empty() ? "" : "; opt-in, by exact id: " + knownList(opt_ids)) +
                            " (run `glparity backends`)");
     }

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "core/scene_json.hpp"
 #include "core/scene_write.hpp"
 
 namespace glp::cases {
@@ -181,6 +182,38 @@ Scene materialize(const Case& c) {
   return s;
 }
 
+namespace {
+
+/// Why `glob` selects nothing, with the nearest group of case names: the glob's literal
+/// part (up to its first wildcard) against every dotted prefix of the names
+/// ("lighting.spoot.*" -> "lighting.spot.*", and three of its cases).
+std::string noCaseReason(const std::string& glob, const std::vector<Case>& all) {
+  std::string literal = glob.substr(0, glob.find_first_of("*?["));
+  while (!literal.empty() && literal.back() == '.') literal.pop_back();
+  std::set<std::string> prefixes;
+  for (const Case& c : all)
+    for (size_t dot = c.name.find('.'); ; dot = c.name.find('.', dot + 1)) {
+      prefixes.insert(c.name.substr(0, dot));
+      if (dot == std::string::npos) break;
+    }
+  const std::vector<std::string_view> known(prefixes.begin(), prefixes.end());
+  const std::string near = literal.empty() ? "" : scene_detail::nearestName(literal, known);
+  std::string reason = "matches no case (see `glparity list`)";
+  if (near.empty()) return reason;
+  std::string examples;
+  size_t n = 0;
+  for (const Case& c : all)
+    if (c.name == near || c.name.rfind(near + ".", 0) == 0) {
+      if (n < 3) examples += (examples.empty() ? "" : ", ") + c.name;
+      ++n;
+    }
+  const std::string suggestion = prefixes.count(near) && n > 1 ? near + ".*" : near;
+  return reason + "; did you mean '" + suggestion + "'? (" + std::to_string(n) + " case" + (n == 1 ? "" : "s") +
+         (n ? ": " + examples + (n > 3 ? ", ..." : "") : "") + ")";
+}
+
+}  // namespace
+
 std::vector<Case> selectCases(std::vector<Case> all, const std::vector<std::string>& include,
                               const std::vector<std::string>& exclude, const std::string& list_file) {
   std::vector<std::string> listed;
@@ -194,14 +227,25 @@ std::vector<Case> selectCases(std::vector<Case> all, const std::vector<std::stri
       if (line.empty()) continue;
       bool any = false;
       for (const Case& c : all) any = any || fnmatch(line.c_str(), c.name.c_str(), 0) == 0;
-      if (!any) throw InputError(list_file, line, "names no case (see `glparity list`)");
+      if (!any) throw InputError(list_file, line, noCaseReason(line, all));
       listed.push_back(line);
     }
+  }
+  // A glob that selects nothing is a mistake (a typo would otherwise run zero cases and pass).
+  for (const std::string& glob : include) {
+    bool any = false;
+    for (const Case& c : all) any = any || fnmatch(glob.c_str(), c.name.c_str(), 0) == 0;
+    if (!any) throw InputError("--include", glob, noCaseReason(glob, all));
   }
   std::vector<Case> out;
   for (Case& c : all) {
     const bool in = (include.empty() && list_file.empty()) || matchesAny(c.name, include) || matchesAny(c.name, listed);
     if (in && !matchesAny(c.name, exclude)) out.push_back(std::move(c));
+  }
+  if (out.empty() && !all.empty()) {
+    std::string globs;
+    for (const std::string& g : exclude) globs += (globs.empty() ? "" : ",") + g;
+    throw InputError("--exclude", globs, "leaves no case of the selection to run");
   }
   return out;
 }
