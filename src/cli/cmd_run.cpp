@@ -141,7 +141,7 @@ GLP_REGISTER_COMMAND("run", 10, [](CLI::App& app) -> std::function<int()> {
   auto a = std::make_shared<RunArgs>();
   CLI::App* sub = app.add_subcommand(
       "run", "Check scenes (default: the article's bunny, scenes/default.json) against every evaluator, term by term");
-  sub->add_option("scenes", a->scenes, "Scene files (JSON; see README \"Scene files\")");
+  sub->add_option("scenes", a->scenes, "Scene files (JSON; see docs/scene-format.md)");
   sub->add_option("--out", a->out_dir, "Directory for images (per evaluator and term: PNG, EXR, error heat maps)")
       ->capture_default_str();
   sub->add_flag("--no-images", a->no_images, "Write no images");

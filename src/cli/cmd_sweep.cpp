@@ -189,7 +189,7 @@ int sweepCommand(const SweepArgs& a) {
           (lp_threads_off ? "; llvmpipe: LP_NUM_THREADS=0 (no rasterizer threads beside the case threads)" : "");
   if (!gallivm_perf.empty())
     head += "\nMesa gallivm: GALLIVM_PERF=" + gallivm_perf +
-            (a.fast_compile ? " (--fast-compile: no LLVM IR optimization passes; README \"Throughput\")" : "");
+            (a.fast_compile ? " (--fast-compile: no LLVM IR optimization passes; docs/sweeps.md)" : "");
   if (!a.quiet) std::cout << head << "\n" << std::flush;
 
   SweepResult res = doing("running the sweep (outputs under " + quotedPath(a.out_dir) + ")",
@@ -294,9 +294,9 @@ GLP_REGISTER_COMMAND("sweep", 20, [](CLI::App& app) -> std::function<int()> {
   sub->add_flag("--fast-compile", a->fast_compile,
                "Compile Mesa's shaders without LLVM's IR optimization passes (GALLIVM_PERF=nopt in the GL "
                "workers): about twice the states per minute on new states; the renders are bit-identical on "
-               "this Mesa (test FastCompile.*, README \"Throughput\")");
+               "this Mesa (test FastCompile.*, docs/sweeps.md)");
   sub->add_option("--user-glsl", a->user_glsl,
-                  "A user's GLSL vertex shader ([NAME=]FILE), checked as evaluator user-glsl:<name> (README \"User GLSL\")");
+                  "A user's GLSL vertex shader ([NAME=]FILE), checked as evaluator user-glsl:<name> (docs/user-glsl.md)");
   sub->add_option("--out", a->out_dir, "Directory for reproducers (repro/), images (images/) and failures.txt")
       ->capture_default_str();
   sub->add_option("--junit", a->junit, "Write JUnit XML here (one testcase per case x evaluator)");
@@ -310,7 +310,7 @@ GLP_REGISTER_COMMAND("sweep", 20, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--baseline", a->baseline,
                   "A failures file of an earlier sweep: only new failures fail (exit 1), fixed ones are reported");
   sub->add_flag("--allow-known-deviations", a->allow_deviations,
-                "Known, named deviations (README \"Known deviations\") are reported but do not fail the sweep");
+                "Known, named deviations (docs/deviations.md) are reported but do not fail the sweep");
   sub->add_option("--jobs", a->jobs, "Cases in parallel (default: the number of CPUs + 1)");
   sub->add_option("--timeout", a->timeout_s, "Seconds one render may take before it counts as a timeout")
       ->capture_default_str();

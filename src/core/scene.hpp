@@ -1,5 +1,5 @@
 // A scene: mesh, camera, image size and the whole GL lighting state.
-// Parsed from JSON (see README "Scene files").
+// Parsed from JSON (see docs/scene-format.md).
 #pragma once
 #include <string>
 #include <vector>

@@ -1,6 +1,6 @@
 // A user's own GLSL lighting code, checked as it is (evaluator "user-glsl:<name>").
 //
-// The contract (README "User GLSL"): the file is a GLSL vertex shader for a
+// The contract (docs/user-glsl.md): the file is a GLSL vertex shader for a
 // compatibility context (#version 110 / 120, or any "compatibility" version the
 // driver offers) that lights from the legacy built-ins: it reads gl_Vertex, gl_Normal,
 // gl_Color, gl_ModelViewMatrix, gl_ProjectionMatrix / gl_ModelViewProjectionMatrix,

@@ -1,5 +1,5 @@
 // Known, named deviations of real implementations from GL 2.1 §2.14.1
-// (README "Known deviations"). A failing term is attributed to a deviation only
+// (docs/deviations.md). A failing term is attributed to a deviation only
 // when EVERY counted sample over tolerance is explained by that deviation's rule
 // (state, evaluator, the sample's geometry and the value produced); otherwise it
 // stays a plain failure. The status stays "fail": a deviation is a real departure

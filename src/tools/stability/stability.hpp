@@ -103,7 +103,7 @@ struct Case {
 /// The whole catalogue (at least 30 cases), in report order. Deterministic.
 std::vector<Case> catalogue();
 
-/// The scene file of `c` (format: README "Scene files") and the mesh file it names:
+/// The scene file of `c` (format: docs/scene-format.md) and the mesh file it names:
 /// one tiny triangle per sample, all three corners at the sample's depth with its
 /// normal and colour, so that `glparity run` rasterizes the same samples back (to
 /// within one float ULP in x and y; exact in depth, normal and colour). Returns

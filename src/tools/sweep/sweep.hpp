@@ -118,7 +118,7 @@ struct SweepResult {
 
 /// The case threads a sweep runs: `requested`, or for 0 one more than the hardware
 /// threads (a case thread's own work and its waits on a GL worker then overlap with the
-/// other workers' compiles: +8 % states/min on 2 cores, README "Throughput"); 1 in
+/// other workers' compiles: +8 % states/min on 2 cores, docs/measurements.md); 1 in
 /// sanitized builds (common_isolate.hpp: kForkUnsafeAllocator).
 unsigned sweepJobs(unsigned requested);
 
@@ -127,7 +127,7 @@ unsigned sweepJobs(unsigned requested);
 /// 256 MiB of freed heap stay mapped instead of going back to the kernel. Each case
 /// allocates and frees the same large buffers (samples, passes, tolerances; in the
 /// workers LLVM's compile of every new state), and each mmap / trim costs page faults
-/// the next case pays again. +4 to 6 % states/min on 2 cores (README "Throughput").
+/// the next case pays again. +4 to 6 % states/min on 2 cores (docs/measurements.md).
 /// Returns false where the allocator refuses (not glibc's, a sanitizer's).
 bool keepFreedMemory();
 

@@ -116,7 +116,7 @@ struct CaseTiming {
   std::vector<VariantResult> variants;  // "scene" section first, then "size", then "mesh"
 };
 
-/// Headline figures of one case (what the README quotes), from its "scene" section.
+/// Headline figures of one case (what docs/measurements.md quotes), from its "scene" section.
 struct Headline {
   double reference_double_samples_per_s = 0;  // all threads
   double reference_double_1thread_samples_per_s = 0;
