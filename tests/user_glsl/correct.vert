@@ -1,6 +1,6 @@
 #version 120
 // A fixed-function lighting emulator written against the GLSL compatibility built-ins,
-// under glparity's user-GLSL contract (README "User GLSL"): GL 2.1 §2.14.1 per vertex,
+// under glparity's user-GLSL contract (docs/user-glsl.md): GL 2.1 §2.14.1 per vertex,
 // term by term. glparity inserts the GLP_* defines after the #version line.
 //
 // The planted-bug shaders beside this file are this one with one change each.
