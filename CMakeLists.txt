@@ -92,6 +92,19 @@ target_compile_definitions(glparity_core PUBLIC
   GLP_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   $<$<BOOL:${GLP_WITH_OSMESA}>:GLP_HAVE_OSMESA=1>
   $<$<BOOL:${GLP_WITH_EGL}>:GLP_HAVE_EGL=1>)
+# The tool version every machine-readable output carries (core/provenance.hpp): the
+# project version, and `git describe` of the checkout when configured in one.
+set(GLP_TOOL_VERSION "${PROJECT_VERSION}")
+find_package(Git QUIET)
+if(GIT_FOUND AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/.git")
+  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty --abbrev=10
+                  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+                  OUTPUT_VARIABLE GLP_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(GLP_GIT_DESCRIBE)
+    set(GLP_TOOL_VERSION "${PROJECT_VERSION}+g${GLP_GIT_DESCRIBE}")
+  endif()
+endif()
+set_source_files_properties(src/core/provenance.cpp PROPERTIES COMPILE_DEFINITIONS "GLP_TOOL_VERSION=\"${GLP_TOOL_VERSION}\"")
 
 # judge: tolerances, comparison, deviations, the evaluator loop. Knows no evaluator.
 glp_layer(glparity_judge judge)

@@ -46,7 +46,7 @@ GENERATED = {"glsl": {"glsl_sources.hpp"}}
 # The files that read or write the outcome's spelling (JSON, JUnit, CSV, failures file).
 OUTCOME_SPELLERS = {"src/core/outcome.cpp",
                     # renders the stability verdicts of the JSON it reads (tools/stability spells them)
-                    "src/tools/teach/teach_html_tables.cpp"}
+                    "src/report/html_tables.cpp"}
 
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"')
 CAST = re.compile(r"dynamic_cast\s*<\s*(?:const\s+)?([\w:]*)")

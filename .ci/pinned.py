@@ -31,6 +31,11 @@ CSV_TIMING = {"prepare_ms", "reference_ms", "case_wall_ms", "setup_ms", "render_
               "readback_ms"}
 
 
+# Where the run's JSON came from (when, on which host, by which command and version): not
+# part of the result, and different on every run.
+PROVENANCE = {"schema_version", "tool_version", "timestamp", "command", "host"}
+
+
 def strip_timings(x):
     if isinstance(x, dict):
         return {k: strip_timings(v) for k, v in x.items() if not k.endswith("_ms")}
@@ -71,6 +76,7 @@ def produce(build, tmp):
     rc = run([exe, "run", *scenes, "scenes/default.json", "--no-images", "--json", jpath, "-q"])
     with open(jpath) as f:
         doc = strip_timings(json.load(f))
+    doc = {k: v for k, v in doc.items() if k not in PROVENANCE}
     out["run.exit"] = "%d\n" % rc
     out["run.json"] = json.dumps(doc, indent=1, sort_keys=True) + "\n"
     sdir = os.path.join(tmp, "sweep")

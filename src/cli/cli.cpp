@@ -127,10 +127,17 @@ std::vector<std::string> splitList(const std::string& s) {
   return v;
 }
 
-std::vector<std::pair<std::string, std::string>> unavailable(const BackendSelection& sel) {
+std::vector<std::pair<std::string, std::string>> requestedUnavailable(const EvaluatorSelection& sel,
+                                                                      double timeout_s) {
   std::vector<std::pair<std::string, std::string>> v;
-  for (auto& b : sel.backends)
-    if (auto why = b->unavailableReason()) v.emplace_back(b->id(), *why);
+  for (size_t k = 0; k < sel.backends.size(); ++k) {
+    Backend* b = sel.backends[k].get();
+    if (auto why = b->unavailableReason()) {
+      if (sel.requested[k]) v.emplace_back(b->id(), *why);
+    } else if (b->kind() == EvaluatorKind::UserGlsl) {
+      doing("compiling the user GLSL shader " + quotedPath(b->id()), [&] { b->checkUsable(timeout_s); });
+    }
+  }
   return v;
 }
 

@@ -101,8 +101,10 @@ bool stdoutIsTerminal();
 /// Splits "a,b,c" (empty items dropped).
 std::vector<std::string> splitList(const std::string& s);
 
-/// Refuses (InputError) to run when an explicitly requested evaluator cannot run here,
-/// after printing nothing: returns the list of (id, reason) that are unavailable.
-std::vector<std::pair<std::string, std::string>> unavailable(const BackendSelection& sel);
+/// The evaluators of `sel` the user named that cannot run here, as (id, reason): exit code
+/// 3 after the command's output. A user's GLSL that does not compile is bad input: throws
+/// InputError before anything is written.
+std::vector<std::pair<std::string, std::string>> requestedUnavailable(const EvaluatorSelection& sel,
+                                                                      double timeout_s = 60);
 
 }  // namespace glp::cli

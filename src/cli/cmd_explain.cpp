@@ -17,6 +17,7 @@ struct ExplainArgs {
   std::string backends;
   bool no_evaluators = false;
   bool json = false;
+  std::vector<std::string> user_glsl;
 };
 
 int explainCommand(const ExplainArgs& a) {
@@ -24,8 +25,8 @@ int explainCommand(const ExplainArgs& a) {
   teach::parsePixel(a.pixel, &x, &y);
   const std::string path = a.scene.empty() ? defaultScenePath() : a.scene;
   std::vector<Scene> scenes = teach::pickVariants(loadScenes({path}), a.variant, path);
-  BackendSelection sel;
-  if (!a.no_evaluators) sel = selectBackends(a.backends);
+  EvaluatorSelection sel;
+  if (!a.no_evaluators) sel = selectEvaluators(a.backends, a.user_glsl);
   std::vector<Backend*> backends;
   for (auto& b : sel.backends) backends.push_back(b.get());
   // Refuse a bad pixel before rendering anything.
@@ -37,20 +38,22 @@ int explainCommand(const ExplainArgs& a) {
       index.push_back(teach::findSample(sets.back(), x, y, s.name));
     }
   });
+  std::vector<std::pair<std::string, std::string>> missing;
+  if (!a.no_evaluators) missing = requestedUnavailable(sel);
   nlohmann::json all = nlohmann::json::array();
-  bool unavailable_requested = false;
   for (size_t k = 0; k < scenes.size(); ++k) {
     teach::Explanation e = doing("explaining the pixel " + a.pixel + " of the scene " + scenes[k].name, [&] {
       teach::Explanation ex = teach::explainSample(scenes[k], sets[k], index[k]);
       teach::addEvaluators(ex, scenes[k], sets[k], index[k], backends);
       return ex;
     });
-    for (const auto& ep : e.evaluators) unavailable_requested = unavailable_requested || (sel.explicit_request && ep.status == "unavailable");
     if (a.json) all.push_back(teach::explanationJson(e));
     else std::cout << (k ? "\n" : "") << teach::formatExplanation(e);
   }
   if (a.json) std::cout << (all.size() == 1 ? all[0] : all).dump(2) << "\n";
-  return unavailable_requested ? kExitUnavailable : kExitPass;
+  for (auto& [id, why] : missing)
+    std::cerr << "glparity: requested evaluator " << id << " is unavailable: " << why << "\n";
+  return missing.empty() ? kExitPass : kExitUnavailable;
 }
 
 GLP_REGISTER_COMMAND("explain", 40, [](CLI::App& app) -> std::function<int()> {
@@ -62,6 +65,9 @@ GLP_REGISTER_COMMAND("explain", 40, [](CLI::App& app) -> std::function<int()> {
       ->required();
   sub->add_option("--variant", a->variant, "Only this variant of the scene file");
   sub->add_option("--backends", a->backends, "Evaluators to show (ids or globs; default: all)");
+  sub->add_option("--user-glsl", a->user_glsl,
+                  "Also show your own GLSL lighting shader (FILE or NAME=FILE; repeatable): the evaluator "
+                  "user-glsl:NAME; alone, only it (docs/user-glsl.md)");
   sub->add_flag("--no-evaluators", a->no_evaluators, "The reference only (no GL context is made)");
   sub->add_flag("--json", a->json, "Print JSON instead of text");
   return [a] { return explainCommand(*a); };

@@ -29,10 +29,10 @@ GLP_REGISTER_COMMAND("figure", 42, [](CLI::App& app) -> std::function<int()> {
     const std::string path = a->scene.empty() ? defaultScenePath() : a->scene;
     const std::vector<Scene> scenes = loadScenes({path});
     checkOutputDir(a->out_dir, "--out");
-    BackendSelection sel;
-    if (!a->no_evaluators) sel = selectBackends(a->backends);
+    EvaluatorSelection sel;
+    if (!a->no_evaluators) sel = selectEvaluators(a->backends);
     std::vector<std::pair<std::string, std::string>> missing;
-    if (sel.explicit_request) missing = unavailable(sel);
+    if (!a->no_evaluators) missing = requestedUnavailable(sel);
     std::vector<Backend*> backends;
     for (auto& b : sel.backends) backends.push_back(b.get());
     const teach::FigureResult r = doing("writing the figure of " + quotedPath(path) + " under " + quotedPath(a->out_dir),

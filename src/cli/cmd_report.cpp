@@ -4,7 +4,7 @@
 
 #include "cli/cli.hpp"
 #include "core/errors.hpp"
-#include "tools/teach/teach_html.hpp"
+#include "report/html.hpp"
 
 namespace glp::cli {
 namespace {
@@ -25,10 +25,10 @@ GLP_REGISTER_COMMAND("report", 44, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--stability", a->stability, "Also show the stability table of this `glparity stability --json` file");
   sub->add_option("--timing", a->timing, "Also show the error-against-run-time plot of this `glparity timing --json` file");
   return [a] {
-    auto read = [](const std::string& p) { return doing("reading " + quotedPath(p), [&] { return teach::readResultsJson(p); }); };
+    auto read = [](const std::string& p) { return doing("reading " + quotedPath(p), [&] { return html::readResultsJson(p); }); };
     const nlohmann::json j = read(a->results);
     nlohmann::json st, tm;
-    teach::ReportExtras extras;
+    html::ReportExtras extras;
     if (!a->stability.empty()) {
       st = read(a->stability);
       extras.stability = &st;
@@ -40,8 +40,8 @@ GLP_REGISTER_COMMAND("report", 44, [](CLI::App& app) -> std::function<int()> {
       extras.timing_path = a->timing;
     }
     checkOutputDir(a->html_dir, "--html");
-    const teach::HtmlReport r = doing("writing the HTML report into " + quotedPath(a->html_dir),
-                                      [&] { return teach::writeHtmlReport(j, a->results, a->html_dir, extras); });
+    const html::HtmlReport r = doing("writing the HTML report into " + quotedPath(a->html_dir),
+                                      [&] { return html::writeHtmlReport(j, a->results, a->html_dir, extras); });
     std::cout << "report: " << r.index_path << " (" << r.images_copied << " images copied";
     if (r.timing_plot) std::cout << ", error-against-run-time plot";
     if (r.stability_table) std::cout << ", stability table";

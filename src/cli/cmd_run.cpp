@@ -25,6 +25,7 @@ struct RunArgs {
   std::string mode = "samples";
   bool quiet = false;
   bool gl_errors = false;
+  std::vector<std::string> user_glsl;
 };
 
 /// run --gl-errors: the GL error parity catalogue instead of the lighting check.
@@ -33,9 +34,8 @@ int glErrorsCommand(const RunArgs& a) {
     throw InputError("--gl-errors", a.scenes.front(),
                      "--gl-errors sends its own catalogue of refused values and takes no scene file");
   if (a.mode != "samples") throw InputError("--gl-errors", "--mode", "--gl-errors has no mesh mode");
-  BackendSelection sel = selectBackends(a.backends.empty() ? "ff-*" : a.backends);
-  std::vector<std::pair<std::string, std::string>> missing;
-  if (sel.explicit_request && !a.backends.empty()) missing = unavailable(sel);
+  EvaluatorSelection sel = selectEvaluators(a.backends, a.user_glsl, "ff-*");
+  const std::vector<std::pair<std::string, std::string>> missing = requestedUnavailable(sel);
   std::vector<Backend*> backends;
   bool any_ff = false;
   for (auto& b : sel.backends) {
@@ -68,9 +68,10 @@ int runCommand(const RunArgs& a) {
   std::vector<std::string> paths = a.scenes;
   if (paths.empty()) paths.push_back(defaultScenePath());
   std::vector<Scene> scenes = loadScenes(paths);
-  BackendSelection sel = selectBackends(a.backends);
-  std::vector<std::pair<std::string, std::string>> missing;
-  if (sel.explicit_request) missing = unavailable(sel);
+  EvaluatorSelection sel = doing(a.user_glsl.empty() ? std::string("selecting the evaluators")
+                                                     : std::string("reading the --user-glsl shader(s)"),
+                                 [&] { return selectEvaluators(a.backends, a.user_glsl); });
+  const std::vector<std::pair<std::string, std::string>> missing = requestedUnavailable(sel);
 
   std::vector<Backend*> backends;
   for (auto& b : sel.backends) backends.push_back(b.get());
@@ -109,6 +110,7 @@ int runCommand(const RunArgs& a) {
     if (samples_mode && mesh_mode) j["mesh"] = meshToJson(mesh_cases);
     j["wall_ms"] = wall_ms;
     j["gl_evaluator_ms"] = gl_ms;
+    putProvenance(j, kRunJsonSchemaVersion);
     writeFileAtomic(a.json_file, j.dump(2) + "\n");
   }
   if (a.quiet && samples_mode)
@@ -154,6 +156,9 @@ GLP_REGISTER_COMMAND("run", 10, [](CLI::App& app) -> std::function<int()> {
                   "the same kind, coverage counted apart; both")
       ->check(CLI::IsMember({"samples", "mesh", "both"}))
       ->capture_default_str();
+  sub->add_option("--user-glsl", a->user_glsl,
+                  "Also check your own GLSL lighting shader (FILE or NAME=FILE; repeatable): the evaluator "
+                  "user-glsl:NAME; alone, only it (docs/user-glsl.md)");
   sub->add_flag("-q,--quiet", a->quiet, "Print nothing but errors (and warnings of terms that exclude over 1 % of their samples)");
   sub->add_flag("--gl-errors", a->gl_errors,
                 "GL error parity: send the values GL refuses (and the valid boundary values) to the fixed-function "

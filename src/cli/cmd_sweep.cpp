@@ -147,18 +147,9 @@ int sweepCommand(const SweepArgs& a) {
   EvaluatorSelection sel = doing(a.user_glsl.empty() ? std::string("selecting the evaluators")
                                                      : std::string("reading the --user-glsl shader(s)"),
                                  [&] { return selectSweepEvaluators(a.backends, a.user_glsl); });
+  const std::vector<std::pair<std::string, std::string>> missing = requestedUnavailable(sel, a.timeout_s);
   std::vector<Backend*> evaluators;
-  std::vector<std::pair<std::string, std::string>> missing;
-  for (size_t k = 0; k < sel.backends.size(); ++k) {
-    Backend* b = sel.backends[k].get();
-    if (auto why = b->unavailableReason()) {
-      if (sel.requested[k]) missing.emplace_back(b->id(), *why);
-    } else if (b->kind() == EvaluatorKind::UserGlsl) {
-      // a shader that does not compile is bad input (exit 2)
-      doing("compiling the user GLSL shader " + quotedPath(b->id()), [&] { b->checkUsable(a.timeout_s); });
-    }
-    evaluators.push_back(b);
-  }
+  for (auto& b : sel.backends) evaluators.push_back(b.get());
 
   SweepOptions opt;
   opt.out_dir = a.out_dir;

@@ -13,6 +13,7 @@
 
 #include "cli/cli.hpp"
 #include "core/errors.hpp"
+#include "core/provenance.hpp"
 #include "core/scene_json.hpp"
 
 namespace {
@@ -74,7 +75,8 @@ int main(int argc, char** argv) {
                "Exit codes: 0 pass, 1 parity failure, 2 bad input or usage, 3 a requested evaluator unavailable,\n"
                "4 internal error (a bug: please report it)."};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "glparity 0.1.0");
+  app.set_version_flag("--version", "glparity " + toolVersion());
+  setCommandLine(argc, argv);
   auto& registry = commandRegistry();
   std::stable_sort(registry.begin(), registry.end(),
                    [](const Command& a, const Command& b) { return a.order < b.order; });

@@ -1,5 +1,7 @@
 #include "core/format.hpp"
 
+#include <cctype>
+
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -35,6 +37,15 @@ std::string formatted(double v, const char* printf_format) {
   char b[64];
   std::snprintf(b, sizeof b, printf_format, v);
   return b;
+}
+
+std::string nameComponent(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    const char l = char(std::tolower(static_cast<unsigned char>(c)));
+    out += (std::isalnum(static_cast<unsigned char>(l)) || l == '_' || l == '-') ? l : '_';
+  }
+  return out.empty() ? "_" : out;
 }
 
 }  // namespace glp::fmt

@@ -16,6 +16,10 @@ std::string num(double v, int digits = 7);
 /// non-finite as nan/inf.
 std::string formatted(double v, const char* printf_format = "%.3g");
 
+/// `s` made safe as one component of a dotted name (a case name, a user evaluator's id):
+/// lower case, letters, digits, '_' and '-' kept, anything else '_'; "_" when empty.
+std::string nameComponent(const std::string& s);
+
 /// "(a, b, c)" with num().
 std::string vecText(const double* v, int n, int digits = 7);
 

@@ -34,6 +34,21 @@ struct EvaluatorItem {
 /// "ff-egl-device:" without a device.
 EvaluatorItem parseEvaluatorItem(const std::string& item);
 
+/// The one evaluator grammar of every subcommand (run, sweep, explain, figure, run
+/// --gl-errors): --backends items as selectBackends takes them, "ff-egl-device:<device>"
+/// (the fixed-function evaluator on a named EGL device, see `glparity devices`) and
+/// "user-glsl:<name>" (a --user-glsl file); `user_glsl` files are "FILE" (named after its
+/// stem) or "NAME=FILE", each the evaluator user-glsl:<name>. An empty `spec` selects
+/// `default_spec`, or only the user's GLSL when there is some. Throws InputError (an
+/// unreadable file, a name given twice, an item that matches nothing).
+struct EvaluatorSelection {
+  std::vector<std::unique_ptr<Backend>> backends;
+  /// Per backend: named by the user (its absence is exit code 3), or a default.
+  std::vector<bool> requested;
+};
+EvaluatorSelection selectEvaluators(const std::string& spec, const std::vector<std::string>& user_glsl = {},
+                                    const std::string& default_spec = "all");
+
 /// The opt-in evaluators, taken by exact id only (never by a glob): the uber-shader and
 /// robust GLSL variants (backend_glsl.hpp).
 std::vector<std::unique_ptr<Backend>> makeOptInBackends();

@@ -1,4 +1,5 @@
 #include "report/report.hpp"
+#include "core/provenance.hpp"
 #include "report/json_number.hpp"
 #include "core/format.hpp"
 
@@ -203,6 +204,14 @@ std::string formatTextReport(const std::vector<CaseResult>& cases) {
   }
   o << "\noverall: " << overallStatusName(cases) << "\n";
   return o.str();
+}
+
+void putProvenance(json& root, int schema_version) {
+  root["schema_version"] = schema_version;
+  root["tool_version"] = toolVersion();
+  root["timestamp"] = utcTimestamp();
+  root["command"] = commandLine();
+  root["host"] = hostName();
 }
 
 json toJson(const std::vector<CaseResult>& cases) {

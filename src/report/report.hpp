@@ -42,4 +42,12 @@ std::string formatTextReport(const std::vector<CaseResult>& cases);
 /// that object's "nonfinite" array. Keys are sorted (deterministic).
 nlohmann::json toJson(const std::vector<CaseResult>& cases);
 
+/// The schema version of `run --json` (docs/run.md describes it); it changes when a key is
+/// renamed, removed or changes its meaning, not when one is added.
+inline constexpr int kRunJsonSchemaVersion = 1;
+
+/// Adds where a machine-readable output came from (core/provenance.hpp): "schema_version",
+/// "tool_version", "timestamp" (UTC, ISO 8601), "command" and "host".
+void putProvenance(nlohmann::json& root, int schema_version);
+
 }  // namespace glp

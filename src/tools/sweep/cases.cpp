@@ -71,15 +71,6 @@ std::string trim(const std::string& s) {
 
 }  // namespace
 
-std::string nameComponent(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    const char l = char(std::tolower(static_cast<unsigned char>(c)));
-    out += (std::isalnum(static_cast<unsigned char>(l)) || l == '_' || l == '-') ? l : '_';
-  }
-  return out.empty() ? "_" : out;
-}
-
 std::string groupOf(const std::string& name, int depth) {
   // The components before the last one, at most `depth` of them.
   size_t end = std::string::npos;

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 #include <nlohmann/json.hpp>
+#include "core/format.hpp"
 #include "core/scene.hpp"
 
 namespace glp::cases {
@@ -66,7 +67,7 @@ std::vector<Case> selectCases(std::vector<Case> all, const std::vector<std::stri
 std::vector<Case> shardCases(const std::vector<Case>& cases, size_t index, size_t count);
 
 /// A lowercase name component: [a-z0-9_-], anything else becomes '_'.
-std::string nameComponent(const std::string& s);
+using fmt::nameComponent;
 
 // ---- the generated families (cases_features.cpp, cases_pairwise.cpp, cases_random.cpp) --
 

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 #include <nlohmann/json.hpp>
-#include "tools/teach/teach_html_tables.hpp"
+#include "report/html_tables.hpp"
 
-namespace glp::teach {
+namespace glp::html {
 
 struct HtmlReport {
   std::string index_path;                   // DIR/index.html
@@ -48,4 +48,4 @@ nlohmann::json readResultsJson(const std::string& path);
 /// per-frame medians; its section is timingHtml.)
 std::string errorTimeSvg(const nlohmann::json& results);
 
-}  // namespace glp::teach
+}  // namespace glp::html

@@ -1,16 +1,16 @@
-#include "tools/teach/teach_html_plot.hpp"
+#include "report/html_plot.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
-#include "tools/teach/teach_common.hpp"
-#include "tools/teach/teach_html_tables.hpp"
+#include "core/format.hpp"
+#include "report/html_tables.hpp"
 
-namespace glp::teach {
+namespace glp::html {
 
 using nlohmann::json;
-using namespace html;
+using fmt::num;
 
 std::string logScatterSvg(const std::vector<PlotPoint>& in, const PlotAxes& a) {
   std::vector<PlotPoint> pts;
@@ -138,4 +138,4 @@ std::string timingHtml(const json& t) {
   return o.str();
 }
 
-}  // namespace glp::teach
+}  // namespace glp::html

@@ -6,7 +6,7 @@
 #include <vector>
 #include <nlohmann/json.hpp>
 
-namespace glp::teach {
+namespace glp::html {
 
 struct PlotPoint {
   double x = 0, y = 0;  // both > 0 to be placed; y <= floor sits on the bottom edge, non-finite y at the top
@@ -34,4 +34,4 @@ std::string timingHtml(const nlohmann::json& timing);
 /// True for the JSON of `glparity timing --json`.
 bool isTiming(const nlohmann::json& j);
 
-}  // namespace glp::teach
+}  // namespace glp::html

@@ -19,9 +19,9 @@
 #include "report/report.hpp"
 #include "core/errors.hpp"
 #include "gl/selection.hpp"
-#include "tools/teach/teach_html.hpp"
+#include "report/html.hpp"
 
-namespace glp::teach {
+namespace glp::html {
 namespace {
 
 namespace fs = std::filesystem;
@@ -217,4 +217,4 @@ TEST(Html, ErrorTimePlotAndEscaping) {
 }
 
 }  // namespace
-}  // namespace glp::teach
+}  // namespace glp::html

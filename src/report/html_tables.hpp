@@ -1,15 +1,14 @@
-// The table parts of `glparity report`'s HTML page (teach_html.hpp): escaping, JSON
+// The table parts of `glparity report`'s HTML page (html.hpp): escaping, JSON
 // field access, generic tables of JSON arrays, and the stability section.
 #pragma once
 #include <string>
 #include <nlohmann/json.hpp>
 
-namespace glp::teach {
+namespace glp::html {
 
 /// `s` with & < > " escaped for HTML.
 std::string htmlEscape(const std::string& s);
 
-namespace html {
 /// j[key] as text ("" or `dflt` when absent or null; numbers and objects dumped).
 std::string str(const nlohmann::json& j, const char* key, const std::string& dflt = "");
 /// j[key] as a number (`dflt` when absent or not a number).
@@ -26,10 +25,9 @@ bool isStability(const nlohmann::json& j);
 std::string objectTable(const nlohmann::json& arr);
 /// A section for a top-level key a run's JSON carries beyond toJson's (e.g. "stability").
 std::string extraSection(const std::string& key, const nlohmann::json& v);
-}  // namespace html
 
 /// The stability section (verdict matrix, per-case conditioning, robust pairs) of a
 /// `glparity stability --json` document, as HTML.
 std::string stabilityHtml(const nlohmann::json& stability);
 
-}  // namespace glp::teach
+}  // namespace glp::html

@@ -1,4 +1,4 @@
-#include "tools/teach/teach_html.hpp"
+#include "report/html.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,15 +10,15 @@
 
 #include "core/errors.hpp"
 #include "report/images.hpp"
-#include "tools/teach/teach_common.hpp"
-#include "tools/teach/teach_html_plot.hpp"
-#include "tools/teach/teach_html_tables.hpp"
+#include "core/format.hpp"
+#include "report/html_plot.hpp"
+#include "report/html_tables.hpp"
 
-namespace glp::teach {
+namespace glp::html {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-using namespace html;
+using fmt::num;
 
 namespace {
 
@@ -348,4 +348,4 @@ HtmlReport writeHtmlReport(const json& root_in, const std::string& results_path,
   return rep;
 }
 
-}  // namespace glp::teach
+}  // namespace glp::html

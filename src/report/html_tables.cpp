@@ -1,4 +1,4 @@
-#include "tools/teach/teach_html_tables.hpp"
+#include "report/html_tables.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,13 +7,12 @@
 
 #include "core/outcome.hpp"
 
-#include "tools/teach/teach_common.hpp"
+#include "core/format.hpp"
 
-namespace glp::teach {
+namespace glp::html {
 
 using nlohmann::json;
-
-namespace html {
+using fmt::num;
 
 std::string str(const json& j, const char* key, const std::string& dflt) {
   if (!j.is_object() || !j.contains(key) || j[key].is_null()) return dflt;
@@ -105,7 +104,6 @@ std::string extraSection(const std::string& key, const json& v) {
   return o.str();
 }
 
-}  // namespace html
 
 std::string htmlEscape(const std::string& s) {
   std::string r;
@@ -121,8 +119,6 @@ std::string htmlEscape(const std::string& s) {
   }
   return r;
 }
-
-using namespace html;
 
 std::string stabilityHtml(const json& st) {
   std::ostringstream o;
@@ -179,4 +175,4 @@ std::string stabilityHtml(const json& st) {
   return o.str();
 }
 
-}  // namespace glp::teach
+}  // namespace glp::html
