@@ -150,15 +150,17 @@ TEST_F(UserGlsl, AShaderThatDoesNotCompileIsBadInput) {
 }
 
 TEST_F(UserGlsl, AHangIsATimeoutAndTheSweepGoesOn) {
+  // 6 s: long enough for the correct shader's first render (a new worker, its context and
+  // the shader compile) on a loaded machine under the sanitizers, where 3 s was not.
   const CliRun r = glparity("sweep --user-glsl '" + userGlsl("hang") + "' --user-glsl '" + userGlsl("correct") +
-                            "' --include 'lighting.baseline,lighting.emission.*' --timeout 3 --out '" + path("out") +
+                            "' --include 'lighting.baseline,lighting.emission.*' --timeout 6 --out '" + path("out") +
                             "' --csv '" + path("r.csv") + "'");
   EXPECT_EQ(r.code, 1) << r.out;
   const std::string csv = readText(path("r.csv"));
   EXPECT_NE(csv.find("lighting.baseline,lighting,user-glsl:hang,timeout"), std::string::npos) << csv;
   EXPECT_NE(csv.find("lighting.emission.nonzero,lighting.emission,user-glsl:hang,timeout"), std::string::npos) << csv;
   EXPECT_NE(csv.find("lighting.emission.nonzero,lighting.emission,user-glsl:correct,pass"), std::string::npos) << csv;
-  EXPECT_NE(r.out.find("timeout after 3 s"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("timeout after 6 s"), std::string::npos) << r.out;
 }
 
 }  // namespace
