@@ -26,6 +26,7 @@ int glparity(const std::string& args) {
   return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
+/// Timing fields, and the run's UTC timestamp.
 bool isTimingKey(const std::string& k) {
   return k == "time_ms" || k == "wall_ms" || k == "gl_evaluator_ms" ||
          (k.size() > 3 && k.compare(k.size() - 3, 3, "_ms") == 0) || k.find("time") != std::string::npos;
@@ -70,7 +71,8 @@ TEST(Determinism, SameSceneAndEvaluatorsGiveTheSameJsonButTheTimings) {
                              "/scenes/two_side_plane_back.json " + GLP_TEST_DIR + "/scenes/variants.json";
   std::string text[2];
   for (int k = 0; k < 2; ++k) {
-    const fs::path js = dir / ("run" + std::to_string(k) + ".json");
+    // The same command twice (the JSON names its command line), read after each run.
+    const fs::path js = dir / "run.json";
     ASSERT_EQ(glparity("run " + scenes + " --backends " + backends + " --no-images --json '" + js.string() + "'"), 0);
     int removed = 0;
     const json j = json::parse(slurp(js));
