@@ -135,7 +135,7 @@ struct Machine {
   unsigned hardware_threads = 0;
   std::string kernel;         // uname -sr
   std::string kernel_isa;     // the reference kernel's instruction set (avx2 / sse2)
-  double load_start = -1, load_end = -1;  // 1-minute load average before and after
+  double load_start = -1, load_end = -1;  // the 1-minute system load (/proc/loadavg) before and after
   std::string gl_renderer, gl_version;    // of the first GL variant that ran
   /// Mesa's on-disk shader cache: "on" (compiles of programs seen in earlier runs are
   /// cheaper) or "off" (MESA_SHADER_CACHE_DISABLE set: every compile is cold).
@@ -181,7 +181,7 @@ std::optional<std::string> gnuplotUnavailable();
 /// gnuplot's messages when it fails.
 void runGnuplot(const std::string& script);
 
-/// The machine as the report describes it (load average now).
+/// The machine as the report describes it (its system load now).
 Machine describeMachine();
 
 }  // namespace glp::timing

@@ -58,7 +58,7 @@ std::string machineLine(const Machine& m) {
   o << "machine: " << (m.cpu.empty() ? "unknown CPU" : m.cpu) << ", " << m.hardware_threads << " hardware threads, "
     << m.kernel << ", reference kernel " << m.kernel_isa;
   if (!m.gl_renderer.empty()) o << ", GL " << m.gl_renderer << ", Mesa shader cache " << m.shader_cache;
-  o << "; load average " << fmt("%.2f", m.load_start) << " at the start, " << fmt("%.2f", m.load_end) << " at the end\n";
+  o << "; 1-minute system load " << fmt("%.2f", m.load_start) << " at the start, " << fmt("%.2f", m.load_end) << " at the end\n";
   return o.str();
 }
 
@@ -118,7 +118,7 @@ std::string plotTitle(const CaseTiming& c, const Machine& m, const std::string& 
   const std::string first = what + ": " + c.scene + ", " + std::to_string(c.width) + "x" +
                             std::to_string(c.height) + ", " + std::to_string(c.samples) + " samples";
   std::string second = (m.cpu.empty() ? "" : m.cpu + ", ") + std::to_string(m.hardware_threads) +
-                       " hardware threads, load average " + fmt("%.1f", m.load_start) + " at the start, " +
+                       " hardware threads, 1-minute system load " + fmt("%.1f", m.load_start) + " at the start, " +
                        fmt("%.1f", m.load_end) + " at the end";
   if (!m.gl_renderer.empty()) second += "; " + m.gl_renderer;
   return gtext(first) + "\\n" + gtext(second);
@@ -271,8 +271,8 @@ nlohmann::json timingJson(const TimingReport& r) {
   json j;
   const Machine& m = r.machine;
   j["machine"] = {{"cpu", m.cpu}, {"hardware_threads", m.hardware_threads}, {"kernel", m.kernel},
-                  {"reference_kernel_isa", m.kernel_isa}, {"load_average_start", m.load_start},
-                  {"load_average_end", m.load_end}, {"gl_renderer", m.gl_renderer},
+                  {"reference_kernel_isa", m.kernel_isa}, {"system_load_start", m.load_start},
+                  {"system_load_end", m.load_end}, {"gl_renderer", m.gl_renderer},
                   {"mesa_shader_cache", m.shader_cache}};
   const TimingOptions& o = r.options;
   j["options"] = {{"warmup", o.warmup}, {"repeats", o.repeats}, {"threads", o.threads},

@@ -47,7 +47,7 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-double loadAverage() {
+double systemLoad() {
   std::ifstream f("/proc/loadavg");
   double l = -1;
   if (f) f >> l;
@@ -358,7 +358,7 @@ Machine describeMachine() {
   utsname u{};
   if (uname(&u) == 0) m.kernel = std::string(u.sysname) + " " + u.release;
   m.kernel_isa = ref::evaluateKernelIsa();
-  m.load_start = m.load_end = loadAverage();
+  m.load_start = m.load_end = systemLoad();
   const char* off = std::getenv("MESA_SHADER_CACHE_DISABLE");
   m.shader_cache = off && std::string(off) != "false" && std::string(off) != "0" ? "off" : "on";
   return m;
@@ -523,7 +523,7 @@ TimingReport runTiming(const std::vector<Scene>& scenes, const TimingOptions& o,
     }
     report.cases.push_back(std::move(c));
   }
-  report.machine.load_end = loadAverage();
+  report.machine.load_end = systemLoad();
   report.wall_s = std::chrono::duration<double>(clock_type::now() - t_start).count();
   return report;
 }

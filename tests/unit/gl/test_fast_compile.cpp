@@ -1,4 +1,4 @@
-// Issue 5 (throughput): `glparity sweep --fast-compile` runs the GL children with
+// Throughput: `glparity sweep --fast-compile` runs the GL children with
 // GALLIVM_PERF=nopt, which turns off LLVM's IR optimization passes in Mesa's gallivm,
 // and a sweep with several case threads runs them with LP_NUM_THREADS=0 (llvmpipe
 // rasterizes in the calling thread). That is only worth having if it changes nothing

@@ -1,4 +1,4 @@
-// Issue 4: shader compilations are cached by state key in a kept context (a repeated
+// Shader compilations are cached by state key in a kept context (a repeated
 // state compiles nothing), and persistent workers serve several calling threads at once.
 #include <thread>
 

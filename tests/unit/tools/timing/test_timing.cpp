@@ -1,4 +1,4 @@
-// Issue 4: the vectorized reference kernel is bit-identical to evaluate() per sample;
+// The vectorized reference kernel is bit-identical to evaluate() per sample;
 // the uber-shader variant agrees with the reference like the specialized GLSL; the
 // timing mode of the evaluators; `glparity timing` (table, CSV, JSON, plot).
 #include <sys/wait.h>
