@@ -7,6 +7,7 @@
 #include "gl/common_worker.hpp"
 #include "core/errors.hpp"
 #include "gl/gl_api.hpp"
+#include "gl/gl_calls.hpp"
 #include "reference/samples.hpp"
 #include "core/scene.hpp"
 
@@ -15,19 +16,6 @@ namespace {
 
 constexpr GLenum kVertexProgramTwoSide = 0x8643;  // GL_VERTEX_PROGRAM_TWO_SIDE (GL 2.0)
 constexpr GLenum kColorSum = 0x8458;              // GL_COLOR_SUM (GL 1.4)
-
-unsigned faceEnum(Face f) { return f == Face::Front ? 0x0404u : f == Face::Back ? 0x0405u : 0x0408u; }
-
-unsigned modeEnum(ColorMaterialMode m) {
-  switch (m) {
-    case ColorMaterialMode::Emission: return 0x1600;
-    case ColorMaterialMode::Ambient: return 0x1200;
-    case ColorMaterialMode::Diffuse: return 0x1201;
-    case ColorMaterialMode::Specular: return 0x1202;
-    case ColorMaterialMode::AmbientAndDiffuse: return 0x1602;
-  }
-  return 0x1602;
-}
 
 std::string infoLog(const gl::Api& g, GLuint object, bool program) {
   GLint len = 0;
@@ -58,8 +46,8 @@ std::string userGlslDefines(const LightingState& s) {
     << "#define GLP_NORMALIZE " << int(s.normalize) << "\n"
     << "#define GLP_RESCALE_NORMAL " << int(s.rescale_normal) << "\n"
     << "#define GLP_COLOR_MATERIAL " << int(s.color_material.enabled) << "\n"
-    << "#define GLP_COLOR_MATERIAL_FACE " << gl::enumHex(faceEnum(s.color_material.face)) << "\n"
-    << "#define GLP_COLOR_MATERIAL_MODE " << gl::enumHex(modeEnum(s.color_material.mode)) << "\n";
+    << "#define GLP_COLOR_MATERIAL_FACE " << gl::enumHex(gl::glFaceEnum(s.color_material.face)) << "\n"
+    << "#define GLP_COLOR_MATERIAL_MODE " << gl::enumHex(gl::glColorMaterialModeEnum(s.color_material.mode)) << "\n";
   return d.str();
 }
 
@@ -145,8 +133,8 @@ void UserGlslBackend::beforeDraw(const gl::Api& g, const Scene& scene, const Pas
   setBool("glp_normalize", s.normalize);
   setBool("glp_rescale_normal", s.rescale_normal);
   setBool("glp_color_material", s.color_material.enabled);
-  setInt("glp_color_material_face", int(faceEnum(s.color_material.face)));
-  setInt("glp_color_material_mode", int(modeEnum(s.color_material.mode)));
+  setInt("glp_color_material_face", int(gl::glFaceEnum(s.color_material.face)));
+  setInt("glp_color_material_mode", int(gl::glColorMaterialModeEnum(s.color_material.mode)));
   if (s.model.two_side) g.Enable(kVertexProgramTwoSide);
   else g.Disable(kVertexProgramTwoSide);
   if (s.model.separate_specular) g.Enable(kColorSum);

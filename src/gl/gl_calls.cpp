@@ -35,26 +35,6 @@ bool isIdentity(const glm::dmat4& m) {
   return true;
 }
 
-GLenum glFace(Face fc) {
-  switch (fc) {
-    case Face::Front: return GL_FRONT;
-    case Face::Back: return GL_BACK;
-    case Face::FrontAndBack: return GL_FRONT_AND_BACK;
-  }
-  return GL_FRONT_AND_BACK;
-}
-
-GLenum glMode(ColorMaterialMode m) {
-  switch (m) {
-    case ColorMaterialMode::Emission: return GL_EMISSION;
-    case ColorMaterialMode::Ambient: return GL_AMBIENT;
-    case ColorMaterialMode::Diffuse: return GL_DIFFUSE;
-    case ColorMaterialMode::Specular: return GL_SPECULAR;
-    case ColorMaterialMode::AmbientAndDiffuse: return GL_AMBIENT_AND_DIFFUSE;
-  }
-  return GL_AMBIENT_AND_DIFFUSE;
-}
-
 GlCall cap(GlCall::Fn fn, unsigned what) {
   GlCall c;
   c.fn = fn;
@@ -191,6 +171,26 @@ void addMaterial(Builder& w, const Material& front, const Material& back) {
 
 }  // namespace
 
+unsigned glFaceEnum(Face fc) {
+  switch (fc) {
+    case Face::Front: return GL_FRONT;
+    case Face::Back: return GL_BACK;
+    case Face::FrontAndBack: return GL_FRONT_AND_BACK;
+  }
+  return GL_FRONT_AND_BACK;
+}
+
+unsigned glColorMaterialModeEnum(ColorMaterialMode m) {
+  switch (m) {
+    case ColorMaterialMode::Emission: return GL_EMISSION;
+    case ColorMaterialMode::Ambient: return GL_AMBIENT;
+    case ColorMaterialMode::Diffuse: return GL_DIFFUSE;
+    case ColorMaterialMode::Specular: return GL_SPECULAR;
+    case ColorMaterialMode::AmbientAndDiffuse: return GL_AMBIENT_AND_DIFFUSE;
+  }
+  return GL_AMBIENT_AND_DIFFUSE;
+}
+
 GlCallList lightingCalls(const LightingState& s, const dmat4& clipFromEye, const dmat4& eyeFromObject) {
   using F = GlCall::Fn;
   const LightingState D = defaultLightingState();
@@ -222,7 +222,8 @@ GlCallList lightingCalls(const LightingState& s, const dmat4& clipFromEye, const
   addMaterial(w, s.front, s.back);
   if (s.color_material.enabled) {
     w.section("Colour material: the current colour (glColor) replaces the tracked material property (GL 2.1 §2.14.3)");
-    GlCall cm = GlCall::scalar(F::ColorMaterial, glFace(s.color_material.face), glMode(s.color_material.mode), 0);
+    GlCall cm = GlCall::scalar(F::ColorMaterial, glFaceEnum(s.color_material.face),
+                               glColorMaterialModeEnum(s.color_material.mode), 0);
     if (s.color_material.face == D.color_material.face && s.color_material.mode == D.color_material.mode)
       w.rely("glColorMaterial", "(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE)", "its initial face and mode", {cm});
     else

@@ -72,6 +72,11 @@ struct GlCallList {
 GlCallList lightingCalls(const LightingState& state, const dmat4& clipFromEye, const dmat4& eyeFromObject);
 GlCallList lightingCalls(const Scene& scene);
 
+/// The GL enums of a face (GL_FRONT, GL_BACK, GL_FRONT_AND_BACK) and of a colour-material
+/// mode (GL_EMISSION, ..., GL_AMBIENT_AND_DIFFUSE), as the list passes them.
+unsigned glFaceEnum(Face face);
+unsigned glColorMaterialModeEnum(ColorMaterialMode mode);
+
 /// Makes every Call and Restore of `list` in order, through `g`.
 void makeCalls(const Api& g, const GlCallList& list);
 void makeCall(const Api& g, const GlCall& call);
