@@ -128,9 +128,25 @@ if(GLP_WITH_EGL)
   target_link_libraries(glparity_gl PUBLIC EGL::EGL)
 endif()
 
-# report: text, JSON, images. Renders nothing.
+# report: text, JSON, images. Renders nothing. OpenImageIO is not linked: it sits in a
+# module loaded on the first image written or read (report/image_module.hpp), so that
+# start-up does not map its ~260 shared libraries.
+include(GNUInstallDirs)
+add_library(glparity_oiio MODULE src/report/oiio/image_module_oiio.cpp)
+target_include_directories(glparity_oiio PRIVATE ${CMAKE_BINARY_DIR}/layers/glparity_report)
+target_link_libraries(glparity_oiio PRIVATE PkgConfig::OIIO)
+set_target_properties(glparity_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
+                      CXX_VISIBILITY_PRESET hidden)
 glp_layer(glparity_report report)
-target_link_libraries(glparity_report PUBLIC glparity_judge PkgConfig::OIIO)
+target_link_libraries(glparity_report PUBLIC glparity_judge ${CMAKE_DL_LIBS})
+# Where the module is looked for (report/image_module.hpp): relative to an installed
+# executable, then in the build tree.
+file(RELATIVE_PATH GLP_IMAGE_MODULE_INSTALL_REL ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}
+     ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}/glparity)
+target_compile_definitions(glparity_report PRIVATE
+  GLP_IMAGE_MODULE_INSTALL_REL="${GLP_IMAGE_MODULE_INSTALL_REL}"
+  GLP_IMAGE_MODULE_BUILD_PATH="$<TARGET_FILE:glparity_oiio>")
+add_dependencies(glparity_report glparity_oiio)
 
 # tools: one library per analysis; none includes another.
 foreach(tool sweep stability timing teach gl_errors)

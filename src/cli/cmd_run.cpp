@@ -3,14 +3,18 @@
 #include <cstdio>
 #include <iostream>
 #include <set>
+#include <thread>
 
 #include "judge/check.hpp"
 #include "cli/cli.hpp"
 #include "core/errors.hpp"
+#include "gl/common_isolate.hpp"
+#include "gl/common_worker.hpp"
 #include "tools/gl_errors/gl_errors.hpp"
 #include "judge/mesh_compare.hpp"
 #include "report/mesh_report.hpp"
 #include "report/report.hpp"
+#include "report/image_module.hpp"
 #include "report/images.hpp"
 
 namespace glp::cli {
@@ -26,6 +30,8 @@ struct RunArgs {
   bool quiet = false;
   bool gl_errors = false;
   std::vector<std::string> user_glsl;
+  unsigned jobs = 0;  // 0: one per CPU
+  bool no_workers = false;
 };
 
 /// run --gl-errors: the GL error parity catalogue instead of the lighting check.
@@ -76,10 +82,19 @@ int runCommand(const RunArgs& a) {
   std::vector<Backend*> backends;
   for (auto& b : sel.backends) backends.push_back(b.get());
   CheckOptions opt;
+  // Side by side, bounded by the CPUs; one at a time where forked children could inherit
+  // a held allocator lock (sanitized builds, gl::forkSafeThreads).
+  // Each GL evaluator keeps one context (and its compiled programs) across the run's
+  // cases, in a persistent worker process (gl/common_worker.hpp), unless --no-workers.
+  gl::setPersistentWorkers(!a.no_workers);
+  opt.jobs = gl::forkSafeThreads(a.jobs ? a.jobs : std::max(1u, std::thread::hardware_concurrency()));
   const std::string images_dir = a.no_images ? std::string() : a.out_dir;
   ImageWriter image_writer(images_dir);
   if (!images_dir.empty()) opt.observer = &image_writer;
-  if (!images_dir.empty()) checkOutputDir(images_dir, "--out");
+  if (!images_dir.empty()) {
+    checkOutputDir(images_dir, "--out");
+    imageio::imageModule();  // loaded now, so that a missing one is refused before any output
+  }
   if (!a.json_file.empty()) checkOutputFile(a.json_file, "--json");
 
   const bool samples_mode = a.mode != "mesh", mesh_mode = a.mode != "samples";
@@ -159,6 +174,11 @@ GLP_REGISTER_COMMAND("run", 10, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--user-glsl", a->user_glsl,
                   "Also check your own GLSL lighting shader (FILE or NAME=FILE; repeatable): the evaluator "
                   "user-glsl:NAME; alone, only it (docs/user-glsl.md)");
+  sub->add_option("-j,--jobs", a->jobs, "Evaluators checked side by side (default: one per CPU); the report is the same")
+      ->check(CLI::Range(1u, 256u));
+  sub->add_flag("--no-workers", a->no_workers,
+                "A fresh GL context per case and evaluator (slower), instead of one per evaluator kept across the "
+                "run's cases in a worker process");
   sub->add_flag("-q,--quiet", a->quiet, "Print nothing but errors (and warnings of terms that exclude over 1 % of their samples)");
   sub->add_flag("--gl-errors", a->gl_errors,
                 "GL error parity: send the values GL refuses (and the valid boundary values) to the fixed-function "

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <optional>
 
+#include "core/parallel.hpp"
 #include "judge/deviations.hpp"
 #include "judge/evaluate.hpp"
 #include "judge/tolerance.hpp"
@@ -32,12 +33,20 @@ CaseResult checkScene(const Scene& scene, const std::vector<Backend*>& backends,
 
   if (options.observer) cr.images_dir = options.observer->reference(scene, d.samples, d.reference);
 
-  for (Backend* b : backends) {
+  // One evaluator's step: render, compare, classify, show the observer. The evaluators
+  // are independent (each GL one renders in its own child process), so up to
+  // options.jobs of them run side by side; their results are put together in order.
+  struct One {
     BackendStatus bs;
+    std::vector<TermComparison> results;
+    std::optional<RenderOutput> out;
+  };
+  auto evaluate = [&](Backend* b) {
+    One o;
+    BackendStatus& bs = o.bs;
     bs.id = b->id();
     bs.kind = b->kind();
     bs.description = b->description();
-    std::vector<TermComparison> results;
     Attempt<RenderOutput> at =
         attemptRender<RenderOutput>(*b, scene, [&] { return b->render(scene, d.samples, passes); });
     bs.available = at.outcome != Outcome::Skip;
@@ -48,21 +57,27 @@ CaseResult checkScene(const Scene& scene, const std::vector<Backend*>& backends,
       bs.setup_ms = out.setup_ms;
       bs.render_ms = out.render_ms;
       bs.readback_ms = out.readback_ms;
-      results = compareEvaluator(scene, d.samples, d.reference, tol, out, bs.id);
-      classifyDeviations(scene, d.samples, d.reference, tol, out, bs.id, bs.kind, results);
+      o.results = compareEvaluator(scene, d.samples, d.reference, tol, out, bs.id);
+      classifyDeviations(scene, d.samples, d.reference, tol, out, bs.id, bs.kind, o.results);
       if (options.observer) options.observer->evaluator(scene, d.samples, d.reference, tol, out, bs.id);
-      bs.status = overallStatus(results, bs.id);
-      d.outputs.emplace_back(bs.id, std::move(out));
+      bs.status = overallStatus(o.results, bs.id);
+      o.out = std::move(out);
     } else {
       bs.reason = at.reason;
       // The terms of a render that failed, crashed or hung are failures; the evaluator's
       // status says which.
       const bool failed = at.outcome != Outcome::Skip && at.outcome != Outcome::NotApplicable;
-      results = notCompared(d.reference, tol, bs.id, failed ? Outcome::Fail : at.outcome, at.reason);
+      o.results = notCompared(d.reference, tol, bs.id, failed ? Outcome::Fail : at.outcome, at.reason);
       bs.status = at.outcome;
     }
-    cr.backends.push_back(std::move(bs));
-    for (auto& r : results) cr.results.push_back(std::move(r));
+    return o;
+  };
+  std::vector<One> done(backends.size());
+  parallelFor(backends.size(), options.jobs, [&](size_t i) { done[i] = evaluate(backends[i]); });
+  for (One& o : done) {
+    if (o.out) d.outputs.emplace_back(o.bs.id, std::move(*o.out));
+    cr.backends.push_back(std::move(o.bs));
+    for (auto& r : o.results) cr.results.push_back(std::move(r));
   }
   return cr;
 }

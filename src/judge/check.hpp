@@ -25,7 +25,12 @@ class CheckObserver {
 };
 
 struct CheckOptions {
-  CheckObserver* observer = nullptr;  // nullptr: nobody watches
+  /// nullptr: nobody watches. With jobs > 1 its evaluator() is called from several
+  /// threads at once (one evaluator each); reference() always comes first, alone.
+  CheckObserver* observer = nullptr;
+  /// Evaluators checked side by side (each GL one renders in its own child process);
+  /// 1: one after the other. The result is the same either way, in the evaluators' order.
+  unsigned jobs = 1;
 };
 
 /// What the check of one scene produced (beyond the report entry), for callers

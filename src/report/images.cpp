@@ -2,9 +2,6 @@
 
 #include <unistd.h>
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imageio.h>
-
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -13,6 +10,7 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "report/image_module.hpp"
 #include "report/report.hpp"
 
 namespace glp {
@@ -53,30 +51,22 @@ fs::path makeDirs(const fs::path& dir) {
   return dir;
 }
 
-/// Writes `pixels` (of `type`, spec's layout) to `path` through a temporary file in
-/// the same directory (same extension, so OIIO picks the same format) renamed into place.
-void writeAtomically(const fs::path& path, const OIIO::ImageSpec& spec, OIIO::TypeDesc type,
-                     const void* pixels) {
+/// Writes an image to `path` through a temporary file in the same directory (same
+/// extension, so the writer picks the same format) renamed into place. `write(tmp)`
+/// returns "" or the reason it failed.
+template <class Write>
+void writeAtomically(const fs::path& path, Write write) {
   static std::atomic<unsigned> counter{0};
+  const imageio::Module& module = imageio::imageModule();
   const fs::path tmp = path.parent_path() /
                        ("." + path.stem().string() + ".tmp" + std::to_string(::getpid()) + "_" +
                         std::to_string(counter++) + path.extension().string());
   auto fail = [&](const std::string& why) {
     std::error_code ec;
     fs::remove(tmp, ec);
-    throw InputError(path.string(), "", why.empty() ? std::string("cannot write image") : why);
+    throw InputError(path.string(), "", why);
   };
-  {
-    auto out = OIIO::ImageOutput::create(tmp.string());
-    if (!out) fail("cannot write image: " + OIIO::geterror());
-    if (!out->open(tmp.string(), spec)) fail("cannot write image: " + out->geterror());
-    if (!out->write_image(type, pixels)) {
-      const std::string why = out->geterror();
-      out->close();
-      fail("cannot write image: " + why);
-    }
-    if (!out->close()) fail("cannot write image: " + out->geterror());
-  }
+  if (const std::string why = write(module, tmp.string()); !why.empty()) fail("cannot write image: " + why);
   std::error_code ec;
   fs::rename(tmp, path, ec);
   if (ec) fail("cannot rename " + tmp.string() + " into place: " + ec.message());
@@ -84,22 +74,16 @@ void writeAtomically(const fs::path& path, const OIIO::ImageSpec& spec, OIIO::Ty
 
 void writePng8(const fs::path& path, int w, int h, const std::vector<uint8_t>& rgba,
                const std::string& description) {
-  OIIO::ImageSpec spec(w, h, 4, OIIO::TypeDesc::UINT8);
-  spec.alpha_channel = 3;
-  // The pixels are not premultiplied: tell the PNG writer not to un-premultiply.
-  spec.attribute("oiio:UnassociatedAlpha", 1);
-  if (!description.empty()) spec.attribute("ImageDescription", description);
-  writeAtomically(path, spec, OIIO::TypeDesc::UINT8, rgba.data());
+  writeAtomically(path, [&](const imageio::Module& m, const std::string& tmp) {
+    return m.writePng8(tmp, w, h, rgba.data(), description);
+  });
 }
 
 void writeExr(const fs::path& path, int w, int h, const std::vector<std::string>& channels,
               int alpha_channel, const std::vector<float>& data, const std::string& description) {
-  OIIO::ImageSpec spec(w, h, static_cast<int>(channels.size()), OIIO::TypeDesc::FLOAT);
-  spec.channelnames = channels;
-  spec.alpha_channel = alpha_channel;
-  spec.attribute("compression", "zip");
-  if (!description.empty()) spec.attribute("ImageDescription", description);
-  writeAtomically(path, spec, OIIO::TypeDesc::FLOAT, data.data());
+  writeAtomically(path, [&](const imageio::Module& m, const std::string& tmp) {
+    return m.writeExr(tmp, w, h, channels, alpha_channel, data.data(), description);
+  });
 }
 
 /// The value images of one term: <label>.png (8-bit, clamped, alpha = coverage, for

@@ -5,6 +5,7 @@
 #include <mutex>
 #include <thread>
 
+#include "core/parallel.hpp"
 #include "gl/common_isolate.hpp"
 #include "judge/evaluate.hpp"
 #include "tools/stability/stability.hpp"
@@ -18,21 +19,9 @@ using namespace detail;
 
 namespace {
 
-/// Runs f(0..count-1) on `jobs` threads.
-template <class F> void parallelFor(size_t count, unsigned jobs, F&& f) {
-  jobs = gl::forkSafeThreads(jobs);  // 1 in sanitized builds (kForkUnsafeAllocator)
-  jobs = std::max(1u, std::min<unsigned>(jobs, unsigned(std::max<size_t>(count, 1))));
-  std::atomic<size_t> next{0};
-  auto worker = [&] {
-    for (size_t k; (k = next.fetch_add(1)) < count;) f(k);
-  };
-  if (jobs == 1) {
-    worker();
-    return;
-  }
-  std::vector<std::thread> pool;
-  for (unsigned j = 0; j < jobs; ++j) pool.emplace_back(worker);
-  for (auto& th : pool) th.join();
+/// Runs f(0..count-1) on `jobs` threads; 1 in sanitized builds (kForkUnsafeAllocator).
+template <class F> void parallelJobs(size_t count, unsigned jobs, F&& f) {
+  parallelFor(count, gl::forkSafeThreads(jobs), f);
 }
 
 CaseResult summarize(const Case& c, const CaseAnalysis& a) {
@@ -108,7 +97,7 @@ std::vector<CaseResult> runCatalogue(const std::vector<Case>& cases, const std::
   };
   // 1. Which evaluators can run here (each probe is one isolated child).
   std::vector<std::optional<std::string>> unavailable(backends.size());
-  parallelFor(backends.size(), options.jobs, [&](size_t k) {
+  parallelJobs(backends.size(), options.jobs, [&](size_t k) {
     try {
       unavailable[k] = backends[k]->unavailableReason();
     } catch (const std::exception& e) {
@@ -118,7 +107,7 @@ std::vector<CaseResult> runCatalogue(const std::vector<Case>& cases, const std::
   });
   // 2. The analyses (CPU only; no child processes meanwhile).
   std::vector<std::shared_ptr<CaseAnalysis>> analyses(cases.size());
-  parallelFor(cases.size(), options.jobs, [&](size_t k) {
+  parallelJobs(cases.size(), options.jobs, [&](size_t k) {
     analyses[k] = analyze(cases[k], options.trials);
     progress("analysed " + cases[k].name);
   });
@@ -133,7 +122,7 @@ std::vector<CaseResult> runCatalogue(const std::vector<Case>& cases, const std::
   std::vector<std::optional<RenderOutput>> outputs(cases.size() * backends.size());
   std::vector<std::string> errors(cases.size() * backends.size());
   std::vector<uint8_t> skipped(cases.size() * backends.size(), 0);
-  parallelFor(jobs.size(), options.jobs, [&](size_t k) {
+  parallelJobs(jobs.size(), options.jobs, [&](size_t k) {
     const Job& j = jobs[k];
     const size_t slot = j.c * backends.size() + j.b;
     try {

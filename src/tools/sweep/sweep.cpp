@@ -10,6 +10,7 @@
 #include <mutex>
 #include <thread>
 
+#include "core/parallel.hpp"
 #include "gl/backend_fixed.hpp"
 #include "gl/backend_glsl.hpp"
 #include "gl/backend_user_glsl.hpp"
@@ -74,19 +75,6 @@ CaseOutcome checkOne(const cases::Case& c, const std::vector<Backend*>& evaluato
   out.evaluators = evaluatorResults(checked);
   out.wall_ms = msSince(t0);
   return out;
-}
-
-/// Runs body(k) for k in [0, n) on `jobs` threads.
-void parallelFor(size_t n, unsigned jobs, const std::function<void(size_t)>& body) {
-  std::atomic<size_t> next{0};
-  auto loop = [&] {
-    for (size_t k; (k = next++) < n;) body(k);
-  };
-  const unsigned threads = unsigned(std::min<size_t>(std::max(1u, jobs), std::max<size_t>(1, n)));
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(loop);
-  loop();
-  for (auto& t : pool) t.join();
 }
 
 bool isFailing(Outcome o) { return failsSweep(o, false); }

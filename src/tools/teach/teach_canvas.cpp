@@ -2,8 +2,6 @@
 
 #include <unistd.h>
 
-#include <OpenImageIO/imagebufalgo.h>
-
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -30,21 +28,17 @@ std::string labelFont() {
 
 Canvas::Canvas(int width, int height, Rgb background)
     : width_(width), height_(height), font_(labelFont()),
-      buf_(OIIO::ImageSpec(width, height, 3, OIIO::TypeDesc::FLOAT)) {
-  OIIO::ImageBufAlgo::fill(buf_, {background[0], background[1], background[2]});
-}
+      buf_(imageio::imageModule().surface(width, height, background)) {}
 
 void Canvas::fill(int x, int y, int w, int h, Rgb color) {
-  OIIO::ImageBufAlgo::fill(buf_, {color[0], color[1], color[2]}, OIIO::ROI(x, x + w, y, y + h, 0, 1, 0, 3));
+  buf_->fill(x, y, w, h, color);
 }
 
 void Canvas::image(int x, int y, int w, int h, const std::vector<float>& rgb) {
-  OIIO::ImageSpec spec(w, h, 3, OIIO::TypeDesc::FLOAT);
   std::vector<float> clamped(rgb.size());
   std::transform(rgb.begin(), rgb.end(), clamped.begin(),
                  [](float v) { return std::isnan(v) ? 0.f : std::clamp(v, 0.f, 1.f); });
-  OIIO::ImageBuf src(spec, clamped.data());
-  OIIO::ImageBufAlgo::paste(buf_, x, y, 0, 0, src);
+  buf_->paste(x, y, w, h, clamped.data());
 }
 
 std::string asciiLabel(const std::string& t) {
@@ -64,9 +58,8 @@ std::string asciiLabel(const std::string& t) {
 void Canvas::text(int x, int y, const std::string& t_in, int size, Rgb color) {
   if (t_in.empty()) return;
   const std::string t = asciiLabel(t_in);
-  const float col[3] = {color[0], color[1], color[2]};
-  if (!OIIO::ImageBufAlgo::render_text(buf_, x, y + int(std::lround(size * 0.8)), t, size, font_, col))
-    throw InputError(font_, "", "cannot draw text with this font: " + buf_.geterror());
+  if (const std::string why = buf_->text(x, y + int(std::lround(size * 0.8)), t, size, font_, color); !why.empty())
+    throw InputError(font_, "", "cannot draw text with this font: " + why);
 }
 
 int Canvas::textFitted(int x, int y, int max_width, const std::string& t, int size, Rgb color) {
@@ -77,8 +70,8 @@ int Canvas::textFitted(int x, int y, int max_width, const std::string& t, int si
 }
 
 int Canvas::textWidth(const std::string& t, int size) const {
-  const OIIO::ROI r = OIIO::ImageBufAlgo::text_size(asciiLabel(t), size, font_);
-  return r.defined() ? r.width() : int(t.size()) * size / 2;
+  const int w = buf_->textWidth(asciiLabel(t), size, font_);
+  return w >= 0 ? w : int(t.size()) * size / 2;
 }
 
 int Canvas::textWrapped(int x, int y, int max_width, const std::string& t, int size, Rgb color) {
@@ -111,9 +104,9 @@ void Canvas::writePng(const std::string& path) const {
   if (ec) throw InputError(target.parent_path().string(), "", "cannot create directory: " + ec.message());
   const fs::path tmp = target.parent_path() / ("." + target.stem().string() + ".tmp" + std::to_string(::getpid()) +
                                                "_" + std::to_string(counter++) + ".png");
-  if (!buf_.write(tmp.string(), OIIO::TypeDesc::UINT8)) {
+  if (const std::string why = buf_->write8(tmp.string()); !why.empty()) {
     fs::remove(tmp, ec);
-    throw InputError(path, "", "cannot write image: " + buf_.geterror());
+    throw InputError(path, "", "cannot write image: " + why);
   }
   fs::rename(tmp, target, ec);
   if (ec) {

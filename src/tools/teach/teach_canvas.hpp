@@ -1,10 +1,11 @@
-// A small drawing surface for contact sheets (OpenImageIO): panels of per-sample
+// A small drawing surface for contact sheets (OpenImageIO, through report/image_module.hpp): panels of per-sample
 // values, labels drawn with a TrueType font, filled boxes, the error colour scale.
 #pragma once
 #include <array>
 #include <string>
 #include <vector>
-#include <OpenImageIO/imagebuf.h>
+#include <memory>
+#include "report/image_module.hpp"
 #include "reference/samples.hpp"
 
 namespace glp::teach {
@@ -41,7 +42,7 @@ class Canvas {
  private:
   int width_, height_;
   std::string font_;
-  OIIO::ImageBuf buf_;
+  std::unique_ptr<imageio::Surface> buf_;
 };
 
 /// `text` with the symbols labels use (§ × − ≈ ≥ · ĥ ...) spelled in ASCII: OpenImageIO

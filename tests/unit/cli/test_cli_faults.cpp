@@ -69,5 +69,33 @@ TEST(CliFaults, NamingAnEglEvaluatorWithoutEglIsExitThree) {
   EXPECT_NE(r.out.find("EGL"), std::string::npos) << r.out;
 }
 
+// OpenImageIO is loaded only to write an image (report/image_module.hpp): without its
+// module, everything that writes no image runs, and a run that would write images is
+// refused before it writes anything, naming the module's path.
+TEST(CliFaults, WithoutTheImageModuleOnlyCommandsThatWriteImagesAreRefused) {
+  const std::string env = "GLP_IMAGE_MODULE=/nonexistent/libglparity_oiio.so";
+  const std::string scene = std::string(GLP_TEST_DIR) + "/scenes/directional.json";
+  const fs::path dir = fs::temp_directory_path() / ("glparity-no-image-module-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  EXPECT_EQ(glparity(env, "--version").code, 0);
+  const CliResult backends = glparity(env, "backends --backends reference-float");
+  EXPECT_EQ(backends.code, 0) << backends.out;
+  const CliResult no_images = glparity(env, "run '" + scene + "' --backends reference-float --no-images -q");
+  EXPECT_EQ(no_images.code, 0) << no_images.out;
+  const CliResult state = glparity(env, "state '" + scene + "'");
+  EXPECT_EQ(state.code, 0) << state.out;
+
+  const CliResult images = glparity(env, "run '" + scene + "' --backends reference-float -q --out '" + dir.string() + "'");
+  EXPECT_EQ(images.code, 2) << images.out;
+  EXPECT_NE(images.out.find("/nonexistent/libglparity_oiio.so"), std::string::npos) << images.out;
+  EXPECT_NE(images.out.find("image module"), std::string::npos) << images.out;
+  size_t files = 0;
+  std::error_code ec;
+  if (fs::exists(dir, ec))
+    for (auto& e : fs::recursive_directory_iterator(dir)) files += e.is_regular_file() ? 1 : 0;
+  EXPECT_EQ(files, 0u) << "nothing is written before the refusal";
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace glp

@@ -1,5 +1,7 @@
-// Determinism: the same scene and evaluators give byte-identical JSON except
-// the timing fields, run after run.
+// Determinism: the same scene and evaluators give byte-identical JSON except the
+// timing fields (and the command line that says how it was run), run after run, with
+// the evaluators checked one at a time in fresh contexts or side by side in contexts
+// kept across the cases (run --jobs, --no-workers).
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -60,7 +62,7 @@ std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
-TEST(Determinism, SameSceneAndEvaluatorsGiveTheSameJsonButTheTimings) {
+TEST(Determinism, SameSceneAndEvaluatorsGiveTheSameJsonSerialOrConcurrent) {
   const std::string backends = "reference-float,ff-osmesa-llvmpipe,ff-egl-softpipe,glsl-vertex-llvmpipe,glsl-fragment-softpipe";
   BackendSelection sel = selectBackends(backends);
   for (auto& b : sel.backends)
@@ -71,16 +73,20 @@ TEST(Determinism, SameSceneAndEvaluatorsGiveTheSameJsonButTheTimings) {
                              "/scenes/two_side_plane_back.json " + GLP_TEST_DIR + "/scenes/variants.json";
   std::string text[2];
   for (int k = 0; k < 2; ++k) {
-    // The same command twice (the JSON names its command line), read after each run.
+    // Serial in a fresh context per case, then five evaluators side by side, each
+    // keeping its context across the cases (the default); read after each run.
     const fs::path js = dir / "run.json";
-    ASSERT_EQ(glparity("run " + scenes + " --backends " + backends + " --no-images --json '" + js.string() + "'"), 0);
+    const std::string jobs = k == 0 ? " --jobs 1 --no-workers" : " --jobs 5";
+    ASSERT_EQ(glparity("run " + scenes + " --backends " + backends + jobs + " --no-images --json '" + js.string() + "'"), 0);
     int removed = 0;
-    const json j = json::parse(slurp(js));
+    json j = json::parse(slurp(js));
+    ASSERT_NE(j.at("command").get<std::string>().find(jobs), std::string::npos);
+    j.erase("command");
     text[k] = withoutTiming(j, removed).dump(1);
     EXPECT_GT(removed, 0) << "the report has timing fields, so some must be removed";
     EXPECT_GT(j.at("results").size(), 20u);
   }
-  EXPECT_TRUE(text[0] == text[1]) << "the two runs' JSON differ outside the timing fields";
+  EXPECT_TRUE(text[0] == text[1]) << "the serial fresh-context run and the concurrent one differ outside the timing fields";
   fs::remove_all(dir);
 }
 

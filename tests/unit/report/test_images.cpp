@@ -2,8 +2,6 @@
 // masked, heat-coloured on the tolerance scale, and atomically (no temp files left).
 #include <gtest/gtest.h>
 
-#include <OpenImageIO/imageio.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -12,6 +10,7 @@
 #include <set>
 #include <unistd.h>
 
+#include "report/image_module.hpp"
 #include "report/images.hpp"
 #include "report/report.hpp"
 
@@ -49,23 +48,20 @@ struct Image {
   }
 };
 
-/// Reads an image as float (8-bit values come back as v/255), alpha as stored.
+/// Reads an image as float (8-bit values come back as v/255), alpha as stored, through
+/// the image module the writer uses.
 Image readImage(const std::string& path) {
-  OIIO::ImageSpec config;
-  config.attribute("oiio:UnassociatedAlpha", 1);
-  auto in = OIIO::ImageInput::open(path, &config);
-  EXPECT_TRUE(in) << path << ": " << OIIO::geterror();
   Image im;
-  if (!in) return im;
-  const OIIO::ImageSpec& spec = in->spec();
-  im.width = spec.width;
-  im.height = spec.height;
-  im.channels = spec.nchannels;
-  im.names = spec.channelnames;
-  im.description = spec.get_string_attribute("ImageDescription");
-  im.pixels.resize(static_cast<size_t>(im.width) * im.height * im.channels);
-  EXPECT_TRUE(in->read_image(0, 0, 0, im.channels, OIIO::TypeDesc::FLOAT, im.pixels.data())) << in->geterror();
-  in->close();
+  imageio::ImageData d;
+  const std::string err = imageio::imageModule().read(path, d);
+  EXPECT_EQ(err, "") << path;
+  if (!err.empty()) return im;
+  im.width = d.width;
+  im.height = d.height;
+  im.channels = d.channels;
+  im.names = d.names;
+  im.description = d.description;
+  im.pixels = std::move(d.pixels);
   return im;
 }
 
@@ -279,6 +275,22 @@ TEST(Images, MismatchedPassesAreSkipped) {
   for (const auto& p : written) EXPECT_NE(p.find("sum"), std::string::npos) << p;
   out.passes.pop_back();  // wrong pass count: nothing matches
   EXPECT_TRUE(writeEvaluatorImages(tmp.path.string(), k.scene, k.samples, k.ev, k.tol, out, "c").empty());
+}
+
+TEST(Images, AnImageThatCannotBeReadIsAnInputErrorNamingThePath) {
+  TempDir tmp;
+  const fs::path junk = tmp.path / "junk.png";
+  std::ofstream(junk) << "not a PNG";
+  for (const fs::path& p : {tmp.path / "missing.exr", junk}) {
+    try {
+      imageio::readImage(p.string());
+      FAIL() << "expected InputError for " << p;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file, p.string()) << e.what();
+      EXPECT_NE(e.reason.find("cannot read image"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_TRUE(imageio::imageModuleLoaded());
 }
 
 TEST(Images, UnwritableDirectoryThrowsInputErrorNamingThePath) {

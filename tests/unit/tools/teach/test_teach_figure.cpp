@@ -3,7 +3,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <OpenImageIO/imagebuf.h>
 
 #include <array>
 #include <cstdio>
@@ -59,16 +58,15 @@ TEST_F(TeachFiles, FigureReferenceRowsAndTheFittedPanel) {
   EXPECT_EQ(r.columns[1], "Blinn 6.94");
   EXPECT_NE(r.columns[2].find("fitted"), std::string::npos) << "the fitted panel sits beside the article's";
   EXPECT_EQ(r.columns[3], "Blinn 23");
-  OIIO::ImageBuf img(r.png_path);
-  ASSERT_TRUE(img.read()) << img.geterror();
-  EXPECT_GE(img.spec().width, 6 * 256);
-  EXPECT_GE(img.spec().height, 2 * 256);
+  const imageio::ImageData img = imageio::readImage(r.png_path);
+  ASSERT_EQ(img.channels, 3);
+  EXPECT_GE(img.width, 6 * 256);
+  EXPECT_GE(img.height, 2 * 256);
   // Not blank: somewhere the bunny's diffuse blue shows.
-  float px[3];
   bool blue = false;
-  for (int y = 0; y < img.spec().height && !blue; y += 4)
-    for (int x = 0; x < img.spec().width && !blue; x += 4) {
-      img.getpixel(x, y, px, 3);
+  for (int y = 0; y < img.height && !blue; y += 4)
+    for (int x = 0; x < img.width && !blue; x += 4) {
+      const float* px = &img.pixels[3 * (size_t(y) * size_t(img.width) + size_t(x))];
       blue = px[2] > 0.5f && px[0] < 0.3f;
     }
   EXPECT_TRUE(blue);
@@ -86,9 +84,8 @@ TEST_F(TeachFiles, FigureHasARowPerGlEvaluator) {
   ASSERT_EQ(with.evaluators.size(), 2u);
   EXPECT_EQ(with.evaluators[0], "ff-osmesa-llvmpipe");
   const FigureResult without = writeFigure(loadSceneFile(defaultScene()), {}, (dir_ / "b").string());
-  OIIO::ImageBuf a(with.png_path), b(without.png_path);
-  ASSERT_TRUE(a.read() && b.read());
-  EXPECT_GT(a.spec().height, b.spec().height + 2 * 256);
+  const imageio::ImageData a = imageio::readImage(with.png_path), b = imageio::readImage(without.png_path);
+  EXPECT_GT(a.height, b.height + 2 * 256);
 }
 
 TEST_F(TeachFiles, FigureCliAndMissingFont) {
