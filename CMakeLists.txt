@@ -165,6 +165,20 @@ file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/src/cli ${GLP_CLI_ROOT}/cli SYMBOLI
 target_include_directories(glparity PRIVATE ${GLP_CLI_ROOT})
 target_link_libraries(glparity PRIVATE ${GLP_TOOL_LIBS} CLI11::CLI11)
 
+# --- install ------------------------------------------------------------------------
+# <prefix>/bin/glparity, its image module in <prefix>/lib/glparity/, the data it reads
+# (core/data_dir.hpp) in <prefix>/share/glparity/, the manual in <prefix>/share/doc/glparity/.
+install(TARGETS glparity RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS glparity_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/glparity)
+install(DIRECTORY scenes DESTINATION ${CMAKE_INSTALL_DATADIR}/glparity)
+install(DIRECTORY tests/scenes DESTINATION ${CMAKE_INSTALL_DATADIR}/glparity/tests)
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES README.md LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
+file(RELATIVE_PATH GLP_DATA_INSTALL_REL ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}
+     ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/glparity)
+set_property(SOURCE src/core/data_dir.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             "GLP_DATA_INSTALL_REL=\"${GLP_DATA_INSTALL_REL}\"")
+
 option(GLP_BUILD_BENCH "Build the Google Benchmark target 'bench'" ON)
 if(GLP_BUILD_TESTS)
   enable_testing()

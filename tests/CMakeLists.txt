@@ -1,4 +1,9 @@
-find_package(GTest REQUIRED)
+find_package(GTest)
+if(NOT GTest_FOUND)
+  # The tool builds without it; the test command installs it first (bash .ci/install-deps --dev).
+  message(STATUS "glparity: GoogleTest not found (Debian: libgtest-dev): the tests are left out")
+  return()
+endif()
 include(GoogleTest)
 # The tests mirror the source folders (unit/judge/ tests src/judge/, ...); the helpers
 # shared by several (cli_run.hpp, gl_skip.hpp, test_sweep_util.hpp) sit in unit/.
@@ -10,7 +15,7 @@ target_compile_definitions(glparity_tests PRIVATE
   GLP_CLI_PATH="$<TARGET_FILE:glparity>")
 target_include_directories(glparity_tests PRIVATE ${PROJECT_BINARY_DIR}/generated  # glsl_sources.hpp
                            ${CMAKE_CURRENT_SOURCE_DIR}/unit)                 # the shared test helpers
-add_dependencies(glparity_tests glparity)
+add_dependencies(glparity_tests glparity glparity_oiio)
 gtest_discover_tests(glparity_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 # Stand-alone reproducers of Mesa deviations (tests/repro/*.c, plain C against OSMesa,
@@ -37,6 +42,14 @@ if(Python3_Interpreter_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/.ci/pinned.py check ${PROJECT_BINARY_DIR})
   # The longest test (minutes): started first, so that it does not run alone at the end.
   set_tests_properties(Pinned.RunAndSweepOutputs PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 COST 10000)
+endif()
+
+# `cmake --install` into a temporary prefix, then the installed glparity run from outside
+# the source tree: it finds its data and its image module there (tests/install/).
+if(Python3_Interpreter_FOUND)
+  add_test(NAME Install.TheInstalledToolRunsWithItsOwnDataAndImageModule
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.py
+                   ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR})
 endif()
 
 # The layer rules (docs/architecture.md): every include points down, no evaluator kind

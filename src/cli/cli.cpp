@@ -1,4 +1,5 @@
 #include "cli/cli.hpp"
+#include "core/data_dir.hpp"
 
 #include <unistd.h>
 
@@ -21,14 +22,13 @@ std::vector<Command>& commandRegistry() {
 }
 
 std::string defaultScenePath() {
-  const fs::path candidates[] = {fs::path(GLP_SOURCE_DIR) / "scenes" / "default.json",
-                                 fs::path("scenes") / "default.json"};
-  for (const auto& c : candidates) {
-    std::error_code ec;
-    if (fs::is_regular_file(c, ec)) return c.string();
-  }
-  throw InputError((fs::path(GLP_SOURCE_DIR) / "scenes" / "default.json").string(), "",
-                   "the default scene is missing (give a scene file on the command line)");
+  const std::string data = dataDir();  // "" when no data directory is found: ./scenes then
+  const fs::path scene = fs::path(data.empty() ? "." : data) / "scenes" / "default.json";
+  std::error_code ec;
+  if (fs::is_regular_file(scene, ec)) return data.empty() ? (fs::path("scenes") / "default.json").string() : scene.string();
+  throw InputError(scene.string(), "",
+                   "the default scene is missing (give a scene file on the command line, or set GLP_DATA_DIR to "
+                   "the folder that holds scenes/)");
 }
 
 std::string quotedPath(const std::string& path) { return shellWord(path); }

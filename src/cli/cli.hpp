@@ -75,8 +75,9 @@ struct CommandRegistrar {
   static ::glp::cli::CommandRegistrar GLP_CLI_CONCAT(glp_cmd_, __LINE__)( \
       ::glp::cli::Command{name, order, __VA_ARGS__})
 
-/// scenes/default.json: next to the executable's source tree (GLP_SOURCE_DIR), or
-/// ./scenes/default.json. Throws InputError when neither exists.
+/// scenes/default.json in the data directory (core/data_dir.hpp: $GLP_DATA_DIR, the
+/// installed share/glparity, the source tree), or ./scenes/default.json when there is
+/// none. Throws InputError naming the path when it is missing.
 std::string defaultScenePath();
 
 /// Loads every scene file (variants expanded), in order. Throws InputError.

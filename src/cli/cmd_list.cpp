@@ -84,7 +84,7 @@ GLP_REGISTER_COMMAND("list", 50, [](CLI::App& app) -> std::function<int()> {
   sub->add_flag("--tree", a->tree, "Indented tree with the number of cases under each node");
   sub->add_option("--random", a->random, "Also list N random states")->capture_default_str();
   sub->add_option("--seed", a->seed, "Seed of the random states")->capture_default_str();
-  sub->add_option("--corpus", a->corpus, "Scene corpus directories (default: tests/scenes and scenes of the source tree)");
+  sub->add_option("--corpus", a->corpus, "Scene corpus directories (default: tests/scenes and scenes of the data directory, docs/run.md)");
   sub->add_flag("--no-corpus", a->no_corpus, "Leave the scene corpus out");
   sub->add_flag("--no-families", a->no_families, "Leave the generated lighting.* and pairwise.* families out");
   return [a] { return listCommand(*a); };

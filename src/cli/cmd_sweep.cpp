@@ -312,7 +312,7 @@ GLP_REGISTER_COMMAND("sweep", 20, [](CLI::App& app) -> std::function<int()> {
       ->capture_default_str();
   sub->add_option("--max-reductions", a->max_reductions, "At most this many reductions")->capture_default_str();
   sub->add_option("--images", a->images, "Write heat maps for at most this many failing cases")->capture_default_str();
-  sub->add_option("--corpus", a->corpus, "Scene corpus directories (default: tests/scenes and scenes)");
+  sub->add_option("--corpus", a->corpus, "Scene corpus directories (default: tests/scenes and scenes of the data directory, docs/run.md)");
   sub->add_flag("--no-corpus", a->no_corpus, "Leave the scene corpus out");
   sub->add_flag("--no-families", a->no_families, "Leave the generated lighting.* and pairwise.* families out");
   sub->add_flag("-q,--quiet", a->quiet, "Print nothing but errors");

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <filesystem>
 #include <glm/gtc/matrix_transform.hpp>
+#include "core/data_dir.hpp"
 #include "core/mesh_io.hpp"
 #include "core/scene_parts.hpp"
 
@@ -12,15 +13,12 @@ namespace fs = std::filesystem;
 namespace {
 
 /// "bunny": the shipped scenes/bunny.json, next to the scene, in a sibling
-/// scenes/ folder, or in the source tree.
+/// scenes/ folder, or in the data directory (core/data_dir.hpp).
 std::string findBunny(const std::string& scene_dir) {
   const fs::path candidates[] = {fs::path(scene_dir) / "bunny.json",
                                  fs::path(scene_dir) / ".." / "scenes" / "bunny.json",
                                  fs::path(scene_dir) / ".." / ".." / "scenes" / "bunny.json",
-#ifdef GLP_SOURCE_DIR
-                                 fs::path(GLP_SOURCE_DIR) / "scenes" / "bunny.json"
-#endif
-  };
+                                 fs::path(dataDir()) / "scenes" / "bunny.json"};
   for (const fs::path& p : candidates) {
     std::error_code ec;
     if (fs::is_regular_file(p, ec)) return p.lexically_normal().string();

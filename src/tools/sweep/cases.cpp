@@ -1,4 +1,5 @@
 #include "tools/sweep/cases.hpp"
+#include "core/data_dir.hpp"
 
 #include <fnmatch.h>
 
@@ -55,7 +56,8 @@ void addSceneFile(const fs::path& file, const std::string& prefix, bool skip_non
 }
 
 std::vector<std::string> defaultCorpusDirs() {
-  return {(fs::path(GLP_SOURCE_DIR) / "tests" / "scenes").string(), (fs::path(GLP_SOURCE_DIR) / "scenes").string()};
+  const fs::path data(dataDir());
+  return {(data / "tests" / "scenes").string(), (data / "scenes").string()};
 }
 
 bool matchesAny(const std::string& name, const std::vector<std::string>& globs) {
