@@ -169,12 +169,15 @@ struct VertexSet {
   std::vector<uint32_t> indices;
   bool indexed = false;  // mesh mode
   GLsizei vertex_count = 0;
+  GLenum mode = GL_TRIANGLES;
 };
 
-VertexSet vertexSet(const Scene& scene, const SampleSet* samples, bool zero_vertex_color) {
+/// `shape`: how the samples are drawn (gl::sampleShapeFor, or triangles always).
+VertexSet vertexSet(const Scene& scene, const SampleSet* samples, bool zero_vertex_color, gl::SampleShape shape) {
   VertexSet v;
   if (samples) {
-    gl::SampleTriangles t = gl::buildSampleTriangles(*samples, zero_vertex_color);
+    gl::SampleTriangles t = gl::buildSampleTriangles(*samples, zero_vertex_color, shape);
+    v.mode = gl::sampleDrawMode(shape);
     v.vertex_count = GLsizei(t.vertexCount());
     v.position = std::move(t.position);
     v.normal = std::move(t.normal);
@@ -199,7 +202,7 @@ void pointAt(const Api& g, const VertexSet& v) {
 
 void drawVertices(const Api& g, const VertexSet& v) {
   if (v.indexed) g.DrawElements(GL_TRIANGLES, GLsizei(v.indices.size()), GL_UNSIGNED_INT, v.indices.data());
-  else g.DrawArrays(GL_TRIANGLES, 0, v.vertex_count);
+  else g.DrawArrays(v.mode, 0, v.vertex_count);
 }
 
 }  // namespace
@@ -215,11 +218,13 @@ void FixedFunctionBackend::drawPasses(gl::ChildOutput& out, const Scene& scene, 
   checkGl(g, "context creation");
   gl::PassTarget target(g, scene, samples, id());
   const bool mesh = target.mesh();
-  const VertexSet vertices = vertexSet(scene, samples, false);
+  const gl::SampleShape shape = sampleShape(scene);
+  const VertexSet vertices = vertexSet(scene, samples, false, shape);
   std::optional<VertexSet> black;  // built only when a pass needs it
   g.Disable(GL_CULL_FACE);
   g.Disable(GL_BLEND);
-  // Samples: every vertex of a tiny triangle carries the sample, the last provokes.
+  // Samples: every vertex of a tiny triangle carries the sample, the last provokes (a
+  // point is its one vertex).
   g.ShadeModel(mesh ? GL_SMOOTH : GL_FLAT);
   if (!mesh && g.ProvokingVertex) g.ProvokingVertex(GL_LAST_VERTEX_CONVENTION);
   g.PixelStorei(GL_PACK_ALIGNMENT, 1);
@@ -240,7 +245,7 @@ void FixedFunctionBackend::drawPasses(gl::ChildOutput& out, const Scene& scene, 
     beforeDraw(g, scene, pass);
     const VertexSet* v = &vertices;
     if (pass.zero_vertex_color) {
-      if (!black) black = vertexSet(scene, samples, true);
+      if (!black) black = vertexSet(scene, samples, true, shape);
       v = &*black;
     }
     pointAt(g, *v);

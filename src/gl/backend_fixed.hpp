@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 #include "core/backend.hpp"
+#include "gl/common_draw.hpp"
 #include "gl/gl_calls.hpp"
 
 namespace glp {
@@ -84,6 +85,10 @@ class FixedFunctionBackend : public Backend {
   virtual void beforeDraw(const gl::Api& g, const Scene& scene, const Pass& pass) const {
     (void)g, (void)scene, (void)pass;
   }
+  /// How the samples are drawn (gl/common_draw.hpp): points where the face does not
+  /// matter, triangles where it does. A user's shader always gets triangles (it may
+  /// read the facing itself).
+  virtual gl::SampleShape sampleShape(const Scene& scene) const { return gl::sampleShapeFor(scene); }
 
  private:
   /// The one render path of both modes, run in the rendering process: the context, the

@@ -211,6 +211,7 @@ struct Geometry {
   GLuint vao = 0, vbo = 0, ebo = 0;
   GLsizei count = 0;  // vertices drawn, or indices in mesh mode
   bool indexed = false;
+  GLenum mode = GL_TRIANGLES;
 };
 
 Geometry uploadGeometry(const Api& g, const Scene& scene, const SampleSet* samples, bool zero_vertex_color) {
@@ -218,8 +219,10 @@ Geometry uploadGeometry(const Api& g, const Scene& scene, const SampleSet* sampl
   gl::MeshArrays mesh;
   Geometry geo;
   if (samples) {
-    v = gl::buildInterleavedSampleTriangles(*samples, zero_vertex_color);
+    const gl::SampleShape shape = gl::sampleShapeFor(scene);
+    v = gl::buildInterleavedSampleTriangles(*samples, zero_vertex_color, shape);
     geo.count = GLsizei(v.size() / gl::kInterleavedStride);
+    geo.mode = gl::sampleDrawMode(shape);
   } else {
     mesh = gl::buildMeshArrays(scene.mesh, zero_vertex_color);
     v = gl::interleave(mesh);
@@ -250,7 +253,7 @@ Geometry uploadGeometry(const Api& g, const Scene& scene, const SampleSet* sampl
 
 void drawGeometry(const Api& g, const Geometry& geo) {
   if (geo.indexed) g.DrawElements(GL_TRIANGLES, geo.count, GL_UNSIGNED_INT, nullptr);
-  else g.DrawArrays(GL_TRIANGLES, 0, geo.count);
+  else g.DrawArrays(geo.mode, 0, geo.count);
 }
 
 void freeGeometry(const Api& g, const Geometry& geo) {

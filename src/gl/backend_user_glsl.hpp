@@ -61,6 +61,7 @@ class UserGlslBackend : public FixedFunctionBackend {
 
  protected:
   void beforeDraw(const gl::Api& g, const Scene& scene, const Pass& pass) const override;
+  gl::SampleShape sampleShape(const Scene&) const override { return gl::SampleShape::Triangles; }
 
  private:
   std::string name_, path_, source_;

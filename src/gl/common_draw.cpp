@@ -1,5 +1,8 @@
 #include "gl/common_draw.hpp"
 
+#include <GL/gl.h>
+
+#include <atomic>
 #include <stdexcept>
 #include <string>
 
@@ -7,9 +10,13 @@ namespace glp::gl {
 namespace {
 
 /// Calls emit(sample, corner) for the 3 vertices of every sample, in draw order.
-/// corner 0 = A, 1 = B, 2 = C (the sample, last).
-template <class Emit> void forEachVertex(const SampleSet& s, Emit&& emit) {
+/// corner 0 = A, 1 = B, 2 = C (the sample, last); for Points, C alone.
+template <class Emit> void forEachVertex(const SampleSet& s, SampleShape shape, Emit&& emit) {
   for (size_t i = 0; i < s.size(); ++i) {
+    if (shape == SampleShape::Points) {
+      emit(i, 2);
+      continue;
+    }
     const bool front = s.front_facing[i] != 0;
     emit(i, front ? 1 : 0);  // front: B, A, C is counter-clockwise in window space
     emit(i, front ? 0 : 1);
@@ -24,14 +31,27 @@ void corner(const SampleSet& s, size_t i, int c, float* p) {
 
 }  // namespace
 
-SampleTriangles buildSampleTriangles(const SampleSet& s, bool zero_vertex_color) {
+namespace {
+std::atomic<int> g_forced_shape{-1};  // -1: none, else int(SampleShape)
+}  // namespace
+
+void forceSampleShape(std::optional<SampleShape> shape) { g_forced_shape = shape ? int(*shape) : -1; }
+
+SampleShape sampleShapeFor(const Scene& scene) {
+  if (const int forced = g_forced_shape; forced >= 0) return SampleShape(forced);
+  return scene.state.model.two_side ? SampleShape::Triangles : SampleShape::Points;
+}
+
+unsigned sampleDrawMode(SampleShape shape) { return shape == SampleShape::Points ? GL_POINTS : GL_TRIANGLES; }
+
+SampleTriangles buildSampleTriangles(const SampleSet& s, bool zero_vertex_color, SampleShape shape) {
   SampleTriangles t;
-  const size_t n = s.size() * 3;
+  const size_t n = s.size() * (shape == SampleShape::Points ? 1 : 3);
   t.position.resize(n * 3);
   t.normal.resize(n * 3);
   t.color.resize(n * 4);
   size_t v = 0;
-  forEachVertex(s, [&](size_t i, int c) {
+  forEachVertex(s, shape, [&](size_t i, int c) {
     corner(s, i, c, &t.position[v * 3]);
     for (int k = 0; k < 3; ++k) t.normal[v * 3 + k] = s.nrm_obj[k][i];
     for (int k = 0; k < 4; ++k) t.color[v * 4 + k] = zero_vertex_color ? 0.0f : s.color[k][i];
@@ -40,10 +60,10 @@ SampleTriangles buildSampleTriangles(const SampleSet& s, bool zero_vertex_color)
   return t;
 }
 
-std::vector<float> buildInterleavedSampleTriangles(const SampleSet& s, bool zero_vertex_color) {
-  std::vector<float> out(s.size() * 3 * kInterleavedStride);
+std::vector<float> buildInterleavedSampleTriangles(const SampleSet& s, bool zero_vertex_color, SampleShape shape) {
+  std::vector<float> out(s.size() * (shape == SampleShape::Points ? 1 : 3) * kInterleavedStride);
   float* p = out.data();
-  forEachVertex(s, [&](size_t i, int c) {
+  forEachVertex(s, shape, [&](size_t i, int c) {
     corner(s, i, c, p);
     for (int k = 0; k < 3; ++k) p[kInterleavedNormalOffset + k] = s.nrm_obj[k][i];
     for (int k = 0; k < 4; ++k) p[kInterleavedColorOffset + k] = zero_vertex_color ? 0.0f : s.color[k][i];

@@ -7,16 +7,40 @@
 // clockwise, so a front-facing sample is emitted B, A, C (counter-clockwise) and a
 // back-facing one A, B, C (clockwise). All three vertices carry the sample's own
 // normal and colour, so whichever vertex a driver lights, it lights the sample.
+//
+// Where the face does not matter (one-sided lighting: every sample is lit with the front
+// material whichever way it faces), a sample is drawn as one GL_POINT of size 1 at the
+// sample itself instead: it covers exactly the sample's pixel (the sample sits at
+// +0.75 px, inside the pixel, so the point's square holds that pixel's centre and no
+// other), and one vertex is lit instead of three. The lit value is the same vertex's
+// either way (tests/unit/gl: TrianglesAndPoints).
 #pragma once
 #include <cstddef>
+#include <optional>
 #include <vector>
 #include "core/backend.hpp"
+#include "core/scene.hpp"
 #include "gl/common_isolate.hpp"
 #include "reference/samples.hpp"
 
 namespace glp::gl {
 
-/// Separate arrays, 3 vertices per sample, in SampleSet order.
+/// How the samples are drawn: a tiny triangle each, or a point each.
+enum class SampleShape { Triangles, Points };
+
+/// Points where the lighting does not depend on the face (two-sided lighting off),
+/// triangles where it does.
+SampleShape sampleShapeFor(const Scene& scene);
+
+/// Draws the samples as `shape` whatever the scene (nullopt: sampleShapeFor's choice
+/// again). Process-wide, read in the rendering child: set it before the renders (for the
+/// tests that compare the two shapes).
+void forceSampleShape(std::optional<SampleShape> shape);
+
+/// GL_TRIANGLES or GL_POINTS.
+unsigned sampleDrawMode(SampleShape shape);
+
+/// Separate arrays, 3 vertices per sample (1 for Points), in SampleSet order.
 struct SampleTriangles {
   std::vector<float> position;  // 3 floats per vertex (object space)
   std::vector<float> normal;    // 3 floats per vertex (object space)
@@ -26,7 +50,8 @@ struct SampleTriangles {
 
 /// Builds the tiny triangles; `zero_vertex_color` gives every vertex colour
 /// (0,0,0,0) (Pass::zero_vertex_color).
-SampleTriangles buildSampleTriangles(const SampleSet& samples, bool zero_vertex_color);
+SampleTriangles buildSampleTriangles(const SampleSet& samples, bool zero_vertex_color,
+                                     SampleShape shape = SampleShape::Triangles);
 
 /// Floats per vertex in the interleaved layout: position(3) normal(3) colour(4).
 inline constexpr size_t kInterleavedStride = 10;
@@ -34,7 +59,8 @@ inline constexpr size_t kInterleavedNormalOffset = 3;
 inline constexpr size_t kInterleavedColorOffset = 6;
 
 /// Same vertices interleaved, kInterleavedStride floats per vertex.
-std::vector<float> buildInterleavedSampleTriangles(const SampleSet& samples, bool zero_vertex_color);
+std::vector<float> buildInterleavedSampleTriangles(const SampleSet& samples, bool zero_vertex_color,
+                                                   SampleShape shape = SampleShape::Triangles);
 
 /// Picks the RGBA at each sample's pixel (px, py) out of a width x height GL_RGBA
 /// GL_FLOAT readback (row 0 = bottom). Returns 4 floats per sample, in SampleSet
