@@ -122,7 +122,13 @@ endif()
 glp_layer(glparity_gl gl SOURCES ${GLP_GL_SOURCES})
 target_link_libraries(glparity_gl PUBLIC glparity_core glparity_glsl)
 if(GLP_WITH_OSMESA)
-  target_link_libraries(glparity_gl PUBLIC OSMesa::OSMesa)
+  # Not linked: opened on first use (gl/common_context.hpp preloadOsmesa), so that
+  # start-up does not load it and the LLVM it brings. Its header, and where it was found.
+  target_include_directories(glparity_gl PUBLIC ${OSMesa_INCLUDE_DIR})
+  target_link_libraries(glparity_gl PUBLIC ${CMAKE_DL_LIBS})
+  get_filename_component(GLP_OSMESA_REAL "${OSMesa_LIBRARY}" REALPATH)
+  set_property(SOURCE src/gl/osmesa_context.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+               "GLP_OSMESA_LIBRARY=\"${GLP_OSMESA_REAL}\"")
 endif()
 if(GLP_WITH_EGL)
   target_link_libraries(glparity_gl PUBLIC EGL::EGL)

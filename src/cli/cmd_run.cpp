@@ -8,6 +8,7 @@
 #include "judge/check.hpp"
 #include "cli/cli.hpp"
 #include "core/errors.hpp"
+#include "core/parallel.hpp"
 #include "gl/common_isolate.hpp"
 #include "gl/common_worker.hpp"
 #include "tools/gl_errors/gl_errors.hpp"
@@ -194,9 +195,14 @@ GLP_REGISTER_COMMAND("backends", 90, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--backends", *spec, "Only these (ids or globs)");
   return [spec] {
     BackendSelection sel = selectBackends(*spec);
+    // Each probe makes a context in a child process of its own: side by side.
+    std::vector<std::optional<std::string>> reasons(sel.backends.size());
+    parallelFor(sel.backends.size(), gl::forkSafeThreads(std::max(1u, std::thread::hardware_concurrency())),
+                [&](size_t i) { reasons[i] = sel.backends[i]->unavailableReason(); });
     int missing = 0;
-    for (auto& b : sel.backends) {
-      auto why = b->unavailableReason();
+    for (size_t i = 0; i < sel.backends.size(); ++i) {
+      auto& b = sel.backends[i];
+      const std::optional<std::string>& why = reasons[i];
       std::printf("%-28s %-12s %s%s%s\n", b->id().c_str(), why ? "unavailable" : "available",
                   b->description().c_str(), why ? ": " : "", why ? why->c_str() : "");
       if (why) ++missing;

@@ -146,6 +146,7 @@ std::optional<std::string> FixedFunctionBackend::notApplicable(const Scene& scen
 std::optional<std::string> FixedFunctionBackend::unavailableReason() {
   if (unavailable_) return *unavailable_;
   const Platform p = platform_;
+  if (p == Platform::Osmesa) gl::preloadOsmesa();  // in this process, so that the child inherits it
   const std::string driver = driver_;
   try {
     gl::runIsolated(isolateOptions(id(), driver_, 60, p == Platform::Egl, !device_.empty()), 0,
@@ -284,6 +285,7 @@ void FixedFunctionBackend::drawPasses(gl::ChildOutput& out, const Scene& scene, 
 
 RenderOutput FixedFunctionBackend::render(const Scene& scene, const SampleSet& samples,
                                           const std::vector<Pass>& passes) {
+  if (platform_ == Platform::Osmesa) gl::preloadOsmesa();  // before the fork: the child inherits it
   gl::IsolatedResult r = gl::runEvaluatorBody(
       isolateOptions(id(), driver_, timeout_s_, platform_ == Platform::Egl, !device_.empty()),
       gl::PassTarget::floatCount(scene, &samples, passes.size()),
@@ -294,6 +296,7 @@ RenderOutput FixedFunctionBackend::render(const Scene& scene, const SampleSet& s
 }
 
 MeshRenderOutput FixedFunctionBackend::renderMesh(const Scene& scene, const std::vector<Pass>& passes) {
+  if (platform_ == Platform::Osmesa) gl::preloadOsmesa();
   gl::IsolatedResult r =
       gl::runIsolated(isolateOptions(id(), driver_, timeout_s_, platform_ == Platform::Egl, !device_.empty()),
                       gl::PassTarget::floatCount(scene, nullptr, passes.size()),
@@ -344,6 +347,7 @@ std::vector<GlCallObservation> FixedFunctionBackend::probeCalls(const std::vecto
       }
     }
   };
+  if (p == Platform::Osmesa) gl::preloadOsmesa();
   gl::IsolatedResult r = gl::runIsolated(
       isolateOptions(id(), driver_, timeout_s_, p == Platform::Egl, !device_.empty()), probes.size() * kFloats, body);
   std::vector<GlCallObservation> obs(probes.size());

@@ -9,6 +9,7 @@ namespace glp::gl {
 std::unique_ptr<GlContext> createOsmesaContext(int, int) {
   throw BackendUnavailable("osmesa", "built without OSMesa (libosmesa6-dev not found at configure time)");
 }
+void preloadOsmesa() {}
 #endif
 
 #ifndef GLP_HAVE_EGL

@@ -35,6 +35,14 @@ class GlContext {
 /// made or when OSMesa was left out at configure time.
 std::unique_ptr<GlContext> createOsmesaContext(int width, int height);
 
+/// libOSMesa is not linked: it (and the LLVM it brings, about 60 ms of dynamic loading)
+/// is opened on first use, so that commands and tests that make no OSMesa context never
+/// map it. The library: $GLP_OSMESA_LIBRARY when set (a Mesa build of your own, say),
+/// else libOSMesa.so.8, else the one found at configure time. The evaluators call this
+/// in the parent before forking, so their children inherit the mapping; it never throws
+/// (a library that cannot be opened is reported when a context is made).
+void preloadOsmesa();
+
 struct EglOptions {
   bool core_profile = false;  // else compatibility profile
   int major = 0, minor = 0;   // 0.0 = the implementation's default version

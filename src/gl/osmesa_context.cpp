@@ -1,16 +1,65 @@
-// OSMesa context with a GL_FLOAT RGBA colour buffer (compatibility profile).
+// OSMesa context with a GL_FLOAT RGBA colour buffer (compatibility profile), from a
+// libOSMesa opened on first use (common_context.hpp preloadOsmesa).
 #include <GL/osmesa.h>
+#include <dlfcn.h>
 
+#include <cstdlib>
+#include <mutex>
 #include <vector>
 
 #include "gl/common_context.hpp"
 #include "core/errors.hpp"
 
+#ifndef GLP_OSMESA_LIBRARY
+#define GLP_OSMESA_LIBRARY "libOSMesa.so"
+#endif
+
 namespace glp::gl {
 namespace {
 
+/// The four OSMesa entry points glparity calls.
+struct OsmesaLib {
+  decltype(&::OSMesaCreateContextAttribs) CreateContextAttribs = nullptr;
+  decltype(&::OSMesaMakeCurrent) MakeCurrent = nullptr;
+  decltype(&::OSMesaDestroyContext) DestroyContext = nullptr;
+  decltype(&::OSMesaGetProcAddress) GetProcAddress = nullptr;
+  std::string error;  // why it could not be loaded ("" when loaded)
+};
+
+OsmesaLib loadOsmesa() {
+  OsmesaLib lib;
+  std::vector<std::string> names;
+  if (const char* env = std::getenv("GLP_OSMESA_LIBRARY"); env && *env) names.emplace_back(env);
+  else names = {"libOSMesa.so.8", GLP_OSMESA_LIBRARY};
+  std::string tried;
+  for (const std::string& n : names) {
+    void* h = ::dlopen(n.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (!h) {
+      const char* why = ::dlerror();
+      tried += (tried.empty() ? "" : "; ") + std::string(why ? why : n + ": dlopen failed");
+      continue;
+    }
+    lib.CreateContextAttribs = reinterpret_cast<decltype(lib.CreateContextAttribs)>(::dlsym(h, "OSMesaCreateContextAttribs"));
+    lib.MakeCurrent = reinterpret_cast<decltype(lib.MakeCurrent)>(::dlsym(h, "OSMesaMakeCurrent"));
+    lib.DestroyContext = reinterpret_cast<decltype(lib.DestroyContext)>(::dlsym(h, "OSMesaDestroyContext"));
+    lib.GetProcAddress = reinterpret_cast<decltype(lib.GetProcAddress)>(::dlsym(h, "OSMesaGetProcAddress"));
+    if (lib.CreateContextAttribs && lib.MakeCurrent && lib.DestroyContext && lib.GetProcAddress) return lib;
+    tried += (tried.empty() ? "" : "; ") + n + ": not an OSMesa library (OSMesaCreateContextAttribs and the like are missing)";
+    lib = OsmesaLib{};
+  }
+  lib.error = "cannot open libOSMesa: " + tried;
+  return lib;
+}
+
+const OsmesaLib& osmesaLib() {
+  static std::once_flag once;
+  static OsmesaLib lib;
+  std::call_once(once, [] { lib = loadOsmesa(); });
+  return lib;
+}
+
 void* osmesaGetProc(const char* name) {
-  return reinterpret_cast<void*>(OSMesaGetProcAddress(name));
+  return reinterpret_cast<void*>(osmesaLib().GetProcAddress(name));
 }
 
 class OsmesaContext final : public GlContext {
@@ -23,14 +72,16 @@ class OsmesaContext final : public GlContext {
     const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA,      OSMESA_DEPTH_BITS, 0,
                            OSMESA_STENCIL_BITS, 0,          OSMESA_ACCUM_BITS, 0,
                            OSMESA_PROFILE, OSMESA_COMPAT_PROFILE, 0};
-    ctx_ = OSMesaCreateContextAttribs(attribs, nullptr);
+    const OsmesaLib& lib = osmesaLib();
+    if (!lib.error.empty()) throw BackendUnavailable("osmesa", lib.error);
+    ctx_ = lib.CreateContextAttribs(attribs, nullptr);
     if (!ctx_)
       throw BackendUnavailable("osmesa", "OSMesaCreateContextAttribs(OSMESA_RGBA, compatibility profile) failed");
     buffer_.assign(size_t(w) * size_t(h) * 4, 0.0f);
     // GL_FLOAT makes Mesa back the colour buffer with R32G32B32A32_FLOAT, so
     // lit colours are stored without 8-bit quantization (and unclamped on request).
-    if (!OSMesaMakeCurrent(ctx_, buffer_.data(), GL_FLOAT, w, h)) {
-      OSMesaDestroyContext(ctx_);
+    if (!lib.MakeCurrent(ctx_, buffer_.data(), GL_FLOAT, w, h)) {
+      lib.DestroyContext(ctx_);
       throw BackendUnavailable("osmesa", "OSMesaMakeCurrent(GL_FLOAT, " + std::to_string(w) + "x" +
                                              std::to_string(h) + ") failed");
     }
@@ -38,15 +89,16 @@ class OsmesaContext final : public GlContext {
     if (!api_.load(&osmesaGetProc, &missing)) {
       std::string list;
       for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
-      OSMesaMakeCurrent(nullptr, nullptr, GL_FLOAT, 0, 0);
-      OSMesaDestroyContext(ctx_);
+      lib.MakeCurrent(nullptr, nullptr, GL_FLOAT, 0, 0);
+      lib.DestroyContext(ctx_);
       throw BackendUnavailable("osmesa", "missing GL entry points: " + list);
     }
     api_.Viewport(0, 0, w, h);
   }
   ~OsmesaContext() override {
-    OSMesaMakeCurrent(nullptr, nullptr, GL_FLOAT, 0, 0);
-    OSMesaDestroyContext(ctx_);
+    const OsmesaLib& lib = osmesaLib();
+    lib.MakeCurrent(nullptr, nullptr, GL_FLOAT, 0, 0);
+    lib.DestroyContext(ctx_);
   }
   std::string platform() const override { return "osmesa"; }
 
@@ -56,6 +108,8 @@ class OsmesaContext final : public GlContext {
 };
 
 }  // namespace
+
+void preloadOsmesa() { (void)osmesaLib(); }
 
 std::unique_ptr<GlContext> createOsmesaContext(int width, int height) {
   return std::make_unique<OsmesaContext>(width, height);

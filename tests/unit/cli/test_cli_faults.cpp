@@ -69,6 +69,38 @@ TEST(CliFaults, NamingAnEglEvaluatorWithoutEglIsExitThree) {
   EXPECT_NE(r.out.find("EGL"), std::string::npos) << r.out;
 }
 
+// libOSMesa is opened on first use, from $GLP_OSMESA_LIBRARY when set: one that cannot
+// be opened makes the OSMesa evaluators unavailable with dlopen's reason, and the others
+// run.
+TEST(CliFaults, AnOsmesaLibraryThatCannotBeOpenedMakesOnlyTheOsmesaEvaluatorsUnavailable) {
+  const std::string env = "GLP_OSMESA_LIBRARY=/nonexistent/libOSMesa.so";
+  const std::string scene = std::string(GLP_TEST_DIR) + "/scenes/directional.json";
+  const CliResult named = glparity(env, "run '" + scene + "' --no-images -q --backends ff-osmesa-llvmpipe");
+  EXPECT_EQ(named.code, 3) << named.out;
+  EXPECT_NE(named.out.find("/nonexistent/libOSMesa.so"), std::string::npos) << named.out;
+  // Not named (the default set): skipped with the reason, and the run passes.
+  const fs::path js = fs::temp_directory_path() / ("glparity-no-osmesa-" + std::to_string(::getpid()) + ".json");
+  const CliResult rest = glparity(env, "run '" + scene + "' --no-images -q --json '" + js.string() + "'");
+  EXPECT_EQ(rest.code, 0) << rest.out;
+  std::ifstream in(js);
+  ASSERT_TRUE(in.good()) << rest.out;
+  int skipped = 0, passed = 0;
+  const json report = json::parse(in);
+  for (const json& b : report.at("backends")) {
+    const std::string id = b.at("id");
+    if (id.rfind("ff-osmesa", 0) == 0) {
+      EXPECT_EQ(b.at("status"), "skip") << id;
+      EXPECT_NE(b.at("reason").get<std::string>().find("/nonexistent/libOSMesa.so"), std::string::npos) << id;
+      ++skipped;
+    } else if (b.at("status") == "pass") {
+      ++passed;
+    }
+  }
+  EXPECT_EQ(skipped, 2);
+  EXPECT_GE(passed, 1);
+  fs::remove(js);
+}
+
 // OpenImageIO is loaded only to write an image (report/image_module.hpp): without its
 // module, everything that writes no image runs, and a run that would write images is
 // refused before it writes anything, naming the module's path.
