@@ -112,7 +112,7 @@ void checkOutputDir(const std::string& path, const std::string& option) {
   if (fs::exists(st) && !fs::is_directory(st)) throw InputError(path, option, "is a file, not a folder");
 }
 
-bool stdoutIsTerminal() { return ::isatty(STDOUT_FILENO) == 1; }
+bool progressToTerminal() { return ::isatty(STDERR_FILENO) == 1; }
 
 std::vector<std::string> splitList(const std::string& s) {
   std::vector<std::string> v;

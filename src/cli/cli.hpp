@@ -96,8 +96,10 @@ void checkOutputFile(const std::string& path, const std::string& option);
 /// Same for an output folder: the path and the folders on its way, where they exist, are folders.
 void checkOutputDir(const std::string& path, const std::string& option);
 
-/// True when stdout is a terminal (progress lines).
-bool stdoutIsTerminal();
+/// Whether to draw a progress line: it goes to stderr (\r and an erase-line sequence),
+/// so only when stderr is a terminal, whatever stdout is (`run > file` still shows it,
+/// `run 2> log` writes no control characters into the log).
+bool progressToTerminal();
 
 /// Splits "a,b,c" (empty items dropped).
 std::vector<std::string> splitList(const std::string& s);

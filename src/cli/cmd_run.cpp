@@ -101,7 +101,7 @@ int runCommand(const RunArgs& a) {
   const bool samples_mode = a.mode != "mesh", mesh_mode = a.mode != "samples";
   std::vector<CaseResult> cases;
   std::vector<MeshCaseResult> mesh_cases;
-  const bool progress = stdoutIsTerminal() && !a.quiet;
+  const bool progress = progressToTerminal() && !a.quiet;
   for (size_t i = 0; i < scenes.size(); ++i) {
     if (progress)
       std::fprintf(stderr, "\r[%zu/%zu] %s ...\x1b[K", i + 1, scenes.size(), scenes[i].name.c_str());

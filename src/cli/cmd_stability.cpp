@@ -170,7 +170,7 @@ int stabilityCommand(const StabilityArgs& a) {
   // One caller at a time with workers: measured here, two threads submitting to the
   // workers at once fail (bad_function_call, crashes), one thread does not.
   opt.jobs = a.no_workers ? std::max(1u, a.jobs) : 1u;
-  const bool progress = stdoutIsTerminal() && !a.quiet;
+  const bool progress = progressToTerminal() && !a.quiet;
   if (progress)
     opt.progress = [](const std::string& s) { std::fprintf(stderr, "\r%s\x1b[K", s.c_str()); };
   std::vector<stability::CaseResult> results =

@@ -161,7 +161,7 @@ int sweepCommand(const SweepArgs& a) {
   opt.max_image_cases = a.images;
   opt.coverage = a.coverage;
   for (const FailureEntry& e : baseline) opt.baseline.insert({e.case_name, e.evaluator});
-  const bool progress = stdoutIsTerminal() && !a.quiet;
+  const bool progress = progressToTerminal() && !a.quiet;
   if (progress)
     opt.progress = [](const Progress& p) {
       const double rate = p.elapsed_s > 0 ? 60.0 * double(p.done) / p.elapsed_s : 0;

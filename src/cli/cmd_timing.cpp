@@ -73,7 +73,7 @@ int timingCommand(TimingArgs& a) {
 
   // The GL children inherit the environment: with it set, Mesa compiles every program cold.
   if (a.cold) setenv("MESA_SHADER_CACHE_DISABLE", "true", 1);
-  const bool progress = stdoutIsTerminal() && !a.quiet;
+  const bool progress = progressToTerminal() && !a.quiet;
   const timing::TimingReport report = doing("timing the scenes", [&] {
     return timing::runTiming(scenes, a.o, [&](const std::string& line) {
       if (progress) std::fprintf(stderr, "\r%s ...\x1b[K", line.c_str());

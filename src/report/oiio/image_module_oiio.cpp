@@ -64,6 +64,9 @@ class OiioModule final : public Module {
     spec.alpha_channel = 3;
     // The pixels are not premultiplied: tell the PNG writer not to un-premultiply.
     spec.attribute("oiio:UnassociatedAlpha", 1);
+    // zlib level 1, not OpenImageIO's 6: on the default scene's 196 PNGs, 3.4 MB instead
+    // of 2.8 MB, and `run --out` about 0.2 s faster (docs/measurements.md).
+    spec.attribute("png:compressionLevel", 1);
     if (!description.empty()) spec.attribute("ImageDescription", description);
     return writeImage(path, spec, OIIO::TypeDesc::UINT8, rgba);
   }
@@ -72,6 +75,8 @@ class OiioModule final : public Module {
     OIIO::ImageSpec spec(w, h, static_cast<int>(channels.size()), OIIO::TypeDesc::FLOAT);
     spec.channelnames = channels;
     spec.alpha_channel = alpha_channel;
+    // ZIP: 26 MB for the default scene's 196 EXRs; RLE would be 0.15 s faster at twice
+    // the size, none 224 MB.
     spec.attribute("compression", "zip");
     if (!description.empty()) spec.attribute("ImageDescription", description);
     return writeImage(path, spec, OIIO::TypeDesc::FLOAT, data);

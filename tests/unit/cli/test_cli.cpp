@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -144,6 +145,28 @@ TEST_F(Cli, BackendsListsEveryEvaluator) {
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("reference-float"), std::string::npos);
   EXPECT_NE(r.out.find("attenuation-off-ambient"), std::string::npos);
+}
+
+// The progress line is drawn on stderr, so only when stderr is a terminal: `run 2>log`
+// on a terminal leaves no control characters in the log, and `run >file` still shows it.
+// script(1) (util-linux, in every Debian) gives the command a terminal.
+TEST_F(Cli, TheProgressLineIsDrawnOnlyWhenStderrIsATerminal) {
+  if (test::runShell("command -v script >/dev/null 2>&1").code != 0) GTEST_SKIP() << "script(1) is not installed";
+  const std::string run = test::cliCommand("run '" + scene("directional.json") + "' --backends reference-float --no-images");
+  const fs::path log = dir_ / "stderr.log", out = dir_ / "stdout.txt";
+  // stdout the terminal, stderr a file.
+  const CliRun a = test::runShell("script -qec \"" + run + " 2>'" + log.string() + "'\" /dev/null");
+  EXPECT_EQ(a.code, 0) << a.out;
+  std::ifstream in(log, std::ios::binary);
+  const std::string err((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_EQ(err.find('\r'), std::string::npos) << "a carriage return in the redirected stderr";
+  EXPECT_EQ(err.find('\x1b'), std::string::npos) << "an escape sequence in the redirected stderr";
+  EXPECT_NE(a.out.find("overall: pass"), std::string::npos) << "the report went to the terminal: " << a.out;
+  // stdout a file, stderr the terminal: the progress line shows there.
+  const CliRun b = test::runShell("script -qec \"" + run + " >'" + out.string() + "'\" /dev/null");
+  EXPECT_EQ(b.code, 0) << b.out;
+  EXPECT_NE(b.out.find("[1/"), std::string::npos) << "no progress line on the terminal: " << b.out;
+  EXPECT_NE(b.out.find("\x1b[K"), std::string::npos) << b.out;
 }
 
 }  // namespace
