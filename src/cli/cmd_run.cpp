@@ -23,12 +23,13 @@ namespace {
 
 struct RunArgs {
   std::vector<std::string> scenes;
-  std::string out_dir = "glparity-out";
+  std::string out_dir;  // images only when given
   bool no_images = false;
   std::string json_file;
   std::string backends;
   std::string mode = "samples";
   bool quiet = false;
+  bool verbose = false;
   bool gl_errors = false;
   std::vector<std::string> user_glsl;
   unsigned jobs = 0;  // 0: one per CPU
@@ -89,7 +90,7 @@ int runCommand(const RunArgs& a) {
   // cases, in a persistent worker process (gl/common_worker.hpp), unless --no-workers.
   gl::setPersistentWorkers(!a.no_workers);
   opt.jobs = gl::forkSafeThreads(a.jobs ? a.jobs : std::max(1u, std::thread::hardware_concurrency()));
-  const std::string images_dir = a.no_images ? std::string() : a.out_dir;
+  const std::string images_dir = a.no_images ? std::string() : a.out_dir;  // "" without --out
   ImageWriter image_writer(images_dir);
   if (!images_dir.empty()) opt.observer = &image_writer;
   if (!images_dir.empty()) {
@@ -134,9 +135,9 @@ int runCommand(const RunArgs& a) {
     for (const CaseResult& c : cases)
       for (const std::string& w : exclusionWarnings(c)) std::cerr << "glparity: " << c.scene_name << ": " << w << "\n";
   if (!a.quiet) {
-    if (samples_mode) std::cout << formatTextReport(cases);
+    if (samples_mode) std::cout << (a.verbose ? formatTextReport(cases, false) : formatSummaryReport(cases));
     if (mesh_mode) std::cout << (samples_mode ? "\nmesh mode (the real triangles):\n" : "") << formatMeshText(mesh_cases);
-    if (!images_dir.empty()) std::cout << "images: " << images_dir << "/<scene>/<evaluator>/<term>.{png,exr}, error maps <term>.error.{png,exr}\n";
+    if (!images_dir.empty()) std::cout << "images: " << images_dir << " (<scene>/<evaluator>/<term>.png, .exr, .error.png)\n";
     if (!a.json_file.empty()) std::cout << "json: " << a.json_file << "\n";
     char line[256];
     std::snprintf(line, sizeof line,
@@ -144,6 +145,8 @@ int runCommand(const RunArgs& a) {
                   wall_ms, wall_ms > 0 ? 100.0 * gl_ms / wall_ms : 0.0,
                   wall_ms > 0 ? 100.0 * gl_draw_ms / wall_ms : 0.0);
     std::cout << line;
+    // The verdict last (mesh mode's text ends with its own).
+    if (samples_mode) std::cout << "overall: " << overallStatusName(cases) << "\n";
   }
   if (!missing.empty()) {
     for (auto& [id, why] : missing)
@@ -160,9 +163,12 @@ GLP_REGISTER_COMMAND("run", 10, [](CLI::App& app) -> std::function<int()> {
   CLI::App* sub = app.add_subcommand(
       "run", "Check scenes (default: the article's bunny, scenes/default.json) against every evaluator, term by term");
   sub->add_option("scenes", a->scenes, "Scene files (JSON; see docs/scene-format.md)");
-  sub->add_option("--out", a->out_dir, "Directory for images (per evaluator and term: PNG, EXR, error heat maps)")
-      ->capture_default_str();
-  sub->add_flag("--no-images", a->no_images, "Write no images");
+  sub->add_option("--out", a->out_dir,
+                  "Write the images here (per evaluator and term: PNG, EXR, error heat maps); none without it");
+  sub->add_flag("--no-images", a->no_images, "Write no images, even with --out");
+  sub->add_flag("-v,--verbose", a->verbose,
+                "The whole table: every term × evaluator with max_abs, rms, ULPs, 8-bit steps, exclusions, the "
+                "tolerance and the worst pixel, the failures and each evaluator's renderer and times");
   sub->add_option("--json", a->json_file, "Write the machine-readable report here");
   sub->add_option("--backends", a->backends,
                   "Comma-separated evaluator ids or globs (see `glparity backends`); naming one makes its absence exit code 3");

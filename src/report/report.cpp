@@ -150,7 +150,7 @@ std::string errorScaleDescription() {
          " transparent: no sample";
 }
 
-std::string formatTextReport(const std::vector<CaseResult>& cases) {
+std::string formatTextReport(const std::vector<CaseResult>& cases, bool with_verdict) {
   std::ostringstream o;
   o << "glparity: GL 2.1 §2.14.1 lighting, term by term, against a double reference\n";
   o << "tolerance: " << toleranceModelSummary() << "\n";
@@ -202,7 +202,7 @@ std::string formatTextReport(const std::vector<CaseResult>& cases) {
       o << "\n";
     }
   }
-  o << "\noverall: " << overallStatusName(cases) << "\n";
+  if (with_verdict) o << "\noverall: " << overallStatusName(cases) << "\n";
   return o.str();
 }
 

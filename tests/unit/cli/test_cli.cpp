@@ -50,9 +50,9 @@ TEST_F(Cli, PassingRunExitsZeroWithJsonAndImages) {
   if (!haveGl("ff-osmesa-llvmpipe")) GLP_SKIP_WITHOUT_GL(reason_);
   const fs::path json = dir_ / "r.json", out = dir_ / "img";
   CliRun r = glparity("run '" + scene("directional.json") + "' --backends reference-float,ff-osmesa-llvmpipe --json '" +
-                   json.string() + "' --out '" + out.string() + "'");
+                   json.string() + "' --out '" + out.string() + "' --verbose");
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(r.out.find("light0.diffuse"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("light0.diffuse"), std::string::npos) << "--verbose shows every term: " << r.out;
   EXPECT_NE(r.out.find("inside the GL evaluators"), std::string::npos) << r.out;
   std::ifstream f(json);
   nlohmann::json j = nlohmann::json::parse(f);
@@ -87,6 +87,46 @@ TEST_F(Cli, PassingRunExitsZeroWithJsonAndImages) {
     EXPECT_EQ(n.find(".tmp"), std::string::npos) << "temporary file left: " << e.path();
   }
   EXPECT_TRUE(png && exr && err);
+}
+
+// The default report: short, no line over 120 columns, the verdict on the last line;
+// the failing term named with its error against its tolerance; no images without --out.
+TEST_F(Cli, TheDefaultReportIsShortWithTheVerdictLastAndWritesNoImages) {
+  if (!haveGl("ff-osmesa-llvmpipe")) GLP_SKIP_WITHOUT_GL(reason_);
+  auto lines = [](const std::string& text) {
+    std::vector<std::string> v;
+    std::istringstream in(text);
+    for (std::string l; std::getline(in, l);) v.push_back(l);
+    return v;
+  };
+  auto columns = [](const std::string& l) {
+    size_t n = 0;
+    for (unsigned char ch : l) n += (ch & 0xC0) != 0x80;
+    return n;
+  };
+  const std::string run = "cd '" + dir_.string() + "' && " +
+                          test::cliCommand("run --backends 'reference-float,ff-osmesa-llvmpipe,glsl-vertex-*'") + " 2>&1";
+  const CliRun pass = test::runShell(run);
+  ASSERT_EQ(pass.code, 0) << pass.out;
+  const std::vector<std::string> pl = lines(pass.out);
+  ASSERT_FALSE(pl.empty());
+  EXPECT_LE(pl.size(), 40u) << pass.out;
+  for (const std::string& l : pl) EXPECT_LE(columns(l), 120u) << l;
+  EXPECT_EQ(pl.back(), "overall: pass");
+  EXPECT_NE(pass.out.find("default/blinn-23"), std::string::npos) << pass.out;
+  EXPECT_NE(pass.out.find("n/a on default/phong-23"), std::string::npos) << pass.out;
+  size_t entries = 0;
+  for (auto& e : fs::directory_iterator(dir_)) entries += e.path().filename() != "." ? 1 : 0;
+  EXPECT_EQ(entries, 0u) << "a run without --out wrote something into the working directory";
+
+  const CliRun fail = glparity("run '" + scene("attenuation_linear.json") + "' --backends ff-osmesa-llvmpipe,glsl-vertex-llvmpipe+bug-attenuation-off-ambient");
+  EXPECT_EQ(fail.code, 1) << fail.out;
+  const std::vector<std::string> fl = lines(fail.out);
+  ASSERT_FALSE(fl.empty());
+  EXPECT_EQ(fl.back(), "overall: fail");
+  EXPECT_NE(fail.out.find("failing (case, evaluator, term"), std::string::npos) << fail.out;
+  EXPECT_NE(fail.out.find("glsl-vertex-llvmpipe+bug-attenuation-off-ambient light0.ambient"), std::string::npos) << fail.out;
+  for (const std::string& l : fl) EXPECT_LE(columns(l), 120u) << l;
 }
 
 TEST_F(Cli, PlantedBugExitsOneAndNamesTheTerm) {
