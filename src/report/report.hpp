@@ -33,11 +33,11 @@ std::vector<std::string> failureListing(const CaseResult& c, const std::string& 
 std::string formatTextReport(const std::vector<CaseResult>& cases, bool with_verdict = true);
 
 /// The short report `glparity run` prints by default, no line over 120 columns: one line
-/// per case (its result, how many evaluators gave each outcome, and the passing term
-/// that comes closest to its tolerance, as error / tolerance), one line per reason an
-/// evaluator did not run or could not express a case, the failing terms worst first
-/// (at most 15, then how many more), and the exclusion warnings. No verdict line: the
-/// caller prints it last.
+/// per evaluator over all the cases (its verdict, how many cases gave each outcome, its
+/// worst term as error / tolerance and in which case, the known deviations it shows), one
+/// line per reason an evaluator did not run or could not express a case, the failing
+/// terms worst first (at most 15, then how many more), and the exclusion warnings. No
+/// verdict line: the caller prints it last.
 std::string formatSummaryReport(const std::vector<CaseResult>& cases);
 
 /// JSON report. Top level: "status", "scene" (the first case's scene file), "tolerance_model",

@@ -43,19 +43,24 @@ std::string pad(const std::string& s, size_t w) {
   return f + std::string(w + 1 - width(f), ' ');
 }
 
-/// `text` wrapped at kWidth, continuation lines indented by `indent` spaces.
+/// `text` wrapped at kWidth (its leading spaces kept), continuation lines indented by
+/// `indent` spaces; a word longer than a line is cut (fit).
 std::string wrap(const std::string& text, size_t indent) {
-  std::istringstream words(text);
-  std::string word, line, out;
+  const size_t lead = text.find_first_not_of(' ');
+  std::istringstream words(lead == std::string::npos ? std::string() : text.substr(lead));
+  std::string word, out;
+  std::string line(lead == std::string::npos ? 0 : lead, ' ');
+  bool empty = true;
   while (words >> word) {
-    if (!line.empty() && width(line) + 1 + width(word) > kWidth) {
+    if (!empty && width(line) + 1 + width(word) > kWidth) {
       out += line + "\n";
-      line = std::string(indent, ' ') + word;
-    } else {
-      line += (line.empty() || line.back() == ' ' ? "" : " ") + word;
+      line = std::string(indent, ' ');
+      empty = true;
     }
+    line += (empty ? "" : " ") + word;
+    empty = false;
   }
-  return out + line + "\n";
+  return out + fit(line, kWidth) + "\n";
 }
 
 /// How much of its tolerance a compared term uses: max over its channels of
@@ -69,12 +74,19 @@ double toleranceUsed(const TermComparison& r) {
   return u;
 }
 
-std::string countsText(const CaseResult& c) {
-  std::map<Outcome, size_t> n;
-  for (const BackendStatus& b : c.backends) ++n[b.status];
+/// "2 pass, 1 n/a": how many cases gave each outcome.
+std::string countsText(const std::map<Outcome, size_t>& n) {
   std::string s;
   for (auto [o, k] : n) s += (s.empty() ? "" : ", ") + std::to_string(k) + " " + outcomeName(o);
   return s;
+}
+
+/// An evaluator's verdict over the cases: fail (or crash, timeout) if any case gave it,
+/// else deviation, else pass if any passed, else skip / n/a.
+Outcome evaluatorVerdict(const std::map<Outcome, size_t>& n) {
+  for (Outcome o : {Outcome::Crash, Outcome::Timeout, Outcome::Fail, Outcome::Deviation, Outcome::Pass, Outcome::Skip})
+    if (n.count(o)) return o;
+  return Outcome::NotApplicable;
 }
 
 }  // namespace
@@ -83,24 +95,50 @@ std::string formatSummaryReport(const std::vector<CaseResult>& cases) {
   std::ostringstream o;
   o << "glparity: GL 2.1 §2.14.1 lighting, term by term, against a double reference "
        "(--verbose: every term × evaluator)\n\n";
-  size_t name_w = 4;
-  for (const CaseResult& c : cases) name_w = std::max(name_w, width(c.scene_name));
-  name_w = std::min<size_t>(name_w, 36);
-  o << pad("case", name_w) << pad("samples", 7) << pad("result", 9) << pad("evaluators", 24)
-    << "closest to its tolerance (error / tolerance)\n";
-  for (const CaseResult& c : cases) {
-    const TermComparison* closest = nullptr;
+  // One line per evaluator, over every case.
+  struct Row {
+    std::string id;
+    std::map<Outcome, size_t> cases;
+    const TermComparison* worst = nullptr;
+    const CaseResult* worst_case = nullptr;
     double used = -1;
-    for (const TermComparison& r : c.results)
-      if (r.status == Outcome::Pass && toleranceUsed(r) > used) {
-        used = toleranceUsed(r);
-        closest = &r;
+    std::vector<std::string> deviations;
+  };
+  std::vector<Row> rows;
+  auto rowOf = [&](const std::string& id) -> Row& {
+    for (Row& r : rows)
+      if (r.id == id) return r;
+    rows.push_back(Row{id, {}, nullptr, nullptr, -1, {}});
+    return rows.back();
+  };
+  for (const CaseResult& c : cases) {
+    for (const BackendStatus& b : c.backends) ++rowOf(b.id).cases[b.status];
+    for (const TermComparison& r : c.results) {
+      if (!wasCompared(r.status)) continue;
+      Row& row = rowOf(r.backend);
+      const double u = toleranceUsed(r);
+      if (u > row.used) {
+        row.used = u;
+        row.worst = &r;
+        row.worst_case = &c;
       }
-    std::string line = pad(c.scene_name, name_w);
-    const std::string samples = std::to_string(c.samples);
-    line += std::string(samples.size() < 7 ? 7 - samples.size() : 0, ' ') + samples + " ";
-    line += pad(caseStatusName(c), 9) + pad(countsText(c), 24);
-    line += closest ? closest->backend + " " + closest->term.label() + " " + num(used, "%.2g") : "-";
+      if (!r.deviation.empty() && std::find(row.deviations.begin(), row.deviations.end(), r.deviation) == row.deviations.end())
+        row.deviations.push_back(r.deviation);
+    }
+  }
+  size_t id_w = 9;
+  for (const Row& r : rows) id_w = std::max(id_w, width(r.id));
+  id_w = std::min<size_t>(id_w, 52);
+  o << cases.size() << (cases.size() == 1 ? " case" : " cases") << ", " << rows.size() << " evaluators\n";
+  o << pad("evaluator", id_w) << pad("result", 9) << pad("cases", 18) << "worst term: error / tolerance"
+    << (cases.size() > 1 ? " (case)" : "") << "\n";
+  for (const Row& r : rows) {
+    std::string line = pad(r.id, id_w) + pad(outcomeName(evaluatorVerdict(r.cases)), 9) + pad(countsText(r.cases), 18);
+    if (r.worst)
+      line += r.worst->term.label() + " " + num(r.used, "%.2g") + (cases.size() > 1 ? " (" + r.worst_case->scene_name + ")" : "");
+    else
+      line += "-";
+    for (const std::string& d : r.deviations) line += "; deviation " + d;
     o << fit(line, kWidth) << "\n";
   }
 
@@ -147,7 +185,7 @@ std::string formatSummaryReport(const std::vector<CaseResult>& cases) {
     else
       line += r.reason;
     if (!r.deviation.empty()) line += " [known deviation " + r.deviation + "]";
-    o << fit(line, kWidth) << "\n";
+    o << wrap(line, 4);
   }
   if (failing.size() > kMaxFailureLines)
     o << "  ... and " << failing.size() - kMaxFailureLines << " more (--verbose, or --json)\n";

@@ -113,7 +113,12 @@ TEST_F(Cli, TheDefaultReportIsShortWithTheVerdictLastAndWritesNoImages) {
   EXPECT_LE(pl.size(), 40u) << pass.out;
   for (const std::string& l : pl) EXPECT_LE(columns(l), 120u) << l;
   EXPECT_EQ(pl.back(), "overall: pass");
-  EXPECT_NE(pass.out.find("default/blinn-23"), std::string::npos) << pass.out;
+  // One line per evaluator over the three cases: verdict, cases per outcome, worst term.
+  bool ff_line = false;
+  for (const std::string& l : pl)
+    ff_line = ff_line || (l.rfind("ff-osmesa-llvmpipe ", 0) == 0 && l.find(" pass ") != std::string::npos &&
+                          l.find("2 pass, 1 n/a") != std::string::npos && l.find("light0.") != std::string::npos);
+  EXPECT_TRUE(ff_line) << pass.out;
   EXPECT_NE(pass.out.find("n/a on default/phong-23"), std::string::npos) << pass.out;
   size_t entries = 0;
   for (auto& e : fs::directory_iterator(dir_)) entries += e.path().filename() != "." ? 1 : 0;
