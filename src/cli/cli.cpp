@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -113,6 +114,14 @@ void checkOutputDir(const std::string& path, const std::string& option) {
 }
 
 bool progressToTerminal() { return ::isatty(STDERR_FILENO) == 1; }
+
+bool useColor(const std::string& mode) {
+  if (mode == "always") return true;
+  if (mode == "never") return false;
+  const char* no_color = std::getenv("NO_COLOR");
+  const char* term = std::getenv("TERM");
+  return ::isatty(STDOUT_FILENO) == 1 && !(no_color && *no_color) && !(term && std::string(term) == "dumb");
+}
 
 std::vector<std::string> splitList(const std::string& s) {
   std::vector<std::string> v;

@@ -101,6 +101,10 @@ void checkOutputDir(const std::string& path, const std::string& option);
 /// `run 2> log` writes no control characters into the log).
 bool progressToTerminal();
 
+/// --color: "always" yes, "never" no, "auto" when stdout is a terminal, NO_COLOR is unset
+/// or empty (no-color.org) and TERM is not "dumb".
+bool useColor(const std::string& mode);
+
 /// Splits "a,b,c" (empty items dropped).
 std::vector<std::string> splitList(const std::string& s);
 

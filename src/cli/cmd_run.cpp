@@ -30,6 +30,7 @@ struct RunArgs {
   std::string mode = "samples";
   bool quiet = false;
   bool verbose = false;
+  std::string color = "auto";
   bool gl_errors = false;
   std::vector<std::string> user_glsl;
   unsigned jobs = 0;  // 0: one per CPU
@@ -135,7 +136,8 @@ int runCommand(const RunArgs& a) {
     for (const CaseResult& c : cases)
       for (const std::string& w : exclusionWarnings(c)) std::cerr << "glparity: " << c.scene_name << ": " << w << "\n";
   if (!a.quiet) {
-    if (samples_mode) std::cout << (a.verbose ? formatTextReport(cases, false) : formatSummaryReport(cases));
+    const bool color = useColor(a.color);
+    if (samples_mode) std::cout << (a.verbose ? formatTextReport(cases, false) : formatSummaryReport(cases, color));
     if (mesh_mode) std::cout << (samples_mode ? "\nmesh mode (the real triangles):\n" : "") << formatMeshText(mesh_cases);
     if (!images_dir.empty()) std::cout << "images: " << images_dir << " (<scene>/<evaluator>/<term>.png, .exr, .error.png)\n";
     if (!a.json_file.empty()) std::cout << "json: " << a.json_file << "\n";
@@ -146,7 +148,8 @@ int runCommand(const RunArgs& a) {
                   wall_ms > 0 ? 100.0 * gl_draw_ms / wall_ms : 0.0);
     std::cout << line;
     // The verdict last (mesh mode's text ends with its own).
-    if (samples_mode) std::cout << "overall: " << overallStatusName(cases) << "\n";
+    if (samples_mode)
+      std::cout << "overall: " << colorOutcome(overallOutcome(cases), overallStatusName(cases), color) << "\n";
   }
   if (!missing.empty()) {
     for (auto& [id, why] : missing)
@@ -166,6 +169,10 @@ GLP_REGISTER_COMMAND("run", 10, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--out", a->out_dir,
                   "Write the images here (per evaluator and term: PNG, EXR, error heat maps); none without it");
   sub->add_flag("--no-images", a->no_images, "Write no images, even with --out");
+  sub->add_option("--color", a->color,
+                  "Verdicts in colour: auto (when stdout is a terminal and NO_COLOR is unset), always, never")
+      ->check(CLI::IsMember({"auto", "always", "never"}))
+      ->capture_default_str();
   sub->add_flag("-v,--verbose", a->verbose,
                 "The whole table: every term × evaluator with max_abs, rms, ULPs, 8-bit steps, exclusions, the "
                 "tolerance and the worst pixel, the failures and each evaluator's renderer and times");

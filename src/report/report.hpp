@@ -37,8 +37,13 @@ std::string formatTextReport(const std::vector<CaseResult>& cases, bool with_ver
 /// worst term as error / tolerance and in which case, the known deviations it shows), one
 /// line per reason an evaluator did not run or could not express a case, the failing
 /// terms worst first (at most 15, then how many more), and the exclusion warnings. No
-/// verdict line: the caller prints it last.
-std::string formatSummaryReport(const std::vector<CaseResult>& cases);
+/// verdict line: the caller prints it last. `color`: each evaluator's verdict in ANSI
+/// colour (colorOutcome).
+std::string formatSummaryReport(const std::vector<CaseResult>& cases, bool color = false);
+
+/// `text` in the ANSI colour of outcome `o` (pass green, fail/crash/timeout bold red,
+/// deviation magenta, skip and n/a yellow) when `color`, else `text` itself.
+std::string colorOutcome(Outcome o, const std::string& text, bool color);
 
 /// JSON report. Top level: "status", "scene" (the first case's scene file), "tolerance_model",
 /// "error_scale", "warnings" (exclusionWarnings, prefixed "<scene>: "), "cases" (one per case:

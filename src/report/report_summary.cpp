@@ -91,7 +91,16 @@ Outcome evaluatorVerdict(const std::map<Outcome, size_t>& n) {
 
 }  // namespace
 
-std::string formatSummaryReport(const std::vector<CaseResult>& cases) {
+std::string colorOutcome(Outcome o, const std::string& text, bool color) {
+  if (!color) return text;
+  const char* code = o == Outcome::Pass                                   ? "32"    // green
+                     : isFailure(o)                                       ? "1;31"  // bold red
+                     : o == Outcome::Deviation                            ? "35"    // magenta
+                                                                          : "33";   // yellow: skip, n/a
+  return std::string("\x1b[") + code + "m" + text + "\x1b[0m";
+}
+
+std::string formatSummaryReport(const std::vector<CaseResult>& cases, bool color) {
   std::ostringstream o;
   o << "glparity: GL 2.1 §2.14.1 lighting, term by term, against a double reference "
        "(--verbose: every term × evaluator)\n\n";
@@ -133,13 +142,20 @@ std::string formatSummaryReport(const std::vector<CaseResult>& cases) {
   o << pad("evaluator", id_w) << pad("result", 9) << pad("cases", 18) << "worst term: error / tolerance"
     << (cases.size() > 1 ? " (case)" : "") << "\n";
   for (const Row& r : rows) {
-    std::string line = pad(r.id, id_w) + pad(outcomeName(evaluatorVerdict(r.cases)), 9) + pad(countsText(r.cases), 18);
+    const Outcome verdict = evaluatorVerdict(r.cases);
+    const std::string name = outcomeName(verdict);
+    std::string line = pad(r.id, id_w) + name + std::string(9 + 1 - name.size(), ' ') + pad(countsText(r.cases), 18);
     if (r.worst)
       line += r.worst->term.label() + " " + num(r.used, "%.2g") + (cases.size() > 1 ? " (" + r.worst_case->scene_name + ")" : "");
     else
       line += "-";
     for (const std::string& d : r.deviations) line += "; deviation " + d;
-    o << fit(line, kWidth) << "\n";
+    line = fit(line, kWidth);
+    // The colour goes around the verdict after the line is laid out (escapes have no width).
+    const size_t at = pad(r.id, id_w).size();
+    if (color && line.compare(at, name.size(), name) == 0)
+      line = line.substr(0, at) + colorOutcome(verdict, name, true) + line.substr(at + name.size());
+    o << line << "\n";
   }
 
   // What did not run, or could not express the scene: one line per reason.

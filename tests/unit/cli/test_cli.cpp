@@ -134,6 +134,28 @@ TEST_F(Cli, TheDefaultReportIsShortWithTheVerdictLastAndWritesNoImages) {
   for (const std::string& l : fl) EXPECT_LE(columns(l), 120u) << l;
 }
 
+// Colour: --color always and never as asked; auto only on a terminal, and not with
+// NO_COLOR set (script(1) gives the command a terminal).
+TEST_F(Cli, VerdictsAreColouredWhenAskedOrOnATerminalWithoutNoColor) {
+  const std::string run = "run '" + scene("directional.json") + "' --backends reference-float --no-images";
+  const CliRun always = glparity(run + " --color always");
+  EXPECT_EQ(always.code, 0) << always.out;
+  EXPECT_NE(always.out.find("\x1b[32mpass\x1b[0m"), std::string::npos) << always.out;
+  EXPECT_NE(always.out.find("overall: \x1b[32mpass\x1b[0m"), std::string::npos) << always.out;
+  for (const std::string& mode : {std::string(" --color never"), std::string()}) {
+    const CliRun plain = glparity(run + mode);  // a pipe: auto is off
+    EXPECT_EQ(plain.code, 0) << plain.out;
+    EXPECT_EQ(plain.out.find('\x1b'), std::string::npos) << mode << ": " << plain.out;
+  }
+  if (test::runShell("command -v script >/dev/null 2>&1").code != 0) GTEST_SKIP() << "script(1) is not installed";
+  const std::string cmd = test::cliCommand(run + " 2>/dev/null");
+  const CliRun tty = test::runShell("script -qec \"" + cmd + "\" /dev/null");
+  EXPECT_NE(tty.out.find("\x1b[32mpass"), std::string::npos) << "auto on a terminal: " << tty.out;
+  const CliRun no_color = test::runShell("NO_COLOR=1 script -qec \"" + cmd + "\" /dev/null");
+  EXPECT_EQ(no_color.out.find("\x1b[32m"), std::string::npos) << "NO_COLOR on a terminal: " << no_color.out;
+  EXPECT_NE(no_color.out.find("overall: pass"), std::string::npos) << no_color.out;
+}
+
 TEST_F(Cli, PlantedBugExitsOneAndNamesTheTerm) {
   if (!haveGl("glsl-vertex-llvmpipe")) GLP_SKIP_WITHOUT_GL(reason_);
   const fs::path json = dir_ / "r.json";
@@ -197,7 +219,8 @@ TEST_F(Cli, BackendsListsEveryEvaluator) {
 // script(1) (util-linux, in every Debian) gives the command a terminal.
 TEST_F(Cli, TheProgressLineIsDrawnOnlyWhenStderrIsATerminal) {
   if (test::runShell("command -v script >/dev/null 2>&1").code != 0) GTEST_SKIP() << "script(1) is not installed";
-  const std::string run = test::cliCommand("run '" + scene("directional.json") + "' --backends reference-float --no-images");
+  const std::string run =
+      test::cliCommand("run '" + scene("directional.json") + "' --backends reference-float --no-images --color never");
   const fs::path log = dir_ / "stderr.log", out = dir_ / "stdout.txt";
   // stdout the terminal, stderr a file.
   const CliRun a = test::runShell("script -qec \"" + run + " 2>'" + log.string() + "'\" /dev/null");
