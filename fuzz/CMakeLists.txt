@@ -43,6 +43,7 @@ add_library(glparity_fuzz_code STATIC
   ${GLP_ROOT}/src/core/scene_json.cpp
   ${GLP_ROOT}/src/core/scene_lighting.cpp
   ${GLP_ROOT}/src/core/scene_mesh.cpp
+  ${GLP_ROOT}/src/core/data_dir.cpp
   ${GLP_ROOT}/src/core/mesh_io.cpp)
 target_include_directories(glparity_fuzz_code PUBLIC ${GLP_ROOT} ${GLP_ROOT}/src)
 target_link_libraries(glparity_fuzz_code PUBLIC glm::glm nlohmann_json::nlohmann_json Threads::Threads)

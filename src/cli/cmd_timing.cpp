@@ -18,10 +18,14 @@ namespace fs = std::filesystem;
 struct TimingArgs {
   std::vector<std::string> scenes;
   std::string csv, json, plot = "glparity-timing.png";
-  bool no_plot = false, quiet = false, cold = false;
-  std::string sizes = "64,128,256,512,1024", levels = "2,4,8,16,32,64";
+  bool no_plot = false, quiet = false, cold = false, full = false;
+  std::string sizes, levels;  // "" = the default of the mode (quick: none; --full: the lists below)
   timing::TimingOptions o;
 };
+
+/// The sweeps of --full: image sizes and sphere tessellation levels.
+constexpr const char* kFullSizes = "64,128,256,512,1024";
+constexpr const char* kFullLevels = "2,4,8,16,32,64";
 
 std::vector<int> intList(const std::string& s, const std::string& option) {
   std::vector<int> v;
@@ -62,8 +66,9 @@ int timingCommand(TimingArgs& a) {
   std::vector<std::string> paths = a.scenes;
   if (paths.empty()) paths.push_back(defaultScenePath());
   const std::vector<Scene> scenes = loadScenes(paths);
-  a.o.sizes = intList(a.sizes, "--sizes");
-  a.o.levels = intList(a.levels, "--levels");
+  // Quick by default: the evaluators on the scene at its own size. --full adds the sweeps.
+  a.o.sizes = intList(!a.sizes.empty() ? a.sizes : a.full ? kFullSizes : "none", "--sizes");
+  a.o.levels = intList(!a.levels.empty() ? a.levels : a.full ? kFullLevels : "none", "--levels");
   if (!a.no_plot && fs::path(a.plot).extension() != ".png")
     throw InputError("--plot", a.plot, "the plot is written as PNG: give a file ending in .png");
 
@@ -128,7 +133,8 @@ GLP_REGISTER_COMMAND("timing", 40, [](CLI::App& app) -> std::function<int()> {
   auto a = std::make_shared<TimingArgs>();
   CLI::App* sub = app.add_subcommand(
       "timing", "Every evaluator and variant on a scene: error against the double reference and run time "
-                "(median per frame, setup apart), as a table, CSV, JSON and an error/time plot");
+                "(median per frame, setup apart), as a table, CSV, JSON and an error/time plot. Quick by default "
+                "(the scene at its own size); --full adds the image-size and mesh-mode sweeps");
   sub->add_option("scenes", a->scenes, "Scene files (default: scenes/default.json)");
   sub->add_option("--csv", a->csv, "Write one CSV row per case x variant x term");
   sub->add_option("--json", a->json, "Write the machine-readable report");
@@ -144,9 +150,16 @@ GLP_REGISTER_COMMAND("timing", 40, [](CLI::App& app) -> std::function<int()> {
                   "Variants to measure: ids or globs, comma-separated (reference-float, reference-double, "
                   "reference-double-1thread, reference-long-double, and the GL ids of `glparity backends` plus "
                   "glsl-vertex-uber-llvmpipe, glsl-fragment-uber-llvmpipe); default all");
-  sub->add_option("--sizes", a->sizes, "Image-size sweep: square sizes, comma-separated, or none")->capture_default_str();
+  sub->add_flag("--full", a->full,
+                std::string("Also the image-size sweep (sizes ") + kFullSizes + ") and the mesh-mode sweep (levels " +
+                    kFullLevels + "): about 8 minutes on a 2-core machine, against under a minute without");
+  sub->add_option("--sizes", a->sizes,
+                  std::string("Image-size sweep: square sizes, comma-separated, or none (default: none; --full: ") +
+                      kFullSizes + ")");
   sub->add_option("--size-backends", a->o.size_backends, "Variants in the image-size sweep (default: all measured)");
-  sub->add_option("--levels", a->levels, "Mesh-mode sweep: sphere tessellation levels, or none")->capture_default_str();
+  sub->add_option("--levels", a->levels,
+                  std::string("Mesh-mode sweep: sphere tessellation levels, or none (default: none; --full: ") +
+                      kFullLevels + ")");
   sub->add_option("--mesh-backends", a->o.mesh_backends, "Evaluators in the mesh-mode sweep")->capture_default_str();
   sub->add_option("--sweep-case", a->o.sweep_case,
                   "The case the sweeps run on (default: the first case every evaluator can express)");
