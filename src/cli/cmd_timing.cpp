@@ -152,7 +152,7 @@ GLP_REGISTER_COMMAND("timing", 40, [](CLI::App& app) -> std::function<int()> {
                   "glsl-vertex-uber-llvmpipe, glsl-fragment-uber-llvmpipe); default all");
   sub->add_flag("--full", a->full,
                 std::string("Also the image-size sweep (sizes ") + kFullSizes + ") and the mesh-mode sweep (levels " +
-                    kFullLevels + "): minutes, where the default takes about 20 s on a 2-core machine");
+                    kFullLevels + "): about 2 minutes on a 2-core machine, where the default takes about 20 s");
   sub->add_option("--sizes", a->sizes,
                   std::string("Image-size sweep: square sizes, comma-separated, or none (default: none; --full: ") +
                       kFullSizes + ")");
