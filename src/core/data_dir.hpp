@@ -14,4 +14,9 @@ namespace glp {
 /// Returns "" when none holds scenes/default.json and GLP_DATA_DIR is unset.
 std::string dataDir();
 
+/// The folder of the running executable (/proc/self/exe), "" when it cannot be read.
+/// What the install layout is found relative to (the data here, the image module in
+/// report/image_module.hpp).
+std::string executableDir();
+
 }  // namespace glp

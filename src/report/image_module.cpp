@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <mutex>
 
+#include "core/data_dir.hpp"
 #include "core/errors.hpp"
 
 #ifndef GLP_IMAGE_MODULE_NAME
@@ -31,11 +32,9 @@ std::vector<fs::path> candidates() {
     r.emplace_back(env);
     return r;  // named explicitly: only there
   }
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    r.push_back(exe.parent_path() / GLP_IMAGE_MODULE_INSTALL_REL / GLP_IMAGE_MODULE_NAME);
-    r.push_back(exe.parent_path() / GLP_IMAGE_MODULE_NAME);
+  if (const std::string exe_dir = executableDir(); !exe_dir.empty()) {
+    r.push_back(fs::path(exe_dir) / GLP_IMAGE_MODULE_INSTALL_REL / GLP_IMAGE_MODULE_NAME);
+    r.push_back(fs::path(exe_dir) / GLP_IMAGE_MODULE_NAME);
   }
 #ifdef GLP_IMAGE_MODULE_BUILD_PATH
   r.emplace_back(GLP_IMAGE_MODULE_BUILD_PATH);
