@@ -8,6 +8,7 @@
 
 #include "cli/cli.hpp"
 #include "core/errors.hpp"
+#include "report/report.hpp"
 #include "tools/timing/timing.hpp"
 
 namespace glp::cli {
@@ -87,30 +88,33 @@ int timingCommand(TimingArgs& a) {
   if (progress) std::fprintf(stderr, "\r\x1b[K");
 
   if (!a.csv.empty()) writeFileAtomic(a.csv, timing::timingCsv(report));
-  if (!a.json.empty()) writeFileAtomic(a.json, timing::timingJson(report).dump(2) + "\n");
+  if (!a.json.empty()) {
+    nlohmann::json j = timing::timingJson(report);
+    putProvenance(j, timing::kTimingJsonSchemaVersion);
+    writeFileAtomic(a.json, j.dump(2) + "\n");
+  }
   std::vector<std::string> written;
   std::string no_plot_reason;
   if (!a.no_plot) {
     if (auto why = timing::gnuplotUnavailable()) {
       no_plot_reason = *why;
     } else {
-      for (const timing::CaseTiming& c : report.cases) {
-        const std::string png = perCase(a.plot, c.scene, report.cases.size());
-        if (fs::path(png).has_parent_path()) {
-          std::error_code ec;
-          fs::create_directories(fs::path(png).parent_path(), ec);
-          if (ec) throw InputError(png, "", "cannot create the directory " + fs::path(png).parent_path().string() + ": " + ec.message());
-        }
-        const std::string tmp = png + ".tmp." + std::to_string(::getpid()) + ".png";
-        plot(timing::errorTimePlotScript(c, report.machine, tmp), tmp, png);
-        written.push_back(png);
-        const std::string sizes_png = perCase(a.plot, c.scene, report.cases.size(), "-sizes");
-        const std::string sizes_tmp = sizes_png + ".tmp." + std::to_string(::getpid()) + ".png";
-        const std::string script = timing::sizePlotScript(c, report.machine, sizes_tmp);
-        if (!script.empty()) {
-          plot(script, sizes_tmp, sizes_png);
-          written.push_back(sizes_png);
-        }
+      // One image of every case (stacked panels), named as --plot says.
+      const std::string png = a.plot;
+      if (fs::path(png).has_parent_path()) {
+        std::error_code ec;
+        fs::create_directories(fs::path(png).parent_path(), ec);
+        if (ec) throw InputError(png, "", "cannot create the directory " + fs::path(png).parent_path().string() + ": " + ec.message());
+      }
+      const std::string tmp = png + ".tmp." + std::to_string(::getpid()) + ".png";
+      plot(timing::errorTimePlotScript(report.cases, report.machine, tmp), tmp, png);
+      written.push_back(png);
+      const std::string sizes_png = perCase(a.plot, "", 1, "-sizes");
+      const std::string sizes_tmp = sizes_png + ".tmp." + std::to_string(::getpid()) + ".png";
+      const std::string script = timing::sizePlotScript(report.cases, report.machine, sizes_tmp);
+      if (!script.empty()) {
+        plot(script, sizes_tmp, sizes_png);
+        written.push_back(sizes_png);
       }
     }
   }
@@ -139,8 +143,8 @@ GLP_REGISTER_COMMAND("timing", 40, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--csv", a->csv, "Write one CSV row per case x variant x term");
   sub->add_option("--json", a->json, "Write the machine-readable report");
   sub->add_option("--plot", a->plot,
-                  "PNG of error against per-frame time (gnuplot; one file per case: FILE-<case>.png when "
-                  "there are several; the image-size sweep goes to FILE[-<case>]-sizes.png)")
+                  "PNG of error against per-frame time (gnuplot; one panel per case, all in FILE; with --full "
+                  "the image-size sweep goes to FILE's stem + -sizes.png)")
       ->capture_default_str();
   sub->add_flag("--no-plot", a->no_plot, "Write no plot");
   sub->add_option("--repeats", a->o.repeats, "Timed frames per variant (the median is reported)")->capture_default_str();

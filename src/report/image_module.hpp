@@ -23,7 +23,7 @@
 namespace glp::imageio {
 
 /// Bumped whenever the interface below changes; the loader refuses another module.
-inline constexpr int kModuleAbi = 1;
+inline constexpr int kModuleAbi = 2;
 
 /// An image read back as float (8-bit codes as code/255), channel-interleaved, top row first.
 struct ImageData {
@@ -45,8 +45,9 @@ class Surface {
                            std::array<float, 3> rgb) = 0;
   /// The width of `text` at `size`, or -1 when the font cannot measure it.
   virtual int textWidth(const std::string& text, int size, const std::string& font) const = 0;
-  /// Writes the surface as an 8-bit file (format from the extension); "" or the error.
-  virtual std::string write8(const std::string& path) const = 0;
+  /// Writes the surface as an 8-bit file (format from the extension), with an
+  /// ImageDescription when not ""; "" or the error.
+  virtual std::string write8(const std::string& path, const std::string& description) const = 0;
 };
 
 /// What the module does. Every function returns "" on success or the reason it failed.
@@ -61,6 +62,9 @@ class Module {
                                int alpha_channel, const float* data, const std::string& description) const = 0;
   virtual std::string read(const std::string& path, ImageData& out) const = 0;
   virtual std::unique_ptr<Surface> surface(int w, int h, std::array<float, 3> background) const = 0;
+  /// OpenImageIO's colour map `map` ("magma", "inferno", "viridis", ...; ImageBufAlgo::
+  /// color_map) at the n values `t` in [0,1]: 3 floats per value into `rgb`.
+  virtual std::string colorMap(const std::string& map, const float* t, size_t n, float* rgb) const = 0;
 };
 
 /// The module, loaded on the first call (thread-safe). Throws InputError naming the

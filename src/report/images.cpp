@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "report/heat_map.hpp"
 #include "report/image_module.hpp"
 #include "report/report.hpp"
 
@@ -18,10 +19,6 @@ namespace glp {
 namespace {
 
 namespace fs = std::filesystem;
-
-/// Colours of the heat map outside the error scale (errorScaleDescription()).
-constexpr std::array<float, 3> kNonFiniteColor{1.f, 0.f, 1.f};  // magenta: NaN/Inf
-constexpr std::array<float, 3> kExcludedColor{0.f, 0.f, 1.f};   // blue: ambiguous / undefined
 
 /// Row of GL pixel row `py` in an upright image (GL row 0 is the bottom).
 inline int imageRow(int py, int height) { return height - 1 - py; }
@@ -112,6 +109,38 @@ void writeValueImages(const fs::path& dir, const std::string& label, const Sampl
   written.push_back(exr_path.string());
 }
 
+/// What a heat-map pixel shows.
+enum class HeatPixel : uint8_t { NoSample, Error, NonFinite, Excluded };
+
+/// The heat map of one term (heat_map.hpp heatMapLayout): the map upscaled with nearest
+/// neighbour on an opaque background, its colour bar below, as an 8-bit RGB PNG.
+void writeHeatMap(const fs::path& path, int w, int h, const std::vector<HeatPixel>& kind,
+                  const std::vector<double>& e, const std::vector<std::string>& caption,
+                  const std::string& description) {
+  const HeatMapLayout l = heatMapLayout(w, h);
+  const std::vector<HeatRgb> colours = heatColors(e);
+  const int sw = w * l.scale, sh = h * l.scale;
+  std::vector<float> map(3 * static_cast<size_t>(sw) * static_cast<size_t>(sh));
+  for (int y = 0; y < sh; ++y)
+    for (int x = 0; x < sw; ++x) {
+      const size_t p = static_cast<size_t>(y / l.scale) * static_cast<size_t>(w) + static_cast<size_t>(x / l.scale);
+      const HeatRgb c = kind[p] == HeatPixel::NoSample    ? kHeatNoSample
+                        : kind[p] == HeatPixel::NonFinite ? kHeatNonFinite
+                        : kind[p] == HeatPixel::Excluded  ? kHeatExcluded
+                                                          : colours[p];
+      float* out = &map[3 * (static_cast<size_t>(y) * static_cast<size_t>(sw) + static_cast<size_t>(x))];
+      for (int k = 0; k < 3; ++k) out[k] = c[static_cast<size_t>(k)];
+    }
+  const std::string font = labelFont();
+  writeAtomically(path, [&](const imageio::Module& m, const std::string& tmp) {
+    const std::unique_ptr<imageio::Surface> s = m.surface(l.width, l.height, kHeatBackground);
+    s->paste(l.image_x, l.image_y, sw, sh, map.data());
+    const int margin = l.image_y;
+    drawHeatScale(*s, margin, l.bar_y, l.width - 2 * margin, font, caption);
+    return s->write8(tmp, description);
+  });
+}
+
 void checkDims(const SampleSet& s) {
   if (s.width <= 0 || s.height <= 0)
     throw std::invalid_argument("images: sample set has no image size");
@@ -134,14 +163,6 @@ std::string sanitizeName(const std::string& name) {
 
 std::string caseImageDir(const std::string& dir, const Scene& scene) {
   return (fs::path(dir) / sanitizeName(scene.name)).string();
-}
-
-std::array<float, 3> heatColor(double e) {
-  if (std::isnan(e)) return kNonFiniteColor;
-  if (!(e > 0)) return {0.f, 0.f, 0.f};
-  if (e <= 1) return {static_cast<float>(e), static_cast<float>(e), 0.f};
-  if (e >= 10) return {1.f, 0.f, 0.f};
-  return {1.f, static_cast<float>(1 - std::log10(e)), 0.f};
 }
 
 std::vector<std::string> writeReferenceImages(const std::string& dir, const Scene& scene,
@@ -186,7 +207,8 @@ std::vector<std::string> writeEvaluatorImages(const std::string& dir, const Scen
 
     const ToleranceInfo& ti = tol.terms[t];
     const std::vector<uint8_t>& amb = tol.ambiguous[t];
-    std::vector<uint8_t> heat(4 * npix, 0);
+    std::vector<HeatPixel> kind(npix, HeatPixel::NoSample);
+    std::vector<double> heat_e(npix, 0.0);
     std::vector<float> err(4 * npix, 0.f);
     for (size_t i = 0; i < n; ++i) {
       if (!inImage(samples, i)) continue;
@@ -205,17 +227,17 @@ std::vector<std::string> writeEvaluatorImages(const std::string& dir, const Scen
         e = std::max(e, ec);
       }
       err[4 * p + 3] = 1.f;
-      std::array<float, 3> col;
-      if (!ref_finite) col = kExcludedColor;                   // unspecified: excluded
-      else if (!val_finite) col = kNonFiniteColor;             // NaN/Inf where the reference is finite
-      else if (i < amb.size() && amb[i]) col = kExcludedColor; // near a step: excluded
-      else col = heatColor(e);
-      for (int c = 0; c < 3; ++c) heat[4 * p + c] = to8(col[c]);
-      heat[4 * p + 3] = 255;
+      if (!ref_finite) kind[p] = HeatPixel::Excluded;                    // unspecified: excluded
+      else if (!val_finite) kind[p] = HeatPixel::NonFinite;              // NaN/Inf where the reference is finite
+      else if (i < amb.size() && amb[i]) kind[p] = HeatPixel::Excluded;  // near a step: excluded
+      else kind[p] = HeatPixel::Error;
+      heat_e[p] = e;
     }
     const fs::path heat_path = dir_out / (label + ".error.png");
     const fs::path err_path = dir_out / (label + ".error.exr");
-    writePng8(heat_path, w, h, heat, scale);
+    writeHeatMap(heat_path, w, h, kind, heat_e,
+                 {ev.terms[t].label() + ": error against the reference, largest of RGB", "evaluator " + backend_id},
+                 scale);
     written.push_back(heat_path.string());
     writeExr(err_path, w, h, {"R", "G", "B", "mask"}, -1, err,
              "glparity " + label + " |" + backend_id + " - reference| per RGB, mask = 1 where a sample is");

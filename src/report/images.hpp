@@ -3,7 +3,8 @@
 //
 // Layout: DIR/<sanitized scene name>/<backend>/<term label>.png   8-bit, clamped, for viewing
 //                                              <term label>.exr   float RGBA, unclamped, exact
-//                                              <term label>.error.png  heat map (errorScaleDescription())
+//                                              <term label>.error.png  heat map with its colour bar
+//                                                  (heat_map.hpp, errorScaleDescription())
 //                                              <term label>.error.exr  float |value − reference| per RGB
 // The reference is written as backend "reference" (values only). Images are upright:
 // GL's row 0 (bottom) is the last image row. Pixels without a sample are transparent
@@ -25,10 +26,6 @@ std::string sanitizeName(const std::string& name);
 
 /// DIR/<sanitized scene name>.
 std::string caseImageDir(const std::string& dir, const Scene& scene);
-
-/// The colour of the heat map for e = error / tolerance (RGB in [0,1]): black at 0,
-/// linear to yellow at 1, log10 to red at 10 and beyond.
-std::array<float, 3> heatColor(double e);
 
 /// Writes the reference's value images. Returns the paths written. Throws InputError
 /// (naming the path) when a directory or file cannot be written.

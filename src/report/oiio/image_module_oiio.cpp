@@ -46,10 +46,13 @@ class OiioSurface final : public Surface {
     const OIIO::ROI r = OIIO::ImageBufAlgo::text_size(t, size, font);
     return r.defined() ? r.width() : -1;
   }
-  std::string write8(const std::string& path) const override {
-    if (buf_.write(path, OIIO::TypeDesc::UINT8)) return "";
-    std::string why = buf_.geterror();
-    return why.empty() ? "write failed" : why;
+  std::string write8(const std::string& path, const std::string& description) const override {
+    OIIO::ImageSpec spec(buf_.spec().width, buf_.spec().height, 3, OIIO::TypeDesc::UINT8);
+    spec.attribute("png:compressionLevel", 1);
+    if (!description.empty()) spec.attribute("ImageDescription", description);
+    std::vector<float> pixels(static_cast<size_t>(spec.width) * static_cast<size_t>(spec.height) * 3);
+    if (!buf_.get_pixels(buf_.roi(), OIIO::TypeDesc::FLOAT, pixels.data())) return buf_.geterror();
+    return writeImage(path, spec, OIIO::TypeDesc::FLOAT, pixels.data());
   }
 
  private:
@@ -103,6 +106,18 @@ class OiioModule final : public Module {
   }
   std::unique_ptr<Surface> surface(int w, int h, std::array<float, 3> background) const override {
     return std::make_unique<OiioSurface>(w, h, background);
+  }
+  std::string colorMap(const std::string& map, const float* t, size_t n, float* rgb) const override {
+    if (n == 0) return "";
+    OIIO::ImageBuf src(OIIO::ImageSpec(static_cast<int>(n), 1, 1, OIIO::TypeDesc::FLOAT), const_cast<float*>(t));
+    OIIO::ImageBuf dst = OIIO::ImageBufAlgo::color_map(src, 0, map);
+    if (dst.has_error() || dst.nchannels() != 3) {
+      std::string why = dst.geterror();
+      return why.empty() ? "color_map \"" + map + "\" failed" : why;
+    }
+    if (!dst.get_pixels(OIIO::ROI(0, static_cast<int>(n), 0, 1, 0, 1, 0, 3), OIIO::TypeDesc::FLOAT, rgb))
+      return dst.geterror();
+    return "";
   }
 };
 

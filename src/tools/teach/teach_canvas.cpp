@@ -16,16 +16,6 @@ namespace glp::teach {
 
 namespace fs = std::filesystem;
 
-std::string labelFont() {
-  const char* env = std::getenv("GLP_FONT");
-  const std::string path = env && *env ? env : "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec))
-    throw InputError(path, "", "the label font is missing (Debian: apt install fonts-dejavu-core, or set GLP_FONT "
-                               "to a .ttf file); OpenImageIO's default font is not shipped by Debian");
-  return path;
-}
-
 Canvas::Canvas(int width, int height, Rgb background)
     : width_(width), height_(height), font_(labelFont()),
       buf_(imageio::imageModule().surface(width, height, background)) {}
@@ -104,7 +94,7 @@ void Canvas::writePng(const std::string& path) const {
   if (ec) throw InputError(target.parent_path().string(), "", "cannot create directory: " + ec.message());
   const fs::path tmp = target.parent_path() / ("." + target.stem().string() + ".tmp" + std::to_string(::getpid()) +
                                                "_" + std::to_string(counter++) + ".png");
-  if (const std::string why = buf_->write8(tmp.string()); !why.empty()) {
+  if (const std::string why = buf_->write8(tmp.string(), ""); !why.empty()) {
     fs::remove(tmp, ec);
     throw InputError(path, "", "cannot write image: " + why);
   }
@@ -129,42 +119,9 @@ std::vector<float> samplesImage(const SampleSet& s, const std::vector<double>& v
   return img;
 }
 
-int drawErrorScale(Canvas& c, int x, int y, int w, Rgb no_sample) {
-  const int bar_h = 18, font = 13;
-  y += c.textWrapped(x, y, w, "error heat map: e = |evaluator - reference| / tolerance, the largest over RGB and over the terms", font);
-  // Half the bar for e in [0,1] (linear), half for [1,10] (log10), as heatColor maps them.
-  auto eAt = [&](double u) { return u <= 0.5 ? 2 * u : std::pow(10.0, 2 * (u - 0.5)); };
-  std::vector<float> bar(size_t(3 * w * bar_h));
-  for (int px = 0; px < w; ++px) {
-    const auto col = heatColor(eAt((px + 0.5) / w));
-    for (int py = 0; py < bar_h; ++py)
-      for (int k = 0; k < 3; ++k) bar[size_t(3 * (py * w + px) + k)] = col[size_t(k)];
-  }
-  c.image(x, y, w, bar_h, bar);
-  y += bar_h + 2;
-  const std::pair<double, const char*> ticks[] = {{0, "0"}, {0.25, "0.5"}, {0.5, "1 = tolerance"}, {0.75, "3.2"}, {1.0, "≥ 10"}};
-  for (auto [u, label] : ticks) {
-    const int tx = x + int(u * (w - 1));
-    c.fill(tx, y - 2, 1, 5, {0, 0, 0});
-    const int tw = c.textWidth(label, font);
-    c.text(std::clamp(tx - tw / 2, x, x + w - tw), y + 4, label, font);
-  }
-  y += 24;
-  const std::pair<Rgb, const char*> swatches[] = {
-      {{1, 0, 1}, "NaN/Inf where the reference is finite"},
-      {{0, 0, 1}, "excluded: near a step of the equation"},
-      {no_sample, "no sample"}};
-  int sx = x;
-  for (auto& [col, label] : swatches) {
-    if (sx > x && sx + 18 + c.textWidth(label, font) > x + w) {
-      sx = x;
-      y += 20;
-    }
-    c.fill(sx, y, 14, 14, col);
-    c.text(sx + 18, y, label, font);
-    sx += 18 + c.textWidth(label, font) + 14;
-  }
-  return y + 20;
+int drawErrorScale(Canvas& c, int x, int y, int w) {
+  return drawHeatScale(c.surface(), x, y, w, c.font(),
+                       {"error heat map: the largest error / tolerance over RGB and the terms"});
 }
 
 }  // namespace glp::teach

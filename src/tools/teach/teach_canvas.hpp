@@ -5,18 +5,13 @@
 #include <string>
 #include <vector>
 #include <memory>
+#include "report/heat_map.hpp"
 #include "report/image_module.hpp"
 #include "reference/samples.hpp"
 
 namespace glp::teach {
 
 using Rgb = std::array<float, 3>;
-
-/// The font labels are drawn with: $GLP_FONT, else Debian's DejaVu Sans
-/// (/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf, package fonts-dejavu-core).
-/// OpenImageIO's built-in default font is not shipped by Debian. Throws InputError
-/// naming the path when no font file exists.
-std::string labelFont();
 
 class Canvas {
  public:
@@ -38,6 +33,8 @@ class Canvas {
   int textWidth(const std::string& text, int size) const;
   /// Writes an 8-bit PNG through a temporary file renamed into place. Throws InputError.
   void writePng(const std::string& path) const;
+  imageio::Surface& surface() { return *buf_; }
+  const std::string& font() const { return font_; }
 
  private:
   int width_, height_;
@@ -53,9 +50,8 @@ std::string asciiLabel(const std::string& text);
 /// bottom); pixels without a sample get `background`.
 std::vector<float> samplesImage(const SampleSet& samples, const std::vector<double>& values, Rgb background);
 
-/// Draws the error colour scale (heatColor: black 0 → yellow 1 = tolerance, linear;
-/// → red 10, log) as a w-wide bar with ticks, plus the swatches for NaN/Inf, excluded
-/// (ambiguous) samples and "no sample". Returns the height used.
-int drawErrorScale(Canvas& c, int x, int y, int w, Rgb no_sample);
+/// Draws the heat maps' colour scale (report/heat_map.hpp drawHeatScale) as a w-wide
+/// bar with its ticks and swatches. Returns the height used.
+int drawErrorScale(Canvas& c, int x, int y, int w);
 
 }  // namespace glp::teach

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <map>
 
 #include "judge/check.hpp"
@@ -17,7 +18,7 @@ namespace glp::teach {
 
 namespace {
 
-constexpr Rgb kWhite{1, 1, 1}, kBlack{0, 0, 0}, kPanelOff{0.85f, 0.85f, 0.85f}, kNoSample{0.45f, 0.45f, 0.45f};
+constexpr Rgb kWhite{1, 1, 1}, kBlack{0, 0, 0}, kPanelOff{0.85f, 0.85f, 0.85f}, kNoSample = kHeatNoSample;
 constexpr int kMargin = 24, kGap = 14, kLabelH = 22, kHeaderH = 30, kRowGap = 18;
 constexpr int kLabelFont = 14, kHeaderFont = 17;
 
@@ -68,8 +69,9 @@ std::vector<double> termValues(const ref::SampleEvaluation<double>& ev, TermKind
   return sumOfKinds(ev, {kind});
 }
 
-/// The evaluator's Sum image and the worst-term error heat map (heatColor of
-/// e = max over terms and RGB of |err| / tolerance; blue where excluded; magenta NaN).
+/// The evaluator's Sum image and the worst-term error heat map (report/heat_map.hpp:
+/// e = max over terms and RGB of |err| / tolerance on the log scale; its colours for
+/// excluded samples and NaN).
 Cell renderedCell(const Column& col, const CaseTolerance& tol, const RenderOutput& out) {
   Cell c;
   c.rendered = true;
@@ -78,6 +80,7 @@ Cell renderedCell(const Column& col, const CaseTolerance& tol, const RenderOutpu
   std::vector<double> sum(4 * n, 0.0), heat(4 * n, 0.0);
   const std::vector<float>& sp = out.passes.back();
   for (size_t i = 0; i < 4 * n; ++i) sum[i] = sp[i];
+  std::vector<double> es(n, 0.0);  // e per sample; NaN: a NaN/Inf; -1: excluded only
   for (size_t i = 0; i < n; ++i) {
     double e = 0;
     bool nan = false, excluded = false;
@@ -100,9 +103,13 @@ Cell renderedCell(const Column& col, const CaseTolerance& tol, const RenderOutpu
         e = std::max(e, d == 0 ? 0.0 : tc > 0 ? d / tc : INFINITY);
       }
     }
-    Rgb colr = nan ? Rgb{1, 0, 1} : (e == 0 && excluded) ? Rgb{0, 0, 1} : heatColor(e);
+    es[i] = nan ? std::numeric_limits<double>::quiet_NaN() : (e == 0 && excluded) ? -1.0 : e;
     if (nan) ++c.nan;
     c.worst_e = std::max(c.worst_e, e);
+  }
+  const std::vector<HeatRgb> colours = heatColors(es);
+  for (size_t i = 0; i < n; ++i) {
+    const HeatRgb colr = es[i] == -1.0 ? kHeatExcluded : colours[i];
     for (int ch = 0; ch < 3; ++ch) heat[4 * i + size_t(ch)] = colr[size_t(ch)];
   }
   c.sum = samplesImage(s, sum, kBlack);
@@ -272,7 +279,7 @@ FigureResult writeFigure(const std::vector<Scene>& variants, const std::vector<B
     panel(2 + k, y, "sum, " + cols[size_t(k)].title,
           samplesImage(cols[size_t(k)].samples, termValues(cols[size_t(k)].ev, TermKind::Sum), kBlack),
           cols[size_t(k)].samples.width, cols[size_t(k)].samples.height);
-  if (!gl.empty()) drawErrorScale(cv, kMargin, y + kLabelH, 2 * W + kGap, kNoSample);
+  if (!gl.empty()) drawErrorScale(cv, kMargin, y + kLabelH, 2 * W + kGap);
   y += pitch_y;
 
   // One row per GL evaluator.

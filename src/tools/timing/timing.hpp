@@ -165,6 +165,9 @@ std::string formatTimingText(const TimingReport& report);
 /// CSV, one row per case x variant x term (the Sum included, term "sum"); header first.
 std::string timingCsv(const TimingReport& report);
 /// JSON: {machine, options, wall_s, cases: [{scene, ..., headline, variants: [...]}]}.
+/// The schema version of `timing --json` (changes when a key is renamed, removed or
+/// changes its meaning).
+inline constexpr int kTimingJsonSchemaVersion = 1;
 nlohmann::json timingJson(const TimingReport& report);
 
 /// gnuplot scripts for one case: error against per-frame time (log-log, one point per
@@ -173,6 +176,12 @@ nlohmann::json timingJson(const TimingReport& report);
 /// pngcairo image to `png_path`. The size plot is "" when the case has no size sweep.
 std::string errorTimePlotScript(const CaseTiming& c, const Machine& m, const std::string& png_path);
 std::string sizePlotScript(const CaseTiming& c, const Machine& m, const std::string& png_path);
+
+/// One image of every case: the cases' plots stacked as panels (gnuplot multiplot), so
+/// that `--plot FILE` writes FILE whatever the number of cases. The size plot is "" when
+/// no case has a size sweep.
+std::string errorTimePlotScript(const std::vector<CaseTiming>& cases, const Machine& m, const std::string& png_path);
+std::string sizePlotScript(const std::vector<CaseTiming>& cases, const Machine& m, const std::string& png_path);
 
 /// Why gnuplot cannot plot here ("gnuplot not found in PATH (Debian: apt-get install
 /// gnuplot-nox)", or its pngcairo terminal missing), or nullopt.

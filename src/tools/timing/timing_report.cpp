@@ -327,12 +327,50 @@ nlohmann::json timingJson(const TimingReport& r) {
   return j;
 }
 
+namespace {
+
+/// The terminal and output of a plot `panels` cases tall.
+std::string plotHeader(const std::string& png_path, int panels) {
+  return "set terminal pngcairo size 1280," + std::to_string(820 * panels) + " enhanced font 'DejaVu Sans,10'\n" +
+         "set output " + gq(png_path) + "\n";
+}
+
+/// Drops the first two lines (terminal, output) of a one-case script.
+std::string panelOf(const std::string& script) {
+  size_t at = script.find('\n');
+  at = script.find('\n', at + 1);
+  return "reset\n" + script.substr(at + 1);
+}
+
+}  // namespace
+
+std::string errorTimePlotScript(const std::vector<CaseTiming>& cases, const Machine& m, const std::string& png_path) {
+  if (cases.size() == 1) return errorTimePlotScript(cases.front(), m, png_path);
+  std::string o = plotHeader(png_path, int(cases.size())) + "set multiplot layout " + std::to_string(cases.size()) + ",1\n";
+  for (const CaseTiming& c : cases) o += panelOf(errorTimePlotScript(c, m, png_path));
+  return o + "unset multiplot\n";
+}
+
+std::string sizePlotScript(const std::vector<CaseTiming>& cases, const Machine& m, const std::string& png_path) {
+  std::vector<std::string> panels;
+  for (const CaseTiming& c : cases)
+    if (std::string s = sizePlotScript(c, m, png_path); !s.empty()) panels.push_back(s);
+  if (panels.size() <= 1) return panels.empty() ? "" : panels.front();
+  std::string o = plotHeader(png_path, int(panels.size())) + "set multiplot layout " + std::to_string(panels.size()) + ",1\n";
+  for (const std::string& p : panels) o += panelOf(p);
+  return o + "unset multiplot\n";
+}
+
 std::string errorTimePlotScript(const CaseTiming& c, const Machine& m, const std::string& png_path) {
   // Points: the scene's variants that ran (x = per-frame ms, y = the Sum's max error).
+  // Each is numbered; the key, outside the plot on the right, names every number, so
+  // that no name is written into the plot where it could cover another. Points that
+  // would sit within a label's size of each other share one label ("3,4").
   struct P {
     double x, y;
     std::string label, group;
     bool zero, front;
+    int number = 0;
   };
   std::vector<P> pts, mesh;
   double min_nonzero = INFINITY;
@@ -353,6 +391,8 @@ std::string errorTimePlotScript(const CaseTiming& c, const Machine& m, const std
       mesh.push_back(p);
     }
   }
+  std::sort(pts.begin(), pts.end(), [](const P& a, const P& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+  for (size_t i = 0; i < pts.size(); ++i) pts[i].number = int(i + 1);
   std::ostringstream o;
   o << "set terminal pngcairo size 1280,820 enhanced font 'DejaVu Sans,10'\n"
     << "set output " << gq(png_path) << "\n"
@@ -361,39 +401,56 @@ std::string errorTimePlotScript(const CaseTiming& c, const Machine& m, const std
     << "set xlabel 'per-frame time, ms (median; every pass drawn and read back, setup excluded)'\n"
     << "set ylabel 'max |error| of the Sum'\n"
     << "set title \"" << plotTitle(c, m, "error against run time") << "\" noenhanced\n"
-    << "set key below maxrows 4 box\nset offsets graph 0.03, graph 0.3, graph 0.1, graph 0.05\n";
+    << "set rmargin at screen 0.64\n"
+    << "set key at screen 0.655, graph 1 left top vertical Left reverse box spacing 1.1 font ',9'\n";
   if (pts.empty() && mesh.empty()) {
     o << "set label 1 'no variant ran' at graph 0.5, 0.5 center\nset xrange [1:10]\nset yrange [1:10]\n"
       << "plot NaN notitle\n";
     return o.str();
+  }
+  // The ranges, set here so that where a label lands on the page is known.
+  double x0 = INFINITY, x1 = 0, y0 = INFINITY, y1 = 0;
+  for (const std::vector<P>* v : {&pts, &mesh})
+    for (const P& p : *v) x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+  x0 /= 2, x1 *= 2, y0 /= 10, y1 *= 10;
+  o << "set xrange [" << num(x0) << ":" << num(x1) << "]\nset yrange [" << num(y0) << ":" << num(y1) << "]\n";
+  // The plot area is about 780 x 640 pixels; a label about 28 x 14.
+  const double lx0 = std::log10(x0), lxs = std::log10(x1) - lx0, ly0 = std::log10(y0), lys = std::log10(y1) - ly0;
+  auto px = [&](const P& p) { return 780 * (std::log10(p.x) - lx0) / lxs; };
+  auto py = [&](const P& p) { return 640 * (std::log10(p.y) - ly0) / lys; };
+  std::vector<bool> labelled(pts.size(), false);
+  int label_id = 10;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    if (labelled[i]) continue;
+    std::string text = std::to_string(pts[i].number);
+    for (size_t k = i + 1; k < pts.size(); ++k)
+      if (!labelled[k] && std::abs(px(pts[k]) - px(pts[i])) < 28 && std::abs(py(pts[k]) - py(pts[i])) < 14) {
+        labelled[k] = true;
+        text += "," + std::to_string(pts[k].number);
+      }
+    labelled[i] = true;
+    o << "set label " << label_id++ << " '" << text << "' at " << num(pts[i].x) << "," << num(pts[i].y)
+      << " offset char 0.7,0.7 font ',8' tc rgb '#222222' front\n";
   }
   auto block = [&](const std::string& name, const std::vector<P>& v) {
     o << "$" << name << " << EOD\n";
     for (const P& p : v) o << num(p.x) << " " << num(p.y) << " \"" << gtext(p.label) << "\"\n";
     o << "EOD\n";
   };
-  std::vector<std::string> groups = {"reference", "fixed-function", "glsl", "glsl-uber"};
   std::vector<std::string> plots;
-  for (size_t g = 0; g < groups.size(); ++g) {
-    std::vector<P> v;
-    for (const P& p : pts)
-      if (p.group == groups[g]) v.push_back(p);
-    if (v.empty()) continue;
-    const std::string name = "g" + std::to_string(g);
-    block(name, v);
-    plots.push_back("$" + name + " using 1:2 with points pt 7 ps 1.4 lc rgb '" + groupColor(groups[g]) +
-                    "' title '" + groups[g] + " (the scene)'");
-    plots.push_back("$" + name +
-                    " using 1:2:3 with labels left rotate by 35 offset char 0.6,0.5 font ',8' tc rgb '#333333' notitle");
-  }
   std::vector<P> front;
   for (const P& p : pts)
     if (p.front) front.push_back(p);
-  std::sort(front.begin(), front.end(), [](const P& a, const P& b) { return a.x < b.x; });
   if (!front.empty()) {
     block("front", front);
-    plots.insert(plots.begin(), "$front using 1:2 with steps lw 2 dt 2 lc rgb '#d62728' title 'Pareto front'");
-    plots.insert(plots.begin() + 1, "$front using 1:2 with points pt 6 ps 2.6 lw 2 lc rgb '#d62728' notitle");
+    plots.push_back("$front using 1:2 with steps lw 2 dt 2 lc rgb '#d62728' title 'Pareto front'");
+    plots.push_back("$front using 1:2 with points pt 6 ps 2.6 lw 2 lc rgb '#d62728' notitle");
+  }
+  for (const P& p : pts) {
+    const std::string name = "p" + std::to_string(p.number);
+    block(name, {p});
+    plots.push_back("$" + name + " using 1:2 with points pt 7 ps 1.4 lc rgb '" + groupColor(p.group) + "' title '" +
+                    std::to_string(p.number) + "  " + gtext(p.label) + " (" + gtext(p.group) + ")'");
   }
   std::set<std::string> mesh_evals;
   for (const P& p : mesh) mesh_evals.insert(p.group);
@@ -406,7 +463,7 @@ std::string errorTimePlotScript(const CaseTiming& c, const Machine& m, const std
     const std::string name = "m" + std::to_string(k);
     block(name, v);
     plots.push_back("$" + name + " using 1:2 with linespoints pt 5 ps 0.9 lw 1.5 lc rgb '" + mesh_colors[k % 5] +
-                    "' title 'mesh mode, sphere: " + gtext(e) + " (vs per-pixel)'");
+                    "' title 'mesh mode, sphere: " + gtext(e) + " (L = subdivision level)'");
     plots.push_back("$" + name + " using 1:2:3 with labels right offset char -0.5,-0.5 font ',7' tc rgb '" +
                     mesh_colors[k % 5] + "' notitle");
     ++k;

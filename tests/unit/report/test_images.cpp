@@ -10,6 +10,7 @@
 #include <set>
 #include <unistd.h>
 
+#include "report/heat_map.hpp"
 #include "report/image_module.hpp"
 #include "report/images.hpp"
 #include "report/report.hpp"
@@ -111,20 +112,53 @@ TEST(Images, SanitizeAndCaseDir) {
   EXPECT_EQ(caseImageDir("/tmp/out", s), "/tmp/out/spot_variant_1");
 }
 
-TEST(Images, HeatColourScale) {
-  auto near = [](std::array<float, 3> a, std::array<float, 3> b) {
-    for (int c = 0; c < 3; ++c)
-      if (std::abs(a[c] - b[c]) > 1e-6f) return false;
-    return true;
-  };
-  EXPECT_TRUE(near(heatColor(0), {0, 0, 0}));
-  EXPECT_TRUE(near(heatColor(0.5), {0.5f, 0.5f, 0}));
-  EXPECT_TRUE(near(heatColor(1), {1, 1, 0}));
-  EXPECT_TRUE(near(heatColor(std::sqrt(10.0)), {1, 0.5f, 0}));
-  EXPECT_TRUE(near(heatColor(10), {1, 0, 0}));
-  EXPECT_TRUE(near(heatColor(1e6), {1, 0, 0}));
-  EXPECT_TRUE(near(heatColor(std::numeric_limits<double>::infinity()), {1, 0, 0}));
-  EXPECT_TRUE(near(heatColor(-1), {0, 0, 0}));
+/// Rec. 709 luminance.
+float luminance(std::array<float, 3> c) { return 0.2126f * c[0] + 0.7152f * c[1] + 0.0722f * c[2]; }
+
+TEST(Images, HeatColourScaleIsLogarithmicAndPerceptual) {
+  // The axis: log10 from 0.001 to 100, the tolerance at 3/5.
+  EXPECT_EQ(heatScalePosition(0), 0);
+  EXPECT_EQ(heatScalePosition(-1), 0);
+  EXPECT_EQ(heatScalePosition(1e-3), 0);
+  EXPECT_NEAR(heatScalePosition(1e-2), 0.2, 1e-12);
+  EXPECT_NEAR(heatScalePosition(1), 0.6, 1e-12);
+  EXPECT_NEAR(heatScalePosition(10), 0.8, 1e-12);
+  EXPECT_EQ(heatScalePosition(100), 1);
+  EXPECT_EQ(heatScalePosition(std::numeric_limits<double>::infinity()), 1);
+  EXPECT_TRUE(std::isnan(heatScalePosition(std::nan(""))));
+  // magma: near black at the bottom, brighter with every step up, pale at the top.
+  const std::vector<double> steps = {0, 1e-3, 1e-2, 0.1, 1, 10, 100, 1e6};
+  const std::vector<std::array<float, 3>> c = heatColors(steps);
+  ASSERT_EQ(c.size(), steps.size());
+  EXPECT_LT(luminance(c[0]), 0.02f);
+  EXPECT_EQ(c[0], c[1]);
+  for (size_t i = 2; i + 1 < steps.size(); ++i) EXPECT_GT(luminance(c[i]), luminance(c[i - 1])) << steps[i];
+  EXPECT_EQ(c[6], c[7]);
+  EXPECT_GT(luminance(c[6]), 0.8f);
+  EXPECT_EQ(heatColor(1), c[4]);
+  // The colours outside the scale are not on it.
+  EXPECT_EQ(heatColor(std::nan("")), kHeatNonFinite);
+  for (const auto& v : heatColors(std::vector<double>(64, 0.0)))
+    EXPECT_EQ(v, c[0]);
+  for (double e = 1e-3; e <= 100; e *= 1.2) {
+    const auto v = heatColor(e);
+    for (const auto& special : {kHeatNonFinite, kHeatExcluded, kHeatNoSample}) {
+      float d = 0;
+      for (int k = 0; k < 3; ++k) d += std::abs(v[size_t(k)] - special[size_t(k)]);
+      EXPECT_GT(d, 0.3f) << e;
+    }
+  }
+}
+
+TEST(Images, HeatMapLayoutEnlargesSmallMapsByAnIntegerFactor) {
+  const HeatMapLayout small = heatMapLayout(64, 64);
+  EXPECT_EQ(small.scale, 4);
+  EXPECT_GE(small.width, 256);
+  EXPECT_GE(small.bar_y, small.image_y + 256);
+  EXPECT_GT(small.height, small.bar_y);
+  EXPECT_EQ(heatMapLayout(4, 3).scale, 64);
+  EXPECT_EQ(heatMapLayout(512, 384).scale, 1);
+  EXPECT_EQ(heatMapLayout(200, 100).scale, 2);
 }
 
 TEST(Images, ReferenceImagesAreUprightMaskedAndExact) {
@@ -230,27 +264,43 @@ TEST(Images, EvaluatorImagesAndHeatMaps) {
   EXPECT_EQ(vexr.at(3, 0, vexr.channel("G")), -0.25f + 0x1p-7f);
   EXPECT_EQ(vexr.at(1, 1, vexr.channel("B")), 2.0f - 10 * 0x1p-7f);
 
-  // Heat map: black at e = 0, yellow at 1, red at 10; transparent without a sample.
+  // Heat map: the 4x3 map enlarged 64x on an opaque background, each pixel's colour
+  // from the scale; the colour bar below it.
   const Image heat = readImage((base / "emission.error.png").string());
-  ASSERT_EQ(heat.channels, 4);
+  const HeatMapLayout l = heatMapLayout(4, 3);
+  ASSERT_EQ(heat.width, l.width);
+  ASSERT_EQ(heat.height, l.height);
+  ASSERT_EQ(heat.channels, 3);
   EXPECT_EQ(heat.description, errorScaleDescription());
-  auto rgba = [&](const Image& im, int x, int row) {
-    return std::array<int, 4>{code8(im.at(x, row, 0)), code8(im.at(x, row, 1)), code8(im.at(x, row, 2)),
-                              code8(im.at(x, row, 3))};
+  auto rgb = [&](const Image& im, int x, int row, int dx = 0, int dy = 0) {
+    const int px = l.image_x + x * l.scale + l.scale / 2 + dx, py = l.image_y + row * l.scale + l.scale / 2 + dy;
+    return std::array<int, 3>{code8(im.at(px, py, 0)), code8(im.at(px, py, 1)), code8(im.at(px, py, 2))};
   };
-  EXPECT_EQ(rgba(heat, 0, 2), (std::array<int, 4>{0, 0, 0, 255}));      // GL (0,0): e = 0
-  EXPECT_EQ(rgba(heat, 3, 0), (std::array<int, 4>{255, 255, 0, 255}));  // GL (3,2): e = 1
-  EXPECT_EQ(rgba(heat, 1, 1), (std::array<int, 4>{255, 0, 0, 255}));    // GL (1,1): e = 10
-  EXPECT_EQ(rgba(heat, 0, 0), (std::array<int, 4>{0, 0, 0, 0}));        // no sample
+  auto codes = [](std::array<float, 3> c) {
+    return std::array<int, 3>{code8(c[0]), code8(c[1]), code8(c[2])};
+  };
+  EXPECT_EQ(rgb(heat, 0, 2), codes(heatColor(0)));   // GL (0,0): e = 0
+  EXPECT_EQ(rgb(heat, 3, 0), codes(heatColor(1)));   // GL (3,2): e = 1
+  EXPECT_EQ(rgb(heat, 1, 1), codes(heatColor(10)));  // GL (1,1): e = 10
+  EXPECT_EQ(rgb(heat, 1, 1, -l.scale / 2, -l.scale / 2), codes(heatColor(10)));  // nearest neighbour:
+  EXPECT_EQ(rgb(heat, 1, 1, l.scale / 2 - 1, l.scale / 2 - 1), codes(heatColor(10)));  // the whole block
+  EXPECT_EQ(rgb(heat, 0, 0), codes(kHeatNoSample));  // no sample
+  EXPECT_EQ(code8(heat.at(0, 0, 0)), 255);           // the opaque white margin
+  // The bar: brighter from left to right, as the scale.
+  const int bar_row = l.bar_top + l.bar_height / 2;
+  float last = -1;
+  for (int x = l.image_y + 2; x < l.width - l.image_y - 2; x += 16) {
+    const float lum = luminance({heat.at(x, bar_row, 0), heat.at(x, bar_row, 1), heat.at(x, bar_row, 2)});
+    EXPECT_GE(lum, last) << x;
+    last = lum;
+  }
+  EXPECT_GT(last, 0.8f);
 
-  // The Sum: magenta for NaN, blue for the ambiguous sample, orange at e = sqrt(10).
+  // The Sum: NaN, the ambiguous sample, and e = sqrt(10).
   const Image sheat = readImage((base / "sum.error.png").string());
-  EXPECT_EQ(rgba(sheat, 0, 2), (std::array<int, 4>{255, 0, 255, 255}));
-  EXPECT_EQ(rgba(sheat, 3, 0), (std::array<int, 4>{0, 0, 255, 255}));
-  const auto orange = rgba(sheat, 1, 1);
-  EXPECT_EQ(orange[0], 255);
-  EXPECT_NEAR(orange[1], 128, 1);
-  EXPECT_EQ(orange[2], 0);
+  EXPECT_EQ(rgb(sheat, 0, 2), codes(kHeatNonFinite));
+  EXPECT_EQ(rgb(sheat, 3, 0), codes(kHeatExcluded));
+  EXPECT_EQ(rgb(sheat, 1, 1), codes(heatColor(std::sqrt(10.0))));
 
   // Error EXR: float |value − reference| per RGB, and the mask.
   const Image eexr = readImage((base / "emission.error.exr").string());
