@@ -52,6 +52,20 @@ if(Python3_Interpreter_FOUND)
                    ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR})
 endif()
 
+# Every machine-readable output validates against its schema in docs/schemas/
+# (tests/schemas/check_schemas.py). Debian's python3, where python3-jsonschema and
+# python3-lxml are installed (.ci/install-deps --dev), even when another python3 comes
+# first on PATH. 77 = no GL context here (skipped).
+find_program(GLP_SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT GLP_SYSTEM_PYTHON3)
+  set(GLP_SYSTEM_PYTHON3 ${Python3_EXECUTABLE})
+endif()
+if(GLP_SYSTEM_PYTHON3)
+  add_test(NAME Schemas.OutputsValidate
+           COMMAND ${GLP_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/schemas/check_schemas.py ${PROJECT_BINARY_DIR})
+  set_tests_properties(Schemas.OutputsValidate PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 COST 500)
+endif()
+
 # The layer rules (docs/architecture.md): every include points down, no evaluator kind
 # read from an id or a concrete type outside src/gl/, no status read from a message or
 # compared as a string; and each rule refuses a breach planted in a copy of the tree.

@@ -15,6 +15,7 @@
 #include "judge/mesh_compare.hpp"
 #include "report/mesh_report.hpp"
 #include "report/report.hpp"
+#include "report/heat_map.hpp"
 #include "report/image_module.hpp"
 #include "report/images.hpp"
 
@@ -56,7 +57,11 @@ int glErrorsCommand(const RunArgs& a) {
                      "--gl-errors checks legacy GL state calls and needs a fixed-function evaluator (ff-*)");
   if (!a.json_file.empty()) checkOutputFile(a.json_file, "--json");
   const GlErrorReport rep = checkGlErrors(backends);
-  if (!a.json_file.empty()) writeFileAtomic(a.json_file, toJson(rep).dump(2) + "\n");
+  if (!a.json_file.empty()) {
+    nlohmann::json j = toJson(rep);
+    putProvenance(j, kGlErrorsJsonSchemaVersion);
+    writeFileAtomic(a.json_file, j.dump(2) + "\n");
+  }
   if (!a.quiet) {
     std::cout << formatText(rep);
     if (!a.json_file.empty()) std::cout << "json: " << a.json_file << "\n";
@@ -97,6 +102,7 @@ int runCommand(const RunArgs& a) {
   if (!images_dir.empty()) {
     checkOutputDir(images_dir, "--out");
     imageio::imageModule();  // loaded now, so that a missing one is refused before any output
+    labelFont();             // and a missing font of the heat maps' colour bar
   }
   if (!a.json_file.empty()) checkOutputFile(a.json_file, "--json");
 

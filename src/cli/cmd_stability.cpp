@@ -13,6 +13,7 @@
 #include "gl/common_worker.hpp"
 #include "core/errors.hpp"
 #include "gl/selection.hpp"
+#include "report/report.hpp"
 #include "tools/stability/stability.hpp"
 
 namespace glp::cli {
@@ -194,6 +195,7 @@ int stabilityCommand(const StabilityArgs& a) {
   if (!a.json_file.empty()) {
     nlohmann::json j = stability::toJson(results, robust);
     j["wall_ms"] = wall_ms;
+    putProvenance(j, stability::kStabilityJsonSchemaVersion);
     writeFileAtomic(a.json_file, j.dump(2) + "\n");
   }
   bool reference_ok = true;

@@ -16,14 +16,18 @@
 #include "core/errors.hpp"
 #include "tools/sweep/sweep.hpp"
 #include "tools/sweep/sweep_backends.hpp"
+#include "tools/sweep/sweep_json.hpp"
 #include "tools/sweep/sweep_output.hpp"
+#include "core/provenance.hpp"
+#include "report/heat_map.hpp"
+#include "report/report.hpp"
 
 namespace glp::cli {
 namespace {
 
 struct SweepArgs {
   std::vector<std::string> include, exclude, scenes, corpus, user_glsl;
-  std::string case_list, shard, backends, out_dir = "glparity-sweep", junit, csv, failures, baseline;
+  std::string case_list, shard, backends, out_dir = "glparity-sweep", junit, csv, json, failures, baseline;
   std::string reduce = "each";
   size_t random = 0;
   std::string seed;
@@ -123,9 +127,13 @@ int sweepCommand(const SweepArgs& a) {
   const std::string failures_path =
       a.failures.empty() ? (std::filesystem::path(a.out_dir) / "failures.txt").string() : a.failures;
   checkOutputDir(a.out_dir, "--out");
+  if (a.images > 0) labelFont();  // the heat maps' colour bar: refused now, not after the cases
   checkOutputFile(failures_path, a.failures.empty() ? "--out" : "--failures");
   if (!a.junit.empty()) checkOutputFile(a.junit, "--junit");
   if (!a.csv.empty()) checkOutputFile(a.csv, "--csv");
+  const std::string json_path =
+      a.json.empty() ? (std::filesystem::path(a.out_dir) / "sweep.json").string() : a.json;
+  checkOutputFile(json_path, a.json.empty() ? "--out" : "--json");
 
   // --fast-compile: gallivm (llvmpipe's shaders, and the draw module's vertex shaders
   // on both Mesa drivers) without LLVM's IR optimization passes, in every GL child.
@@ -183,19 +191,43 @@ int sweepCommand(const SweepArgs& a) {
             (a.fast_compile ? " (--fast-compile: no LLVM IR optimization passes; docs/sweeps.md)" : "");
   if (!a.quiet) std::cout << head << "\n" << std::flush;
 
+  SweepRunInfo info;
+  info.include = include;
+  info.exclude = splitAll(a.exclude);
+  info.case_list = a.case_list;
+  info.random = a.random;
+  info.seed = co.seed;
+  info.selected_cases = selected_count;
+  info.shard_index = shard_index;
+  info.shard_count = shard_count;
+  if (shard_count > 1) info.shard_source = a.shard.empty() ? "GTEST_SHARD_INDEX/GTEST_TOTAL_SHARDS" : "--shard";
+  info.baseline = a.baseline;
+  info.out_dir = a.out_dir;
+  info.allow_known_deviations = a.allow_deviations;
+  info.started = utcTimestamp();
+  info.tool_version = toolVersion();
+  info.command = commandLine();
+  info.host = hostName();
+
   SweepResult res = doing("running the sweep (outputs under " + quotedPath(a.out_dir) + ")",
                           [&] { return runSweep(mine, evaluators, opt); });
   if (progress) std::fprintf(stderr, "\r\x1b[K");
 
   for (const OutputFile& f : res.files) writeFileAtomic(f.path, f.content);
   writeFileAtomic(failures_path, failuresText(res));
-  if (!a.junit.empty()) writeFileAtomic(a.junit, junitXml(res));
+  if (!a.junit.empty()) writeFileAtomic(a.junit, junitXml(res, info));
   if (!a.csv.empty()) writeFileAtomic(a.csv, csvText(res));
+  const BaselineComparison cmp = compareWithBaseline(res, baseline, a.allow_deviations);
+  {
+    nlohmann::json j = sweepToJson(res, info);
+    putProvenance(j, kSweepJsonSchemaVersion);
+    j["baseline_comparison"] = a.baseline.empty() ? nlohmann::json(nullptr) : baselineJson(cmp);
+    writeFileAtomic(json_path, j.dump(1) + "\n");
+  }
   const std::string coverage_path =
       !a.coverage ? "" : a.coverage_csv.empty() ? a.out_dir + "/coverage.csv" : a.coverage_csv;
   if (a.coverage) writeFileAtomic(coverage_path, coverage::tableCsv(res.coverage));
 
-  const BaselineComparison cmp = compareWithBaseline(res, baseline, a.allow_deviations);
   std::map<std::string, size_t> by_deviation;
   for (const CaseOutcome& c : res.cases)
     for (const EvaluatorResult& e : c.evaluators)
@@ -243,6 +275,7 @@ int sweepCommand(const SweepArgs& a) {
     o << "\nfailures file: " << failures_path << " (give it to --baseline next time)\n";
     if (!a.junit.empty()) o << "junit: " << a.junit << "\n";
     if (!a.csv.empty()) o << "csv: " << a.csv << "\n";
+    o << "json: " << json_path << " (glparity merge reads it)\n";
     if (a.coverage) {
       char cov[160];
       std::snprintf(cov, sizeof cov, " (%.1f s of case-thread time)", res.coverage_ms / 1000);
@@ -292,6 +325,9 @@ GLP_REGISTER_COMMAND("sweep", 20, [](CLI::App& app) -> std::function<int()> {
       ->capture_default_str();
   sub->add_option("--junit", a->junit, "Write JUnit XML here (one testcase per case x evaluator)");
   sub->add_option("--csv", a->csv, "Write every case's figures and timings here");
+  sub->add_option("--json", a->json,
+                  "Write the whole sweep as JSON here (default OUT/sweep.json: every case x evaluator, provenance; "
+                  "glparity merge reads it; docs/schemas.md)");
   sub->add_option("--coverage", a->coverage_csv,
                   "Count which side of each decision of the lighting equation the reference takes at the "
                   "cases' samples, print the table and write it as CSV here (default OUT/coverage.csv; "

@@ -43,4 +43,12 @@ std::string hostName() {
   return buf;
 }
 
+std::string mesaVersionOf(const std::string& gl_version) {
+  const size_t at = gl_version.find("Mesa ");
+  if (at == std::string::npos) return "";
+  size_t end = at + 5;
+  while (end < gl_version.size() && gl_version[end] != ' ' && gl_version[end] != ')') ++end;
+  return gl_version.substr(at + 5, end - at - 5);
+}
+
 }  // namespace glp

@@ -17,6 +17,10 @@ void setCommandLine(int argc, const char* const* argv);
 /// The current UTC time as ISO 8601 ("2026-12-18T15:31:26Z").
 std::string utcTimestamp();
 
+/// The Mesa version in a GL_VERSION string ("4.5 (Compatibility Profile) Mesa 22.3.6" ->
+/// "22.3.6"); "" when the string names no Mesa.
+std::string mesaVersionOf(const std::string& gl_version);
+
 /// The host name ("" when it cannot be read).
 std::string hostName();
 

@@ -24,7 +24,7 @@ namespace {
 
 const std::set<std::string> kStandardKeys = {"status", "scene",  "tolerance_model", "error_scale", "cases",
                                              "backends", "results", "wall_ms",        "gl_evaluator_ms", "command",
-                                             "warnings"};
+                                             "warnings", "schema_version", "tool_version", "timestamp", "host"};
 
 /// Largest error / tolerance over a result's channels (NaN when not compared).
 double worstRatio(const json& r) {

@@ -30,7 +30,7 @@ struct ReportExtras {
 
 /// Writes DIR/index.html (and DIR/images/...) for `results`, read from `results_path`:
 /// the JSON of `glparity run --json` (report.hpp's toJson), of `glparity stability
-/// --json` ("command": "stability") or of `glparity timing --json` (a "machine" and
+/// --json` ("kind": "stability") or of `glparity timing --json` (a "machine" and
 /// per-case "variants"). `extras` adds the stability table and the timing section
 /// (error against run time) to a run's page; a run's own JSON may also carry them under
 /// "stability" and "timing". A case's "images_dir" is looked up as given, then relative

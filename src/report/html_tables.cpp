@@ -44,7 +44,7 @@ std::string verdictSpan(const std::string& v, const std::string& title) {
 }
 
 bool isStability(const json& j) {
-  return j.is_object() && j.value("command", json()).is_string() && j["command"] == "stability" && j.contains("cases") &&
+  return j.is_object() && j.value("kind", json()).is_string() && j["kind"] == "stability" && j.contains("cases") &&
          j["cases"].is_array();
 }
 

@@ -144,10 +144,11 @@ std::vector<std::string> failureListing(const CaseResult& c, const std::string& 
 }
 
 std::string errorScaleDescription() {
-  return "error heat map: e = max over RGB |evaluator - reference| / tolerance of that channel;"
-         " black (e = 0) -> yellow (e = 1, at tolerance) linear; yellow -> red (e = 10) log10;"
-         " red for e >= 10; magenta: NaN/Inf; blue: ambiguous sample (excluded);"
-         " transparent: no sample";
+  return "error heat map: e = max over RGB |evaluator - reference| / tolerance of that channel,"
+         " OpenImageIO's magma colour map on a log10 scale from e <= 0.001 (black) through e = 1"
+         " (the tolerance, 3/5 along the bar) to e >= 100 (pale yellow); cyan: NaN/Inf where the"
+         " reference is finite; green: excluded (near a step, or unspecified); grey: no sample;"
+         " small maps enlarged by an integer factor (nearest neighbour), the colour bar below";
 }
 
 std::string formatTextReport(const std::vector<CaseResult>& cases, bool with_verdict) {
@@ -244,6 +245,7 @@ json toJson(const std::vector<CaseResult>& cases) {
       jb["id"] = b.id;
       jb["description"] = b.description;
       jb["renderer"] = b.renderer;
+      jb["mesa_version"] = mesaVersionOf(b.version);
       jb["version"] = b.version;
       jb["available"] = b.available;
       jb["reason"] = b.reason.empty() ? json(nullptr) : json(b.reason);

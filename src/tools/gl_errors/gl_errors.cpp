@@ -294,7 +294,7 @@ GlErrorReport checkGlErrors(const std::vector<Backend*>& backends, const std::ve
 
 json toJson(const GlErrorReport& r) {
   json j;
-  j["command"] = "gl-errors";
+  j["kind"] = "gl-errors";
   j["status"] = r.pass() ? "pass" : "fail";
   j["cases"] = json::array();
   for (size_t k = 0; k < r.cases.size(); ++k) {

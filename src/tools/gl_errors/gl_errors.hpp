@@ -71,6 +71,9 @@ struct GlErrorReport {
 GlErrorReport checkGlErrors(const std::vector<Backend*>& backends,
                             const std::vector<GlErrorCase>& cases = glErrorCatalogue());
 
+/// The schema version of `run --gl-errors --json` (changes when a key is renamed, removed
+/// or changes its meaning).
+inline constexpr int kGlErrorsJsonSchemaVersion = 1;
 nlohmann::json toJson(const GlErrorReport& r);
 std::string formatText(const GlErrorReport& r);
 /// "GL_INVALID_VALUE", "GL_NO_ERROR", or "0x...." for others.

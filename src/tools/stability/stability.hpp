@@ -275,6 +275,9 @@ void measureRobustCost(std::vector<RobustPair>& pairs, const std::vector<Backend
 std::string formatText(const std::vector<CaseResult>& results, const std::vector<RobustPair>& robust);
 
 /// The JSON report (non-finite numbers as null, listed under "nonfinite").
+/// The schema version of `stability --json` (changes when a key is renamed, removed or
+/// changes its meaning).
+inline constexpr int kStabilityJsonSchemaVersion = 1;
 nlohmann::json toJson(const std::vector<CaseResult>& results, const std::vector<RobustPair>& robust);
 
 /// Writes DIR/plots/*.dat and *.gp (error against shininess, |V|, |n|, distance to the

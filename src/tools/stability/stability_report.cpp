@@ -156,7 +156,7 @@ std::string formatText(const std::vector<CaseResult>& results, const std::vector
 nlohmann::json toJson(const std::vector<CaseResult>& results, const std::vector<RobustPair>& robust) {
   using nlohmann::json;
   json j;
-  j["command"] = "stability";
+  j["kind"] = "stability";
   j["model"] = {
       {"unit_roundoff", constants::kUnit},
       {"backward_ulps", constants::kBackwardUlps},

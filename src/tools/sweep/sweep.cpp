@@ -126,6 +126,7 @@ std::vector<EvaluatorResult> evaluatorResults(const CaseResult& checked) {
     EvaluatorResult r;
     r.evaluator = bs.id;
     r.renderer = bs.renderer;
+    r.version = bs.version;
     r.setup_ms = bs.setup_ms;
     r.render_ms = bs.render_ms;
     r.readback_ms = bs.readback_ms;

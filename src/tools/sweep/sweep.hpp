@@ -53,7 +53,7 @@ struct EvaluatorResult {
   double max_abs = 0, max_ulp = 0;    // over the compared terms
   double worst_ratio = 0;             // max over terms of max_abs / tolerance (> 1: over)
   double setup_ms = 0, render_ms = 0, readback_ms = 0;
-  std::string renderer;
+  std::string renderer, version;      // GL_RENDERER and GL_VERSION ("" when it did not run)
   // After the run, for failing results:
   std::string reduced;                // path of the reduced reproducer ("" = none)
   std::string reduced_note;           // what it still fails, or why it was not reduced

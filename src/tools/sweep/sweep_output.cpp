@@ -127,7 +127,7 @@ std::string summaryTable(const SweepResult& r) {
   return o.str();
 }
 
-std::string junitXml(const SweepResult& r) {
+std::string junitXml(const SweepResult& r, const SweepRunInfo& info) {
   struct Suite {
     std::ostringstream body;
     size_t tests = 0, failures = 0, errors = 0, skipped = 0;
@@ -136,11 +136,16 @@ std::string junitXml(const SweepResult& r) {
   std::vector<std::string> order;
   std::map<std::string, Suite> suites;
   size_t tests = 0, failures = 0, errors = 0, skipped = 0;
+  double time_s = 0;
+  // Renderer and GL version of each evaluator, from the first case it ran on.
+  std::map<std::string, std::pair<std::string, std::string>> gl_of;
   for (const CaseOutcome& c : r.cases) {
     if (!suites.count(c.group)) order.push_back(c.group);
     Suite& s = suites[c.group];
     for (const EvaluatorResult& e : c.evaluators) {
-      const double t = (e.setup_ms + e.render_ms + e.readback_ms) / 1000;
+      if (!e.renderer.empty() && !gl_of.count(e.evaluator)) gl_of[e.evaluator] = {e.renderer, e.version};
+      // Rounded once, to what is written: the sums below then add up to what a reader adds.
+      const double t = std::round((e.setup_ms + e.render_ms + e.readback_ms) * 10) / 10000;
       s.time_s += t;
       ++s.tests;
       s.body << "    <testcase classname=\"glparity." << xmlEscape(c.group) << "\" name=\"" << xmlEscape(c.name)
@@ -174,22 +179,46 @@ std::string junitXml(const SweepResult& r) {
       s.body << "    </testcase>\n";
     }
   }
-  std::ostringstream o;
   for (const std::string& g : order) {
     tests += suites[g].tests;
     failures += suites[g].failures;
     errors += suites[g].errors;
     skipped += suites[g].skipped;
+    time_s += suites[g].time_s;
   }
+  // The JUnit schema's timestamp has no zone: the UTC time without its "Z".
+  std::string timestamp = info.started;
+  if (!timestamp.empty() && timestamp.back() == 'Z') timestamp.pop_back();
+  std::ostringstream props;
+  auto prop = [&](const std::string& name, const std::string& value) {
+    props << "      <property name=\"" << xmlEscape(name) << "\" value=\"" << xmlEscape(value) << "\"/>\n";
+  };
+  if (!info.tool_version.empty()) prop("glparity.tool_version", info.tool_version);
+  if (!info.command.empty()) prop("glparity.command", info.command);
+  if (!info.started.empty()) prop("glparity.started_utc", info.started);
+  prop("glparity.wall_s", num(r.total_ms / 1000, "%.3f"));
+  if (info.random > 0) prop("glparity.seed", std::to_string(info.seed));
+  prop("glparity.shard", std::to_string(info.shard_index) + "/" + std::to_string(info.shard_count) +
+                             (info.shard_source.empty() ? "" : " (" + info.shard_source + ")"));
+  for (const std::string& id : r.evaluators) {
+    const auto it = gl_of.find(id);
+    if (it == gl_of.end()) continue;
+    prop("glparity.renderer." + id, it->second.first);
+    prop("glparity.gl_version." + id, it->second.second);
+  }
+  std::ostringstream o;
   o << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
     << "<testsuites name=\"glparity sweep\" tests=\"" << tests << "\" failures=\"" << failures << "\" errors=\""
-    << errors << "\" skipped=\"" << skipped << "\" time=\"" << num(r.total_ms / 1000, "%.3f") << "\">\n";
+    << errors << "\" skipped=\"" << skipped << "\" time=\"" << num(time_s, "%.4f") << "\"";
+  if (!timestamp.empty()) o << " timestamp=\"" << timestamp << "\"";
+  o << ">\n";
   for (const std::string& g : order) {
     Suite& s = suites[g];
     o << "  <testsuite name=\"" << xmlEscape(g) << "\" tests=\"" << s.tests << "\" failures=\"" << s.failures
-      << "\" errors=\"" << s.errors << "\" skipped=\"" << s.skipped << "\" time=\"" << num(s.time_s, "%.3f")
-      << "\">\n"
-      << s.body.str() << "  </testsuite>\n";
+      << "\" errors=\"" << s.errors << "\" skipped=\"" << s.skipped << "\" time=\"" << num(s.time_s, "%.4f") << "\"";
+    if (!timestamp.empty()) o << " timestamp=\"" << timestamp << "\"";
+    if (!info.host.empty()) o << " hostname=\"" << xmlEscape(info.host) << "\"";
+    o << ">\n    <properties>\n" << props.str() << "    </properties>\n" << s.body.str() << "  </testsuite>\n";
   }
   o << "</testsuites>\n";
   return o.str();

@@ -63,7 +63,7 @@ nlohmann::json stabilityDoc() {
              {"evaluators", json::array({ev_ok, ev_bad})}};
   json c2 = c1;
   c2["name"] = "step-n-dot-vp";
-  return {{"command", "stability"}, {"cases", json::array({c1, c2})},
+  return {{"kind", "stability"}, {"cases", json::array({c1, c2})},
           {"robust", json::array({{{"plain", "glsl-vertex-llvmpipe"}, {"robust", "glsl-vertex-robust-llvmpipe"},
                                    {"repaired", json::array({"step-n-dot-vp"})}, {"regressed", json::array()}}})}};
 }

@@ -177,7 +177,8 @@ TEST_F(GlErrorsCli, WritesTheTableAndJsonAndExitsZero) {
   std::ifstream in(js);
   ASSERT_TRUE(in.good());
   const json j = json::parse(in);
-  EXPECT_EQ(j.at("command"), "gl-errors");
+  EXPECT_EQ(j.at("kind"), "gl-errors");
+  EXPECT_EQ(j.at("schema_version"), kGlErrorsJsonSchemaVersion);
   EXPECT_EQ(j.at("status"), "pass");
   EXPECT_EQ(j.at("cases").size(), glErrorCatalogue().size());
   EXPECT_EQ(j.at("results").size(), glErrorCatalogue().size());

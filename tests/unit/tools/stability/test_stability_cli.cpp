@@ -31,7 +31,8 @@ TEST(StabilityCli, WritesJsonPlotsAndTables) {
   std::ifstream f(dir / "s.json");
   ASSERT_TRUE(f);
   const nlohmann::json j = nlohmann::json::parse(f);
-  EXPECT_EQ(j["command"], "stability");
+  EXPECT_EQ(j["kind"], "stability");
+  EXPECT_EQ(j["schema_version"], stability::kStabilityJsonSchemaVersion);
   EXPECT_EQ(j["cases"].size(), 7u);
   EXPECT_EQ(j["verdicts"]["shininess-1"]["reference-float"], "ok");
   EXPECT_TRUE(fs::exists(dir / "stability" / "plots" / "error_vs_shininess.dat"));
