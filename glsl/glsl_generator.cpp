@@ -151,7 +151,9 @@ void Generator::emitLight(std::string& f, const GlslStateKey::Light& L, const st
   }
   if (L.diffuse || L.specular) f += "    float " + p + "n_dot_vp = dot(n, " + p + "vp);\n";
   if (L.diffuse) {
-    f += "    vec3 " + p + "diffuse = " + factor + "max(" + p + "n_dot_vp, 0.0) * (d_cm * " +
+    // The planted bug scales the term by 1.005.
+    const std::string scale = bug(GlslBug::DiffuseHalfPercentHigh) ? "1.005 * " : "";
+    f += "    vec3 " + p + "diffuse = " + scale + factor + "max(" + p + "n_dot_vp, 0.0) * (d_cm * " +
          uni(u + "diffuse", Type::Vec3) + ");\n";
     sum += (sum.empty() ? "" : " + ") + p + "diffuse";
   }

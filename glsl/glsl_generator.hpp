@@ -28,6 +28,9 @@ enum class GlslBug {
   HalfVectorWrongViewer,      // local viewer when the state says infinite, and vice versa
   UnguardedPow,               // pow(x, s) without the x^0 = 1 guard (GLSL's pow(0, 0) is undefined;
                               // llvmpipe gives 0): glsl/lighting_bugs.glsl
+  DiffuseHalfPercentHigh,     // every diffuse term scaled by 1.005: a 0.5 % error that the strict and
+                              // spec tolerance profiles catch and piglit's 0.01 does not
+                              // (docs/tolerance-profiles.md)
 };
 
 /// "none", "specular-without-facing-test", "attenuation-off-ambient", ...

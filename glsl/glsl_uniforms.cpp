@@ -19,6 +19,7 @@ std::string glslBugName(GlslBug bug) {
     case GlslBug::RescaleAsNormalize: return "rescale-as-normalize";
     case GlslBug::HalfVectorWrongViewer: return "half-vector-wrong-viewer";
     case GlslBug::UnguardedPow: return "unguarded-pow";
+    case GlslBug::DiffuseHalfPercentHigh: return "diffuse-half-percent-high";
   }
   return "?";
 }

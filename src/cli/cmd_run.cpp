@@ -9,6 +9,7 @@
 #include "cli/cli.hpp"
 #include "core/errors.hpp"
 #include "core/parallel.hpp"
+#include "gl/backend_fixed.hpp"
 #include "gl/common_isolate.hpp"
 #include "gl/common_worker.hpp"
 #include "tools/gl_errors/gl_errors.hpp"
@@ -35,10 +36,13 @@ struct RunArgs {
   std::vector<std::string> user_glsl;
   unsigned jobs = 0;  // 0: one per CPU
   bool no_workers = false;
+  std::string tolerance = "strict";  // judge/tolerance_profile.hpp
 };
 
 /// run --gl-errors: the GL error parity catalogue instead of the lighting check.
 int glErrorsCommand(const RunArgs& a) {
+  if (parseToleranceProfile(a.tolerance) != ToleranceProfile::Strict)
+    throw InputError("--tolerance", a.tolerance, "--gl-errors checks GL errors and state, which no tolerance judges");
   if (!a.scenes.empty())
     throw InputError("--gl-errors", a.scenes.front(),
                      "--gl-errors sends its own catalogue of refused values and takes no scene file");
@@ -74,6 +78,10 @@ int runCommand(const RunArgs& a) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
   // Everything that can be refused is refused before any output is written.
+  const ToleranceProfile profile = parseToleranceProfile(a.tolerance);
+  if (profile != ToleranceProfile::Strict && a.mode != "samples")
+    throw InputError("--tolerance", a.tolerance,
+                     "mesh mode judges with the strict model only (docs/tolerance-profiles.md); use --mode samples");
   std::vector<std::string> paths = a.scenes;
   if (paths.empty()) paths.push_back(defaultScenePath());
   std::vector<Scene> scenes = loadScenes(paths);
@@ -85,6 +93,7 @@ int runCommand(const RunArgs& a) {
   std::vector<Backend*> backends;
   for (auto& b : sel.backends) backends.push_back(b.get());
   CheckOptions opt;
+  opt.profile = profile;
   // Side by side, bounded by the CPUs; one at a time where forked children could inherit
   // a held allocator lock (sanitized builds, gl::forkSafeThreads).
   // Each GL evaluator keeps one context (and its compiled programs) across the run's
@@ -179,6 +188,11 @@ GLP_REGISTER_COMMAND("run", 10, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--json", a->json_file, "Write the machine-readable report here");
   sub->add_option("--backends", a->backends,
                   "Comma-separated evaluator ids or globs (see `glparity backends`); naming one makes its absence exit code 3");
+  sub->add_option("--tolerance", a->tolerance,
+                  "How values are judged: strict (the float bound with llvmpipe's pow accuracy), spec (GL 2.1 and GLSL "
+                  "precision), conform (GLES1 conformance epsilon), piglit (piglit's probe tolerance); "
+                  "docs/tolerance-profiles.md")
+      ->capture_default_str();
   sub->add_option("--mode", a->mode,
                   "samples: one lighting sample per pixel, identical in every evaluator (lighting error only); "
                   "mesh: the real triangles (Gouraud per vertex, or per fragment), judged against the reference of "
@@ -208,6 +222,10 @@ GLP_REGISTER_COMMAND("backends", 90, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--backends", *spec, "Only these (ids or globs)");
   return [spec] {
     BackendSelection sel = selectBackends(*spec);
+    // Listed too, after the default selection they are not part of.
+    const size_t defaults = sel.backends.size();
+    if (!sel.explicit_request)
+      for (auto& b : makeRgba8FixedFunctionBackends()) sel.backends.push_back(std::move(b));
     // Each probe makes a context in a child process of its own: side by side.
     std::vector<std::optional<std::string>> reasons(sel.backends.size());
     parallelFor(sel.backends.size(), gl::forkSafeThreads(std::max(1u, std::thread::hardware_concurrency())),
@@ -220,6 +238,10 @@ GLP_REGISTER_COMMAND("backends", 90, [](CLI::App& app) -> std::function<int()> {
                   b->description().c_str(), why ? ": " : "", why ? why->c_str() : "");
       if (why) ++missing;
     }
+    if (sel.backends.size() > defaults)
+      std::printf("the %zu -rgba8 evaluators (8-bit read-back) are not in the default selection: name them by id or "
+                  "a glob holding \"rgba8\" (docs/tolerance-profiles.md)\n",
+                  sel.backends.size() - defaults);
     std::printf("opt-in, by exact id only (not matched by globs):");
     for (auto& b : makeOptInBackends()) std::printf(" %s", b->id().c_str());
     std::printf("\n");

@@ -34,6 +34,7 @@ struct SweepArgs {
   bool coverage = false;   // --coverage given
   std::string coverage_csv;  // its value ("" = OUT/coverage.csv)
   bool allow_deviations = false, no_workers = false, no_corpus = false, no_families = false, quiet = false;
+  std::string tolerance = "strict";  // judge/tolerance_profile.hpp
 };
 
 std::string readFile(const std::string& path, const std::string& what) {
@@ -86,6 +87,7 @@ int sweepCommand(const SweepArgs& a) {
   // Everything that can be refused is refused before any output is written.
   if (a.reduce != "each" && a.reduce != "signature" && a.reduce != "none")
     throw InputError("--reduce", a.reduce, "expected each, signature or none");
+  const ToleranceProfile tolerance = parseToleranceProfile(a.tolerance);
   cases::CatalogueOptions co;
   co.corpus_dirs = a.corpus;
   co.corpus = !a.no_corpus;
@@ -160,6 +162,7 @@ int sweepCommand(const SweepArgs& a) {
   opt.max_reductions = a.max_reductions;
   opt.max_image_cases = a.images;
   opt.coverage = a.coverage;
+  opt.tolerance = tolerance;
   for (const FailureEntry& e : baseline) opt.baseline.insert({e.case_name, e.evaluator});
   const bool progress = progressToTerminal() && !a.quiet;
   if (progress)
@@ -306,6 +309,9 @@ GLP_REGISTER_COMMAND("sweep", 20, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--timeout", a->timeout_s, "Seconds one render may take before it counts as a timeout")
       ->capture_default_str();
   sub->add_flag("--no-workers", a->no_workers, "One fresh child process per render instead of persistent GL workers");
+  sub->add_option("--tolerance", a->tolerance,
+                  "How values are judged: strict, spec, conform or piglit (docs/tolerance-profiles.md)")
+      ->capture_default_str();
   sub->add_option("--reduce", a->reduce,
                   "each: reduce every failing case x evaluator (a known deviation once per evaluator); signature: once "
                   "per evaluator, outcome, term kind and deviation; none")

@@ -86,6 +86,10 @@ class Backend {
   virtual void checkUsable(double timeout_s) { (void)timeout_s; }
   /// The command that replays the scene file `scene_file` on this evaluator alone.
   virtual std::string replayCommand(const std::string& scene_file) const;
+  /// Bits per colour channel of what the evaluator reads back: 0 for a float read-back
+  /// (the default), 8 for an RGBA8 buffer read as GL_UNSIGNED_BYTE. The judge rounds the
+  /// reference as such a buffer would (judge/tolerance_profile.hpp).
+  virtual int colorBits() const { return 0; }
   /// Why this backend cannot evaluate `scene` at all (e.g. the Phong model has no
   /// fixed-function counterpart), or nullopt. Reported as status "n/a".
   virtual std::optional<std::string> notApplicable(const Scene&) const { return std::nullopt; }

@@ -62,10 +62,10 @@ void setPassState(const Api& g, const gl::GlCallList& calls, bool clamp) {
 /// Makes the context this backend asks for and checks that the driver is the one
 /// requested (GALLIUM_DRIVER is only a request).
 std::unique_ptr<gl::GlContext> createContext(FixedFunctionBackend::Platform p, const std::string& driver,
-                                             const std::string& device, int w, int h) {
+                                             const std::string& device, int w, int h, bool rgba8 = false) {
   std::unique_ptr<gl::GlContext> ctx;
   if (p == FixedFunctionBackend::Platform::Osmesa) {
-    ctx = gl::createOsmesaContext(w, h);
+    ctx = gl::createOsmesaContext(w, h, rgba8);
   } else {
     // The implementation's default compatibility version first (llvmpipe 4.5);
     // softpipe tops out at 3.3 compatibility, so fall back to explicit versions.
@@ -74,7 +74,7 @@ std::unique_ptr<gl::GlContext> createContext(FixedFunctionBackend::Platform p, c
     std::string first_error;
     for (auto [major, minor] : versions) {
       try {
-        ctx = gl::createEglContext(gl::EglOptions{false, major, minor, egl_device}, w, h);
+        ctx = gl::createEglContext(gl::EglOptions{false, major, minor, egl_device, rgba8}, w, h);
         break;
       } catch (const BackendUnavailable& e) {
         if (first_error.empty()) first_error = e.what();
@@ -95,10 +95,10 @@ std::unique_ptr<gl::GlContext> createContext(FixedFunctionBackend::Platform p, c
 /// The context of a render: a new one, or inside a persistent worker the one it keeps
 /// (common_worker.hpp).
 std::shared_ptr<gl::GlContext> makeContext(FixedFunctionBackend::Platform p, const std::string& driver,
-                                           const std::string& device, int w, int h) {
+                                           const std::string& device, int w, int h, bool rgba8) {
   const std::string key = std::to_string(int(p)) + "/" + driver + "/" + device + "/" + std::to_string(w) + "x" +
-                          std::to_string(h);
-  return gl::reuseContext(key, [&] { return createContext(p, driver, device, w, h); });
+                          std::to_string(h) + (rgba8 ? "/rgba8" : "");
+  return gl::reuseContext(key, [&] { return createContext(p, driver, device, w, h, rgba8); });
 }
 
 gl::IsolateOptions isolateOptions(const std::string& id, const std::string& driver, double timeout_s,
@@ -119,18 +119,23 @@ gl::IsolateOptions isolateOptions(const std::string& id, const std::string& driv
 
 }  // namespace
 
-FixedFunctionBackend::FixedFunctionBackend(Platform platform, std::string driver, std::string device)
-    : platform_(platform), driver_(std::move(driver)), device_(std::move(device)) {}
+FixedFunctionBackend::FixedFunctionBackend(Platform platform, std::string driver, std::string device, bool rgba8)
+    : platform_(platform), driver_(std::move(driver)), device_(std::move(device)), rgba8_(rgba8) {}
 
 std::string FixedFunctionBackend::id() const {
   if (!device_.empty()) return "ff-egl-device:" + device_;
-  return std::string(platform_ == Platform::Osmesa ? "ff-osmesa-" : "ff-egl-") + driver_;
+  return std::string(platform_ == Platform::Osmesa ? "ff-osmesa-" : "ff-egl-") + driver_ + (rgba8_ ? "-rgba8" : "");
 }
 
 std::string FixedFunctionBackend::description() const {
   if (!device_.empty())
     return "legacy GL lighting (glLight/glMaterial) on EGL device " + device_ +
            " (its own driver), compatibility profile, RGBA32F FBO";
+  if (rgba8_)
+    return "legacy GL lighting (glLight/glMaterial) on Mesa " + driver_ +
+           (platform_ == Platform::Osmesa ? " through OSMesa, 8-bit RGBA colour buffer"
+                                          : " through EGL surfaceless, compatibility profile, RGBA8 FBO") +
+           ", read back as GL_UNSIGNED_BYTE";
   return "legacy GL lighting (glLight/glMaterial) on Mesa " + driver_ +
          (platform_ == Platform::Osmesa ? " through OSMesa, GL_FLOAT colour buffer"
                                         : " through EGL surfaceless, compatibility profile, RGBA32F FBO");
@@ -148,10 +153,11 @@ std::optional<std::string> FixedFunctionBackend::unavailableReason() {
   const Platform p = platform_;
   if (p == Platform::Osmesa) gl::preloadOsmesa();  // in this process, so that the child inherits it
   const std::string driver = driver_;
+  const bool rgba8 = rgba8_;
   try {
     gl::runIsolated(isolateOptions(id(), driver_, 60, p == Platform::Egl, !device_.empty()), 0,
                     [&](gl::ChildOutput& out) {
-                      auto ctx = makeContext(p, driver, device_, 4, 4);
+                      auto ctx = makeContext(p, driver, device_, 4, 4, rgba8);
                       out.renderer = ctx->renderer();
                     });
     unavailable_ = std::optional<std::string>();
@@ -211,13 +217,13 @@ void drawVertices(const Api& g, const VertexSet& v) {
 void FixedFunctionBackend::drawPasses(gl::ChildOutput& out, const Scene& scene, const SampleSet* samples,
                                       const std::vector<Pass>& passes) const {
   const auto t_setup = clock_type::now();
-  auto ctx = makeContext(platform_, driver_, device_, scene.width, scene.height);
+  auto ctx = makeContext(platform_, driver_, device_, scene.width, scene.height, rgba8_);
   out.context_ms = msSince(t_setup);
   const Api& g = ctx->api();
   out.renderer = ctx->renderer();
   out.version = ctx->version();
   checkGl(g, "context creation");
-  gl::PassTarget target(g, scene, samples, id());
+  gl::PassTarget target(g, scene, samples, id(), colorBits());
   const bool mesh = target.mesh();
   const gl::SampleShape shape = sampleShape(scene);
   const VertexSet vertices = vertexSet(scene, samples, false, shape);
@@ -296,6 +302,7 @@ RenderOutput FixedFunctionBackend::render(const Scene& scene, const SampleSet& s
 }
 
 MeshRenderOutput FixedFunctionBackend::renderMesh(const Scene& scene, const std::vector<Pass>& passes) {
+  if (rgba8_) throw BackendUnavailable(id(), "mesh mode draws into a float target; the 8-bit evaluators have none");
   if (platform_ == Platform::Osmesa) gl::preloadOsmesa();
   gl::IsolatedResult r =
       gl::runIsolated(isolateOptions(id(), driver_, timeout_s_, platform_ == Platform::Egl, !device_.empty()),
@@ -372,6 +379,19 @@ std::vector<std::unique_ptr<Backend>> makeFixedFunctionBackends() {
 #ifdef GLP_HAVE_EGL
   v.push_back(std::make_unique<FixedFunctionBackend>(FixedFunctionBackend::Platform::Egl, "llvmpipe"));
   v.push_back(std::make_unique<FixedFunctionBackend>(FixedFunctionBackend::Platform::Egl, "softpipe"));
+#endif
+  return v;
+}
+
+std::vector<std::unique_ptr<Backend>> makeRgba8FixedFunctionBackends() {
+  std::vector<std::unique_ptr<Backend>> v;
+#ifdef GLP_HAVE_OSMESA
+  v.push_back(std::make_unique<FixedFunctionBackend>(FixedFunctionBackend::Platform::Osmesa, "llvmpipe", "", true));
+  v.push_back(std::make_unique<FixedFunctionBackend>(FixedFunctionBackend::Platform::Osmesa, "softpipe", "", true));
+#endif
+#ifdef GLP_HAVE_EGL
+  v.push_back(std::make_unique<FixedFunctionBackend>(FixedFunctionBackend::Platform::Egl, "llvmpipe", "", true));
+  v.push_back(std::make_unique<FixedFunctionBackend>(FixedFunctionBackend::Platform::Egl, "softpipe", "", true));
 #endif
   return v;
 }

@@ -46,13 +46,18 @@ class FixedFunctionBackend : public Backend {
   /// `driver` is the Gallium driver name: "llvmpipe" or "softpipe". With a `device`
   /// (Platform::Egl only; a name from eglDeviceList(), see common_devices.hpp) the
   /// context is made on that EGL device, whatever its driver, and `driver` is unused.
-  FixedFunctionBackend(Platform platform, std::string driver, std::string device = "");
+  /// `rgba8`: an 8-bit RGBA colour buffer (OSMesa GL_UNSIGNED_BYTE, an RGBA8
+  /// renderbuffer on EGL) read back as GL_UNSIGNED_BYTE, instead of a float one; the id
+  /// gets "-rgba8" (docs/tolerance-profiles.md).
+  FixedFunctionBackend(Platform platform, std::string driver, std::string device = "", bool rgba8 = false);
 
   /// "ff-osmesa-llvmpipe", "ff-osmesa-softpipe", "ff-egl-llvmpipe", "ff-egl-softpipe";
-  /// on an EGL device "ff-egl-device:<name>".
+  /// on an EGL device "ff-egl-device:<name>"; with an 8-bit buffer "ff-osmesa-llvmpipe-rgba8", ...
   std::string id() const override;
   std::string description() const override;
   EvaluatorKind kind() const override { return EvaluatorKind::FixedFunction; }
+  /// 8 with an RGBA8 buffer, else 0 (float).
+  int colorBits() const override { return rgba8_ ? 8 : 0; }
   /// The article's Phong R·V specular has no fixed-function counterpart: n/a when the
   /// scene uses it and has a specular term.
   std::optional<std::string> notApplicable(const Scene& scene) const override;
@@ -67,7 +72,8 @@ class FixedFunctionBackend : public Backend {
 
   /// Mesh mode: the scene's triangles with glDrawElements, lit per vertex and
   /// smooth shaded (Gouraud), depth-tested, into an RGBA32F + DEPTH32F framebuffer
-  /// object, one pass each, in one isolated child. Throws as render() does.
+  /// object, one pass each, in one isolated child. Throws as render() does; an 8-bit
+  /// evaluator has no mesh mode (BackendUnavailable: its target would be float).
   MeshRenderOutput renderMesh(const Scene& scene, const std::vector<Pass>& passes) override;
 
   /// Makes each probe's calls in a fresh compatibility context of this backend, in one
@@ -102,6 +108,7 @@ class FixedFunctionBackend : public Backend {
   Platform platform_;
   std::string driver_;
   std::string device_;
+  bool rgba8_ = false;
   double timeout_s_ = 300;
   std::optional<std::optional<std::string>> unavailable_;  // cached probe
 };
@@ -109,6 +116,11 @@ class FixedFunctionBackend : public Backend {
 /// The fixed-function backends compiled into this build (OSMesa ones only with
 /// OSMesa, EGL ones only with EGL), llvmpipe before softpipe.
 std::vector<std::unique_ptr<Backend>> makeFixedFunctionBackends();
+
+/// The same four with an 8-bit RGBA buffer read back as GL_UNSIGNED_BYTE
+/// ("ff-osmesa-llvmpipe-rgba8", ...). Not part of makeAllBackends(): selected by an id
+/// or a glob that names "rgba8" (gl/selection.hpp).
+std::vector<std::unique_ptr<Backend>> makeRgba8FixedFunctionBackends();
 
 namespace gl {
 /// The evaluator's legacy GL state, for `run --gl-errors` to send it calls and read it

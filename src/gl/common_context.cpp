@@ -6,7 +6,7 @@
 namespace glp::gl {
 
 #ifndef GLP_HAVE_OSMESA
-std::unique_ptr<GlContext> createOsmesaContext(int, int) {
+std::unique_ptr<GlContext> createOsmesaContext(int, int, bool) {
   throw BackendUnavailable("osmesa", "built without OSMesa (libosmesa6-dev not found at configure time)");
 }
 void preloadOsmesa() {}

@@ -30,10 +30,11 @@ class GlContext {
 };
 
 /// OSMesa, compatibility profile, colour buffer GL_FLOAT RGBA (OSMesaMakeCurrent
-/// with type GL_FLOAT), no depth/stencil/accum. Row 0 of the buffer is the bottom.
+/// with type GL_FLOAT), or with `rgba8` an 8-bit RGBA one (type GL_UNSIGNED_BYTE), no
+/// depth/stencil/accum. Row 0 of the buffer is the bottom.
 /// Throws BackendUnavailable (backend "osmesa") with the reason when it cannot be
 /// made or when OSMesa was left out at configure time.
-std::unique_ptr<GlContext> createOsmesaContext(int width, int height);
+std::unique_ptr<GlContext> createOsmesaContext(int width, int height, bool rgba8 = false);
 
 /// libOSMesa is not linked: it (and the LLVM it brings, about 60 ms of dynamic loading)
 /// is opened on first use, so that commands and tests that make no OSMesa context never
@@ -50,9 +51,11 @@ struct EglOptions {
   /// EGL_EXT_platform_device) named by its index in listEglDevices() ("0") or by
   /// its DRM device file ("/dev/dri/renderD128").
   std::string device;
+  /// The framebuffer object's colour buffer: RGBA32F, or with `rgba8` GL_RGBA8.
+  bool rgba8 = false;
 };
 
-/// EGL context, no surface; a complete RGBA32F framebuffer object of width x height
+/// EGL context, no surface; a complete RGBA32F (EglOptions::rgba8: RGBA8) framebuffer object of width x height
 /// is bound as draw and read framebuffer, the viewport covers it. Throws
 /// BackendUnavailable (backend "egl") with the failing call and EGL error.
 std::unique_ptr<GlContext> createEglContext(const EglOptions& options, int width, int height);
@@ -65,6 +68,7 @@ std::vector<std::string> listEglDevices();
 
 /// GL_RGBA32F, GL_CLAMP_* and friends, which older headers may lack.
 inline constexpr GLenum kRgba32f = 0x8814;
+inline constexpr GLenum kRgba8 = 0x8058;
 inline constexpr GLenum kClampVertexColor = 0x891A;
 inline constexpr GLenum kClampFragmentColor = 0x891B;
 inline constexpr GLenum kClampReadColor = 0x891C;

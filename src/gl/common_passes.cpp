@@ -6,8 +6,9 @@
 
 namespace glp::gl {
 
-PassTarget::PassTarget(const Api& g, const Scene& scene, const SampleSet* samples, const std::string& backend)
-    : g_(g), scene_(scene), samples_(samples) {
+PassTarget::PassTarget(const Api& g, const Scene& scene, const SampleSet* samples, const std::string& backend,
+                       int color_bits)
+    : g_(g), scene_(scene), samples_(samples), color_bits_(color_bits) {
   if (mesh()) {
     fb_.emplace(g, scene.width, scene.height, backend);
     g.Enable(GL_DEPTH_TEST);
@@ -17,6 +18,7 @@ PassTarget::PassTarget(const Api& g, const Scene& scene, const SampleSet* sample
   } else {
     g.Disable(GL_DEPTH_TEST);
     rgba_.resize(size_t(scene.width) * size_t(scene.height) * 4);
+    if (color_bits_ == 8) bytes_.resize(rgba_.size());
   }
 }
 
@@ -45,7 +47,12 @@ void PassTarget::read(float* out, float* coverage) {
     if (coverage) fb_->readCoverage(coverage);
     return;
   }
-  g_.ReadPixels(0, 0, scene_.width, scene_.height, GL_RGBA, GL_FLOAT, rgba_.data());
+  if (color_bits_ == 8) {
+    g_.ReadPixels(0, 0, scene_.width, scene_.height, GL_RGBA, GL_UNSIGNED_BYTE, bytes_.data());
+    for (size_t k = 0; k < bytes_.size(); ++k) rgba_[k] = float(bytes_[k]) / 255.0f;
+  } else {
+    g_.ReadPixels(0, 0, scene_.width, scene_.height, GL_RGBA, GL_FLOAT, rgba_.data());
+  }
   extractSamples(rgba_.data(), rgba_.size(), scene_.width, scene_.height, *samples_, out);
 }
 

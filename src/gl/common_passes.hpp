@@ -22,7 +22,10 @@ namespace glp::gl {
 /// state; read() reads back (the caller checks glGetError after it).
 class PassTarget {
  public:
-  PassTarget(const Api& g, const Scene& scene, const SampleSet* samples, const std::string& backend);
+  /// `color_bits` 8: samples mode reads the context's 8-bit buffer back as
+  /// GL_UNSIGNED_BYTE, each byte k handed on as the float k/255 (0: GL_FLOAT).
+  PassTarget(const Api& g, const Scene& scene, const SampleSet* samples, const std::string& backend,
+             int color_bits = 0);
   bool mesh() const { return samples_ == nullptr; }
   /// Floats of one pass in ChildOutput::data: 4 per sample, or 4 per pixel.
   size_t floatsPerPass() const;
@@ -43,6 +46,8 @@ class PassTarget {
   const SampleSet* samples_;
   std::optional<MeshFramebuffer> fb_;
   std::vector<float> rgba_;  // samples mode: the whole readback
+  std::vector<unsigned char> bytes_;  // the same as bytes, for an 8-bit read-back
+  int color_bits_ = 0;
 };
 
 /// Timing mode (Backend::setTiming): every pass again `warmup` + `repeats` times in the

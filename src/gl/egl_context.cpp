@@ -1,5 +1,5 @@
 // EGL context without a window: the Mesa surfaceless platform by default, or an
-// EGL device (EGL_EXT_platform_device). Renders into an RGBA32F framebuffer object.
+// EGL device (EGL_EXT_platform_device). Renders into an RGBA32F (or RGBA8) framebuffer object.
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
 
@@ -120,7 +120,7 @@ class EglContext final : public GlContext {
       for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
       throw BackendUnavailable("egl", "missing GL entry points: " + list);
     }
-    makeFramebuffer();
+    makeFramebuffer(o.rgba8);
   }
 
   void openDisplay(const EglOptions& o) {
@@ -149,19 +149,20 @@ class EglContext final : public GlContext {
     if (dpy_ == EGL_NO_DISPLAY) fail("eglGetPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, " + o.device + ")");
   }
 
-  void makeFramebuffer() {
+  void makeFramebuffer(bool rgba8) {
     const Api& g = api_;
     while (g.GetError() != GL_NO_ERROR) {
     }
     g.GenFramebuffers(1, &fbo_);
     g.GenRenderbuffers(1, &rbo_);
     g.BindRenderbuffer(GL_RENDERBUFFER, rbo_);
-    g.RenderbufferStorage(GL_RENDERBUFFER, kRgba32f, width_, height_);
+    g.RenderbufferStorage(GL_RENDERBUFFER, rgba8 ? kRgba8 : kRgba32f, width_, height_);
     g.BindFramebuffer(GL_FRAMEBUFFER, fbo_);
     g.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rbo_);
     const GLenum status = g.CheckFramebufferStatus(GL_FRAMEBUFFER);
     if (status != GL_FRAMEBUFFER_COMPLETE) {
-      throw BackendUnavailable("egl", "RGBA32F framebuffer incomplete: status " + enumHex(status));
+      throw BackendUnavailable("egl", std::string(rgba8 ? "RGBA8" : "RGBA32F") + " framebuffer incomplete: status " +
+                                          enumHex(status));
     }
     const GLenum draw = GL_COLOR_ATTACHMENT0;
     g.DrawBuffers(1, &draw);

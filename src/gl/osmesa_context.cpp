@@ -1,5 +1,5 @@
-// OSMesa context with a GL_FLOAT RGBA colour buffer (compatibility profile), from a
-// libOSMesa opened on first use (common_context.hpp preloadOsmesa).
+// OSMesa context with a GL_FLOAT (or an 8-bit) RGBA colour buffer (compatibility
+// profile), from a libOSMesa opened on first use (common_context.hpp preloadOsmesa).
 #include <GL/osmesa.h>
 #include <dlfcn.h>
 
@@ -64,7 +64,7 @@ void* osmesaGetProc(const char* name) {
 
 class OsmesaContext final : public GlContext {
  public:
-  OsmesaContext(int w, int h) {
+  OsmesaContext(int w, int h, bool rgba8) {
     if (w <= 0 || h <= 0)
       throw BackendUnavailable("osmesa", "bad buffer size " + std::to_string(w) + "x" + std::to_string(h));
     width_ = w;
@@ -77,13 +77,22 @@ class OsmesaContext final : public GlContext {
     ctx_ = lib.CreateContextAttribs(attribs, nullptr);
     if (!ctx_)
       throw BackendUnavailable("osmesa", "OSMesaCreateContextAttribs(OSMESA_RGBA, compatibility profile) failed");
-    buffer_.assign(size_t(w) * size_t(h) * 4, 0.0f);
     // GL_FLOAT makes Mesa back the colour buffer with R32G32B32A32_FLOAT, so
-    // lit colours are stored without 8-bit quantization (and unclamped on request).
-    if (!lib.MakeCurrent(ctx_, buffer_.data(), GL_FLOAT, w, h)) {
+    // lit colours are stored without 8-bit quantization (and unclamped on request);
+    // GL_UNSIGNED_BYTE gives the 8-bit RGBA buffer of an ordinary window.
+    const GLenum type = rgba8 ? GL_UNSIGNED_BYTE : GL_FLOAT;
+    void* storage = nullptr;
+    if (rgba8) {
+      bytes_.assign(size_t(w) * size_t(h) * 4, 0);
+      storage = bytes_.data();
+    } else {
+      buffer_.assign(size_t(w) * size_t(h) * 4, 0.0f);
+      storage = buffer_.data();
+    }
+    if (!lib.MakeCurrent(ctx_, storage, type, w, h)) {
       lib.DestroyContext(ctx_);
-      throw BackendUnavailable("osmesa", "OSMesaMakeCurrent(GL_FLOAT, " + std::to_string(w) + "x" +
-                                             std::to_string(h) + ") failed");
+      throw BackendUnavailable("osmesa", std::string("OSMesaMakeCurrent(") + (rgba8 ? "GL_UNSIGNED_BYTE" : "GL_FLOAT") +
+                                             ", " + std::to_string(w) + "x" + std::to_string(h) + ") failed");
     }
     std::vector<std::string> missing;
     if (!api_.load(&osmesaGetProc, &missing)) {
@@ -105,14 +114,15 @@ class OsmesaContext final : public GlContext {
  private:
   OSMesaContext ctx_ = nullptr;
   std::vector<float> buffer_;  // the colour buffer itself (bottom row first)
+  std::vector<unsigned char> bytes_;  // the same, 8-bit
 };
 
 }  // namespace
 
 void preloadOsmesa() { (void)osmesaLib(); }
 
-std::unique_ptr<GlContext> createOsmesaContext(int width, int height) {
-  return std::make_unique<OsmesaContext>(width, height);
+std::unique_ptr<GlContext> createOsmesaContext(int width, int height, bool rgba8) {
+  return std::make_unique<OsmesaContext>(width, height, rgba8);
 }
 
 }  // namespace glp::gl

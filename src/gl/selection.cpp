@@ -2,6 +2,7 @@
 
 #include <fnmatch.h>
 
+#include "gl/backend_fixed.hpp"
 #include "gl/backend_glsl.hpp"
 #include "gl/backend_reference.hpp"
 #include "core/errors.hpp"
@@ -14,7 +15,7 @@ namespace {
 const GlslBug kAllBugs[] = {GlslBug::SpecularWithoutFacingTest, GlslBug::AttenuationOffAmbient,
                             GlslBug::SpotIgnoredOnDirectional,  GlslBug::BackFaceFrontNormal,
                             GlslBug::RescaleAsNormalize,        GlslBug::HalfVectorWrongViewer,
-                            GlslBug::UnguardedPow};
+                            GlslBug::UnguardedPow,              GlslBug::DiffuseHalfPercentHigh};
 
 std::string trim(const std::string& s) {
   size_t a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t");
@@ -116,6 +117,16 @@ BackendSelection selectBackends(const std::string& spec_in) {
         }
       }
     }
+    // The 8-bit read-back evaluators: by an id or glob that names "rgba8" only, so that
+    // ff-*, * and the default selection keep meaning the float ones.
+    if (item.find("rgba8") != std::string::npos)
+      for (auto& b : makeRgba8FixedFunctionBackends()) {
+        if (fnmatch(item.c_str(), b->id().c_str(), 0) != 0) continue;
+        matched = true;
+        bool have = false;
+        for (auto& h : sel.backends) have = have || h->id() == b->id();
+        if (!have) sel.backends.push_back(std::move(b));
+      }
     if (!matched) {
       // Opt-in evaluators (the uber-shader and robust GLSL variants) are taken by their
       // exact id only, so that a glob such as glsl-* keeps meaning the project's GLSL.
@@ -131,13 +142,17 @@ BackendSelection selectBackends(const std::string& spec_in) {
       }
       if (matched) continue;
       // The evaluator may exist in general but have been left out of this build.
+      std::vector<std::string> rgba8_ids;
+      for (auto& b : makeRgba8FixedFunctionBackends()) rgba8_ids.push_back(b->id());
       std::vector<std::string_view> every(ids.begin(), ids.end());
       every.insert(every.end(), opt_ids.begin(), opt_ids.end());
+      every.insert(every.end(), rgba8_ids.begin(), rgba8_ids.end());
       const std::string near = scene_detail::nearestName(item, every);
       throw InputError("--backends", item,
                        "matches no evaluator in this build" + (near.empty() ? "" : " (did you mean '" + near + "'?)") +
                            "; known: " + knownList(ids) +
                            (opt_ids.empty() ? "" : "; opt-in, by exact id: " + knownList(opt_ids)) +
+                           (rgba8_ids.empty() ? "" : "; 8-bit read-back, by a name with rgba8: " + knownList(rgba8_ids)) +
                            " (run `glparity backends`)");
     }
   }
@@ -154,7 +169,7 @@ std::unique_ptr<Backend> plantedGlsl(const std::string& item) {
   const std::string base = item.substr(0, plus), name = item.substr(plus + 5);
   GlslOptions o;
   bool found = false;
-  for (int b = 1; b <= int(GlslBug::UnguardedPow); ++b)
+  for (int b = 1; b <= int(GlslBug::DiffuseHalfPercentHigh); ++b)
     if (glslBugName(GlslBug(b)) == name) {
       o.bug = GlslBug(b);
       found = true;

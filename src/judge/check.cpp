@@ -28,7 +28,10 @@ CaseResult checkScene(const Scene& scene, const std::vector<Backend*>& backends,
   const auto t0 = clock::now();
   d.reference = ref::evaluateSamples<double>(scene.state, scene.eyeFromObject, d.samples);
   cr.reference_ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
-  const CaseTolerance tol = deriveTolerances(scene, d.samples, d.reference);
+  cr.tolerance_profile = profileName(options.profile);
+  // The float bound under the profile's model; each evaluator is judged with it laid
+  // under the profile for its read-back (judgedTolerance).
+  const CaseTolerance tol = deriveTolerances(scene, d.samples, d.reference, toleranceModelFor(options.profile));
   const std::vector<Pass> passes = makePasses(scene.state);
 
   if (options.observer) cr.images_dir = options.observer->reference(scene, d.samples, d.reference);
@@ -47,6 +50,7 @@ CaseResult checkScene(const Scene& scene, const std::vector<Backend*>& backends,
     bs.id = b->id();
     bs.kind = b->kind();
     bs.description = b->description();
+    bs.readback_bits = b->colorBits();
     Attempt<RenderOutput> at =
         attemptRender<RenderOutput>(*b, scene, [&] { return b->render(scene, d.samples, passes); });
     bs.available = at.outcome != Outcome::Skip;
@@ -57,9 +61,10 @@ CaseResult checkScene(const Scene& scene, const std::vector<Backend*>& backends,
       bs.setup_ms = out.setup_ms;
       bs.render_ms = out.render_ms;
       bs.readback_ms = out.readback_ms;
-      o.results = compareEvaluator(scene, d.samples, d.reference, tol, out, bs.id);
-      classifyDeviations(scene, d.samples, d.reference, tol, out, bs.id, bs.kind, o.results);
-      if (options.observer) options.observer->evaluator(scene, d.samples, d.reference, tol, out, bs.id);
+      const CaseTolerance judged = judgedTolerance(tol, options.profile, b->colorBits());
+      o.results = compareEvaluator(scene, d.samples, d.reference, judged, out, bs.id);
+      classifyDeviations(scene, d.samples, d.reference, judged, out, bs.id, bs.kind, o.results);
+      if (options.observer) options.observer->evaluator(scene, d.samples, d.reference, judged, out, bs.id);
       bs.status = overallStatus(o.results, bs.id);
       o.out = std::move(out);
     } else {
@@ -67,7 +72,8 @@ CaseResult checkScene(const Scene& scene, const std::vector<Backend*>& backends,
       // The terms of a render that failed, crashed or hung are failures; the evaluator's
       // status says which.
       const bool failed = at.outcome != Outcome::Skip && at.outcome != Outcome::NotApplicable;
-      o.results = notCompared(d.reference, tol, bs.id, failed ? Outcome::Fail : at.outcome, at.reason);
+      o.results = notCompared(d.reference, judgedTolerance(tol, options.profile, b->colorBits()), bs.id,
+                              failed ? Outcome::Fail : at.outcome, at.reason);
       bs.status = at.outcome;
     }
     return o;

@@ -7,6 +7,7 @@
 #include "core/backend.hpp"
 #include "judge/result.hpp"
 #include "judge/tolerance.hpp"
+#include "judge/tolerance_profile.hpp"
 
 namespace glp {
 
@@ -31,6 +32,8 @@ struct CheckOptions {
   /// Evaluators checked side by side (each GL one renders in its own child process);
   /// 1: one after the other. The result is the same either way, in the evaluators' order.
   unsigned jobs = 1;
+  /// How the values are judged (judge/tolerance_profile.hpp); strict by default.
+  ToleranceProfile profile = ToleranceProfile::Strict;
 };
 
 /// What the check of one scene produced (beyond the report entry), for callers

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "core/format.hpp"
+#include "judge/tolerance_profile.hpp"
 
 namespace glp {
 
@@ -106,6 +107,8 @@ void compareTerm(TermComparison& r, const SampleSet& s, const ref::SampleEvaluat
   std::array<double, 4> sum2{};
   bool nonfinite = false;
   std::vector<uint8_t> bad_sample(n, 0);
+  const ToleranceInfo::Rule rule = r.tolerance.rule;
+  const int bits = r.tolerance.readback_bits;
   for (int c = 0; c < r.channel_count; ++c) {
     ChannelStats& st = r.channels[c];
     for (size_t i = 0; i < n; ++i) {
@@ -142,12 +145,38 @@ void compareTerm(TermComparison& r, const SampleSet& s, const ref::SampleEvaluat
         r.ambiguous_bits |= amb[i];
         continue;
       }
-      const double err = range_judged ? std::max({0.0, std::min(0.0, ref_v) - v, v - std::max(0.0, ref_v)})
-                                      : std::abs(v - ref_v);
+      double err;
+      bool over;
+      if (rule == ToleranceInfo::Rule::Float) {
+        err = range_judged ? std::max({0.0, std::min(0.0, ref_v) - v, v - std::max(0.0, ref_v)})
+                           : std::abs(v - ref_v);
+        over = err > st.tolerance;
+      } else {
+        // A b-bit read-back holds clamp(value, 0, 1) rounded to k/(2^b - 1) (GL 2.1
+        // §2.14.9): the error is the distance from the clamped reference (or range).
+        const double lo_ref = range_judged ? std::min(0.0, ref_v) : ref_v;
+        const double hi_ref = range_judged ? std::max(0.0, ref_v) : ref_v;
+        err = std::max({0.0, std::clamp(lo_ref, 0.0, 1.0) - v, v - std::clamp(hi_ref, 0.0, 1.0)});
+        if (rule == ToleranceInfo::Rule::Quantized) {
+          // The stored value must be one of those [lo - b, hi + b] rounds to; where a
+          // single reference value rounds to two, either is right: ambiguous.
+          const double b = r.tolerance.float_bound[size_t(c)];
+          const long klo = quantize(lo_ref - b, bits), khi = quantize(hi_ref + b, bits);
+          if (!range_judged && klo != khi) {
+            ++st.ambiguous;
+            r.ambiguous_bits |= kNearRoundingBoundary;
+            continue;
+          }
+          const long k = quantize(v, bits);
+          over = k < klo || k > khi;
+        } else {
+          over = err > st.tolerance;
+        }
+      }
       ++st.counted;
       sum2[c] += err * err;
       st.max_ulp = std::max(st.max_ulp, err / ulpOfReference(ref_v));
-      if (err > st.tolerance) ++st.over;
+      if (over) ++st.over;
       const bool worst_is_finite = !st.worst.valid || std::isfinite(st.worst.abs_error);
       if (worst_is_finite && (!st.worst.valid || err > st.worst.abs_error)) {
         st.worst.valid = true;

@@ -22,6 +22,7 @@ struct SampleContext {
   int channel;
   double value, reference;
   double tolerance;  // what a correct float implementation is allowed at this value
+  double half_step;  // FailingValue::half_step
 };
 
 struct Rule {
@@ -125,14 +126,20 @@ bool mesaLitExponentAt(const SampleContext& c) {
   const bool front = c.samples.front_facing[c.sample] != 0;
   if (shininessAt(c.scene, front) != 0 || c.scene.state.front.shininess != 0) return false;
   double slack = 0;
-  const double model = mesaLitExponentModel(c, &slack);
+  double model = mesaLitExponentModel(c, &slack);
+  double reference = c.reference;
+  if (c.half_step > 0) {  // a fixed-point read-back holds the clamped value, rounded
+    model = std::clamp(model, 0.0, 1.0);
+    reference = std::clamp(reference, 0.0, 1.0);
+  }
   // The value agrees with the model, and the deviation is what moved it: the model is
   // further from the reference than the value is from the model. (Not "the model alone
   // exceeds the tolerance": where the deviation moves a value by just under the
   // tolerance, the float error of a correct implementation may carry it over; seen in
   // the Sum of sweep cases random.s20261213.05542 and .04783.)
-  const double moved = std::abs(model - c.reference), left = std::abs(c.value - model);
-  return left <= c.tolerance + slack && moved > left;
+  // A fixed-point read-back rounds the model's value by up to half a step.
+  const double moved = std::abs(model - reference), left = std::abs(c.value - model);
+  return left <= c.tolerance + slack && moved + c.half_step > left;
 }
 
 const std::vector<Rule>& rules() {
@@ -222,7 +229,7 @@ std::string explainDeviation(const Scene& scene, const SampleSet& samples, const
       const FailingValue& v = failing[f];
       explained[k][f] = (std::isfinite(v.value) || applicable[k]->non_finite) &&
                         applicable[k]->explains(SampleContext{scene, samples, ev, term, v.sample, v.channel,
-                                                              v.value, v.reference, v.tolerance});
+                                                              v.value, v.reference, v.tolerance, v.half_step});
       all = all && explained[k][f];
     }
     if (all) return applicable[k]->info.name;  // one deviation explains everything
@@ -259,14 +266,16 @@ void classifyDeviations(const Scene& scene, const SampleSet& samples,
     while (t < ev.terms.size() && !(ev.terms[t] == r.term)) ++t;
     if (t == ev.terms.size() || out.passes[t].size() != 4 * n) continue;
     std::vector<FailingValue> failing;
+    const int bits = r.tolerance.readback_bits;
+    const double half_step = bits > 0 ? 0.5 / (std::ldexp(1.0, bits) - 1.0) : 0.0;
     for (size_t s_ = 0; s_ < n; ++s_) {
       if (t < tol.ambiguous.size() && s_ < tol.ambiguous[t].size() && tol.ambiguous[t][s_]) continue;
       for (int ch = 0; ch < r.channel_count; ++ch) {
         const double ref = ev.values[t][4 * s_ + ch];
         const double val = out.passes[t][4 * s_ + ch];
         if (!std::isfinite(ref)) continue;
-        if (std::fabs(val - ref) <= r.channels[ch].tolerance) continue;
-        failing.push_back({s_, ch, val, ref, r.channels[ch].tolerance});
+        if (std::fabs(val - (half_step > 0 ? std::clamp(ref, 0.0, 1.0) : ref)) <= r.channels[ch].tolerance) continue;
+        failing.push_back({s_, ch, val, ref, r.channels[ch].tolerance, half_step});
       }
     }
     const std::string name = explainDeviation(scene, samples, ev, t, failing, backend_id, kind);

@@ -25,6 +25,9 @@ struct FailingValue {
   int channel = 0;
   double value = 0, reference = 0;
   double tolerance = 0;  // what a correct float implementation is allowed here
+  /// Half a step of a fixed-point read-back (0.5/(2^b − 1)), 0 for a float one: the
+  /// value is clamp(v, 0, 1) rounded, and a deviation's model is compared so.
+  double half_step = 0;
 };
 
 /// The name of the known deviation whose rule explains EVERY value in `failing` (all of

@@ -17,6 +17,7 @@ struct BackendStatus {
   /// What the evaluator is (Backend::kind): the report groups by it, never by the id.
   EvaluatorKind kind = EvaluatorKind::Reference;
   double setup_ms = 0, render_ms = 0, readback_ms = 0;
+  int readback_bits = 0;           // Backend::colorBits: 0 float, 8 an RGBA8 buffer
 };
 
 /// One scene (or scene variant) checked against every evaluator.
@@ -29,6 +30,7 @@ struct CaseResult {
   std::vector<TermComparison> results;  // term × evaluator, evaluators in backends order
   double reference_ms = 0;         // the double reference over all samples
   std::string images_dir;          // where images went ("" = none)
+  std::string tolerance_profile = "strict";  // the profile that judged (judge/tolerance_profile.hpp)
 };
 
 /// "blinn" or "phong".

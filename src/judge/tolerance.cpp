@@ -14,7 +14,6 @@ namespace glp {
 namespace {
 
 using namespace tolerance_constants;
-constexpr double u = kUnitRoundoff;
 constexpr double kLn2 = 0.69314718055994530942;
 
 /// Error bounds of one light's factors at one sample (see the header's model).
@@ -32,7 +31,7 @@ struct LightSampleError {
 /// Absolute error of a float dot of two float-built directions whose exact cosine
 /// is c: ρ (length errors) scales the value, τ (direction errors) moves it along
 /// the sine, and the dot itself rounds by kDot·u.
-double cosError(double c, double rho, double tau) {
+double cosError(double c, double rho, double tau, double u) {
   c = std::clamp(c, -1.0, 1.0);
   return rho * std::abs(c) + tau * std::sqrt(std::max(0.0, 1 - c * c)) + kDot * u;
 }
@@ -46,11 +45,12 @@ double powDelta(double x, double a, double d) {
 }
 
 /// Relative error of an implementation's pow(x, a) = exp2(a·log2 x) itself.
-double powRel(double x, double a) {
+double powRel(double x, double a, const ToleranceModel& m) {
   if (a == 0 || !(x > 0)) return 0;  // x^0 = 1 and 0^a = 0 are exact
+  const double u = m.fn_u;
   const double l = std::abs(std::log2(x));
   const double log2_abs = (x >= 0.5 && x <= 2) ? kLog2Abs : kLog2Ulp * u * l;
-  return kPowPolyRel + kLn2 * a * log2_abs + kExp2Ulp * u * (1 + a * l);
+  return m.pow_poly_rel + kLn2 * a * log2_abs + kExp2Ulp * u * (1 + a * l);
 }
 
 double ulpOf(double v) {
@@ -83,7 +83,8 @@ double baseUnits(TermKind k) {
 
 /// Per light (plan order), per sample error bounds from a fresh double evaluation.
 std::vector<std::vector<LightSampleError>> lightErrors(const Scene& scene, const SampleSet& s,
-                                                       const ref::Plan<double>& plan) {
+                                                       const ref::Plan<double>& plan, const ToleranceModel& model) {
+  const double u = model.op_u;
   const size_t n = s.size();
   std::vector<std::vector<LightSampleError>> out(plan.lights.size(), std::vector<LightSampleError>(n));
   const double kappa = conditionNumber(dmat3(scene.eyeFromObject));
@@ -125,7 +126,7 @@ std::vector<std::vector<LightSampleError>> lightErrors(const Scene& scene, const
       const double rho_vp = kNormRadial * u;
       const double cn = nlen > 0 ? nlen : 1;
       // Diffuse factor and the specular switch f_i.
-      const double d_vp = cn * cosError(e.n_dot_vp / cn, rho_n + rho_vp, tau_n + tau_vp);
+      const double d_vp = cn * cosError(e.n_dot_vp / cn, rho_n + rho_vp, tau_n + tau_vp, u);
       r.x_diff = std::max(e.n_dot_vp, 0.0);
       r.dx_diff = powDelta(e.n_dot_vp, 1, d_vp);
       const bool near_step = std::abs(e.n_dot_vp) <= d_vp;
@@ -143,25 +144,25 @@ std::vector<std::vector<LightSampleError>> lightErrors(const Scene& scene, const
         half_short = !(hlen >= kMinHalfLength);
         const double tau_h = (rho_vp + tau_vp + rho_e + tau_e) / std::max(hlen, kMinHalfLength) +
                              (1 + kNormTangential) * u;
-        d_h = cn * cosError(e.n_dot_h / cn, rho_n + kNormRadial * u, tau_n + tau_h);
+        d_h = cn * cosError(e.n_dot_h / cn, rho_n + kNormRadial * u, tau_n + tau_h, u);
       }
       r.x_spec = e.n_dot_vp > 0 ? std::pow(std::max(e.n_dot_h, 0.0), shin) : 0;
       r.dx_spec = e.n_dot_vp > 0 ? powDelta(e.n_dot_h, shin, d_h) : 0;
-      r.pow_spec_rel = powRel(std::max(e.n_dot_h, 0.0), shin);
+      r.pow_spec_rel = powRel(std::max(e.n_dot_h, 0.0), shin, model);
       // (n·ĥ)^s = 0 whatever the rounding: s > 0 and n·ĥ decisively ≤ 0 (Blinn, ĥ defined).
       const bool spec_base_off = !plan.phong && !on_vertex && !half_short && shin > 0 && e.n_dot_h < -d_h;
       // Spot factor and the cone edge.
       bool cone_edge = false, cone_off = false;
       if (!L.cutoff180) {
         const double y = glm::dot(-e.vp, L.spot_dir_eye);
-        const double d_s = cosError(y, rho_vp + rho_s, tau_vp + tau_s);
+        const double d_s = cosError(y, rho_vp + rho_s, tau_vp + tau_s, u);
         cone_edge = std::abs(y - L.cos_cutoff) <= d_s + kCosCutoff * u;
         // Outside the cone whatever the rounding: every term of the light is 0.
         cone_off = !on_vertex && y < L.cos_cutoff - (d_s + kCosCutoff * u);
         const bool inside = y >= L.cos_cutoff;
         r.y = inside ? std::pow(std::max(y, 0.0), L.spot_exponent) : 0;
         r.dy = inside ? powDelta(y, L.spot_exponent, d_s) : 0;
-        r.pow_spot_rel = inside ? powRel(std::max(y, 0.0), L.spot_exponent) : 0;
+        r.pow_spot_rel = inside ? powRel(std::max(y, 0.0), L.spot_exponent, model) : 0;
       }
       if (L.positional && !(L.k0 == 1 && L.k1 == 0 && L.k2 == 0)) {
         const double eps_d = (kDistance + kTransform * amp) * u;
@@ -323,6 +324,7 @@ std::string ambiguityReason(uint8_t bits) {
       {kFloatRange, "a light factor beyond the float range (above FLT_MAX): the result is unspecified (GL 2.1 \u00a72.1.1)"},
       {kLightOnVertex, "ill-conditioned: |VP| \u2248 0, the light sits on the vertex and VP's direction is undefined in float"},
       {kZeroNormal, "ill-conditioned: |n| \u2248 0, the normal's direction is undefined"},
+      {kNearRoundingBoundary, "within its tolerance of a fixed-point rounding boundary (k + 0.5)/(2^b \u2212 1): either stored value is correct"},
       {kFloatUnderflow, "a partial product of the term's factors below FLT_MIN: the term may be flushed, judged between 0 and its value"},
   };
   std::string out;
@@ -334,14 +336,15 @@ std::string ambiguityReason(uint8_t bits) {
 double ToleranceInfo::maxAbs() const { return std::max({abs[0], abs[1], abs[2]}); }
 
 CaseTolerance deriveTolerances(const Scene& scene, const SampleSet& s,
-                               const ref::SampleEvaluation<double>& ev) {
+                               const ref::SampleEvaluation<double>& ev, const ToleranceModel& model) {
+  const double u = model.op_u;
   const size_t n = s.size();
   for (const auto& v : ev.values)
     if (v.size() != 4 * n) throw std::invalid_argument("deriveTolerances: evaluation does not match the samples");
   if (ev.terms.empty() || !(ev.terms.back().kind == TermKind::Sum))
     throw std::invalid_argument("deriveTolerances: evaluation has no Sum term");
   const ref::Plan<double> plan = ref::makePlan<double>(scene.state, scene.eyeFromObject);
-  const auto le = lightErrors(scene, s, plan);
+  const auto le = lightErrors(scene, s, plan, model);
   const double shin = std::max(plan.front.shininess, plan.two_side ? plan.back.shininess : 0.0);
 
   CaseTolerance ct;
@@ -437,6 +440,7 @@ CaseTolerance deriveTolerances(const Scene& scene, const SampleSet& s,
                       "] + " + sig3(kFloorUlps) + " ulp(peak) = " + sig3(info.abs[mc]) + " (" +
                       sig3(info.peak[mc] > 0 ? info.abs[mc] / info.peak[mc] : 0) + " of peak " +
                       sig3(info.peak[mc]) + ")";
+    if (!model.derivation_prefix.empty()) info.derivation = model.derivation_prefix + info.derivation;
   }
   // Sum: the terms' bounds add; one rounding per addition; clamping does not amplify.
   ToleranceInfo& sum = ct.terms[sum_t];
@@ -467,6 +471,11 @@ CaseTolerance deriveTolerances(const Scene& scene, const SampleSet& s,
   sum.derivation = "sum: Σ term tolerances + " + sig3(kSumAdd * n_add) + "u·Σ peaks" +
                    (scene.state.clamp_color ? " (clamp: 1-Lipschitz)" : "") + " + " + sig3(kFloorUlps) +
                    " ulp(peak) = " + sig3(sum.abs[mc]) + "; alpha: floor " + sig3(sum.abs[3]);
+  if (!model.derivation_prefix.empty()) sum.derivation = model.derivation_prefix + sum.derivation;
+  for (ToleranceInfo& t : ct.terms) {
+    t.profile = model.name;
+    t.float_bound = t.abs;
+  }
   return ct;
 }
 

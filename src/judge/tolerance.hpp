@@ -117,6 +117,10 @@ enum AmbiguityBits : uint8_t {
   kFloatRange = 8,        // a colour-independent factor of an enabled light exceeds FLT_MAX
   kLightOnVertex = 16,    // a positional light (almost) on the vertex: VP's direction is undefined
   kZeroNormal = 32,       // |n| ≈ 0: the normal's direction is undefined
+  /// A fixed-point read-back (judge/tolerance_profile.hpp): the interval [ref − tol,
+  /// ref + tol] holds a rounding boundary (k + 0.5)/(2^b − 1), so either of two stored
+  /// values is correct. Set by the comparison, per channel, never by deriveTolerances.
+  kNearRoundingBoundary = 64,
   /// A partial product of a term's factors below FLT_MIN while the whole is a normal
   /// float: an implementation may flush it, so the term lies between 0 and its value.
   /// Not excluded: the comparison judges the sample against that range (not the Sum,
@@ -141,6 +145,21 @@ struct ToleranceInfo {
   bool has_pow = false;
   size_t bound_sample = std::numeric_limits<size_t>::max();  // sample whose bound set abs (max channel)
   std::string derivation;          // one line, human readable
+  /// The tolerance profile that judged (judge/tolerance_profile.hpp): "strict", "spec",
+  /// "conform" or "piglit".
+  std::string profile = "strict";
+  /// How a value is judged against `abs` (judge/tolerance_profile.hpp):
+  ///   Float: |value − ref| ≤ abs (a float read-back);
+  ///   Quantized: a b-bit read-back judged by the bytes that [ref − float_bound,
+  ///     ref + float_bound] rounds to (abs = float_bound + 0.5/(2^b − 1), what that allows
+  ///     at most); where it rounds to two, the sample-channel is ambiguous
+  ///     (kNearRoundingBoundary);
+  ///   ReadbackEpsilon: a b-bit read-back, |value − clamp(ref, 0, 1)| ≤ abs (the suites'
+  ///     ε on the value read back).
+  enum class Rule : uint8_t { Float, Quantized, ReadbackEpsilon };
+  Rule rule = Rule::Float;
+  int readback_bits = 0;           // bits per channel of the read-back; 0: float
+  std::array<double, 4> float_bound{};  // the float-arithmetic bound before the profile and read-back (= abs for strict on float)
   /// max over RGB of abs (what the text table shows).
   double maxAbs() const;
 };
@@ -152,11 +171,30 @@ struct CaseTolerance {
   std::vector<std::vector<uint8_t>> ambiguous;
 };
 
+/// The arithmetic the first-order model assumes (docs/tolerance-profiles.md). The
+/// default is the strict model of this header; `spec` (tolerance_profile.hpp
+/// specModel) takes GL 2.1 §2.1.1's 1 part in 10^5 per operation and the GLSL bounds of
+/// exp2 / log2 without llvmpipe's polynomial constant.
+struct ToleranceModel {
+  std::string name = "strict";
+  /// Relative error of one arithmetic operation (products, sums, dots, transforms,
+  /// normalize, the distance, the attenuation polynomial, the cone's cosine).
+  double op_u = kUnitRoundoff;
+  /// The pow implementation's own relative error on top of the exp2 / log2 bounds.
+  double pow_poly_rel = tolerance_constants::kPowPolyRel;
+  /// The unit of the exp2 / log2 ULP bounds (a float ULP ≤ 2 of it).
+  double fn_u = kUnitRoundoff;
+  /// Put in front of every derivation ("" for strict).
+  std::string derivation_prefix;
+};
+
 /// Derives every term's tolerance and ambiguity for `scene` lit at `samples`, with the
-/// double reference `ev` (from evaluateSamples<double> on the same scene and samples).
-/// Throws std::invalid_argument if `ev` does not match the samples.
+/// double reference `ev` (from evaluateSamples<double> on the same scene and samples),
+/// under `model` (default: the strict model). Throws std::invalid_argument if `ev` does
+/// not match the samples.
 CaseTolerance deriveTolerances(const Scene& scene, const SampleSet& samples,
-                               const ref::SampleEvaluation<double>& ev);
+                               const ref::SampleEvaluation<double>& ev,
+                               const ToleranceModel& model = ToleranceModel{});
 
 /// The one-paragraph description of the model, for report headers.
 std::string toleranceModelSummary();

@@ -2,6 +2,8 @@
 #include "core/provenance.hpp"
 #include "report/json_number.hpp"
 #include "core/format.hpp"
+#include "core/errors.hpp"
+#include "judge/tolerance_profile.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -153,7 +155,7 @@ std::string errorScaleDescription() {
 std::string formatTextReport(const std::vector<CaseResult>& cases, bool with_verdict) {
   std::ostringstream o;
   o << "glparity: GL 2.1 §2.14.1 lighting, term by term, against a double reference\n";
-  o << "tolerance: " << toleranceModelSummary() << "\n";
+  o << "tolerance: " << profileSummaryOf(cases) << "\n";
   for (const CaseResult& c : cases) {
     o << "\nscene " << c.scene_name << " (" << c.scene_path << "), model " << c.model << ", " << c.samples
       << " samples";
@@ -206,6 +208,15 @@ std::string formatTextReport(const std::vector<CaseResult>& cases, bool with_ver
   return o.str();
 }
 
+std::string profileSummaryOf(const std::vector<CaseResult>& cases) {
+  if (cases.empty()) return toleranceModelSummary();
+  try {
+    return toleranceProfileSummary(parseToleranceProfile(cases.front().tolerance_profile));
+  } catch (const InputError&) {
+    return toleranceModelSummary();
+  }
+}
+
 void putProvenance(json& root, int schema_version) {
   root["schema_version"] = schema_version;
   root["tool_version"] = toolVersion();
@@ -218,7 +229,8 @@ json toJson(const std::vector<CaseResult>& cases) {
   json root;
   root["status"] = overallStatusName(cases);
   root["scene"] = cases.empty() ? json(nullptr) : json(cases.front().scene_path);
-  root["tolerance_model"] = toleranceModelSummary();
+  root["tolerance_model"] = profileSummaryOf(cases);
+  root["tolerance_profile"] = cases.empty() ? std::string("strict") : cases.front().tolerance_profile;
   root["error_scale"] = errorScaleDescription();
   root["warnings"] = json::array();
   for (const CaseResult& c : cases)
@@ -248,6 +260,7 @@ json toJson(const std::vector<CaseResult>& cases) {
       jb["available"] = b.available;
       jb["reason"] = b.reason.empty() ? json(nullptr) : json(b.reason);
       jb["status"] = outcomeName(b.status);
+      jb["readback_bits"] = b.readback_bits;
       putNumber(jb, "setup_ms", b.setup_ms);
       putNumber(jb, "render_ms", b.render_ms);
       putNumber(jb, "readback_ms", b.readback_ms);
@@ -285,6 +298,7 @@ json toJson(const std::vector<CaseResult>& cases) {
       j["undefined"] = r.undefined;
       putNumber(j, "tolerance", r.tolerance.maxAbs());
       j["tolerance_derivation"] = r.tolerance.derivation;
+      j["tolerance_profile"] = r.tolerance.profile;
       const BackendStatus* b = findBackend(c, r.backend);
       // The evaluator's time for the whole case (all passes), not per term.
       if (b) putNumber(j, "time_ms", b->setup_ms + b->render_ms + b->readback_ms);

@@ -8,6 +8,10 @@
 
 namespace glp {
 
+/// How the cases were judged, one paragraph: the summary of their tolerance profile
+/// (judge/tolerance_profile.hpp; strict: toleranceModelSummary()).
+std::string profileSummaryOf(const std::vector<CaseResult>& cases);
+
 /// The heat-map colour scale written into error images and the JSON.
 std::string errorScaleDescription();
 
@@ -46,12 +50,13 @@ std::string formatSummaryReport(const std::vector<CaseResult>& cases, bool color
 std::string colorOutcome(Outcome o, const std::string& text, bool color);
 
 /// JSON report. Top level: "status", "scene" (the first case's scene file), "tolerance_model",
-/// "error_scale", "warnings" (exclusionWarnings, prefixed "<scene>: "), "cases" (one per case:
+/// "tolerance_profile" (docs/tolerance-profiles.md), "error_scale", "warnings" (exclusionWarnings, prefixed "<scene>: "), "cases" (one per case:
 /// scene, scene_path, model, samples, width, height, reference_ms, status), "backends" (one
-/// per case × evaluator; nonfinite_origin: NonFiniteOrigin::text or null) and "results"
+/// per case × evaluator; nonfinite_origin: NonFiniteOrigin::text or null; readback_bits: 0
+/// float, 8 an RGBA8 buffer) and "results"
 /// (one per case × term × evaluator: scene, term, label, light, model, backend,
 /// status, reason, samples, excluded_fraction, ambiguous_reasons, max_abs, rms, max_ulp, max_steps8, over, nan_count,
-/// inf_count, ambiguous, undefined, tolerance, tolerance_derivation, time_ms, worst,
+/// inf_count, ambiguous, undefined, tolerance, tolerance_derivation, tolerance_profile, time_ms, worst,
 /// channels[]). Non-finite numbers are written as null and their key is listed in
 /// that object's "nonfinite" array. Keys are sorted (deterministic).
 nlohmann::json toJson(const std::vector<CaseResult>& cases);

@@ -103,7 +103,11 @@ std::string colorOutcome(Outcome o, const std::string& text, bool color) {
 std::string formatSummaryReport(const std::vector<CaseResult>& cases, bool color) {
   std::ostringstream o;
   o << "glparity: GL 2.1 §2.14.1 lighting, term by term, against a double reference "
-       "(--verbose: every term × evaluator)\n\n";
+       "(--verbose: every term × evaluator)\n";
+  // The default profile adds nothing, so that the default report stays what it was.
+  if (!cases.empty() && cases.front().tolerance_profile != "strict")
+    o << "tolerance profile: " << cases.front().tolerance_profile << " (docs/tolerance-profiles.md)\n";
+  o << "\n";
   // One line per evaluator, over every case.
   struct Row {
     std::string id;

@@ -55,7 +55,7 @@ TermFailure termFailure(const TermComparison& r) {
 }
 
 CaseOutcome checkOne(const cases::Case& c, const std::vector<Backend*>& evaluators, coverage::Counts* counts,
-                     double* coverage_ms) {
+                     double* coverage_ms, ToleranceProfile profile) {
   const auto t0 = clock_type::now();
   CaseOutcome out;
   out.name = c.name;
@@ -64,7 +64,9 @@ CaseOutcome checkOne(const cases::Case& c, const std::vector<Backend*>& evaluato
   const Scene scene = cases::materialize(c);
   out.prepare_ms = msSince(t0);
   CheckData data;
-  const CaseResult checked = checkScene(scene, evaluators, CheckOptions{}, counts ? &data : nullptr);
+  CheckOptions check;
+  check.profile = profile;
+  const CaseResult checked = checkScene(scene, evaluators, check, counts ? &data : nullptr);
   if (counts) {
     const auto t_cov = clock_type::now();
     *counts = coverage::countDecisions(scene, data.samples);
@@ -220,7 +222,7 @@ SweepResult runSweep(const std::vector<cases::Case>& all, const std::vector<Back
   std::vector<double> coverage_ms(counts.size(), 0.0);
   parallelFor(all.size(), jobs, [&](size_t k) {
     res.cases[k] = checkOne(all[k], evaluators, o.coverage ? &counts[k] : nullptr,
-                            o.coverage ? &coverage_ms[k] : nullptr);
+                            o.coverage ? &coverage_ms[k] : nullptr, o.tolerance);
     if (!o.progress) return;
     std::lock_guard<std::mutex> lk(progress_mutex);
     ++prog.done;
@@ -288,6 +290,7 @@ SweepResult runSweep(const std::vector<cases::Case>& all, const std::vector<Back
     ImageWriter images((fs::path(o.out_dir) / "images").string());
     CheckOptions opt;
     opt.observer = &images;
+    opt.profile = o.tolerance;
     checkScene(scene, which, opt);
     for (EvaluatorResult& r : co.evaluators)
       for (TermFailure& t : r.failures) {
@@ -334,7 +337,8 @@ SweepResult runSweep(const std::vector<cases::Case>& all, const std::vector<Back
     const Job& jb = reduce[k];
     CaseOutcome& co = res.cases[jb.c];
     EvaluatorResult& r = co.evaluators[jb.e];
-    const ReductionTarget target = reductionTarget(r);
+    ReductionTarget target = reductionTarget(r);
+    target.profile = o.tolerance;
     Reduction red = reduceFailure(repro.at(jb.c), co.name + ".json", *evaluators[jb.e], target, o.max_evaluations);
     const std::string base = (repro_dir / (fileSafe(co.name) + "." + fileSafe(r.evaluator) + ".min")).string();
     const std::string replay = replayCommand(base + ".json", *evaluators[jb.e]);

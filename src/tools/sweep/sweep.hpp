@@ -15,6 +15,7 @@
 #include "core/backend.hpp"
 #include "tools/sweep/cases.hpp"
 #include "judge/compare.hpp"
+#include "judge/tolerance_profile.hpp"
 #include "tools/sweep/coverage.hpp"
 #include "report/report.hpp"
 
@@ -97,6 +98,9 @@ struct SweepOptions {
   /// Counts the decision sides the reference takes at every case's samples
   /// (coverage.hpp): a pass of its own over the samples, after each case's check.
   bool coverage = false;
+  /// How the values are judged (judge/tolerance_profile.hpp), in the cases, the images
+  /// and the reductions alike.
+  ToleranceProfile tolerance = ToleranceProfile::Strict;
 };
 
 /// A file for the CLI to write.
@@ -155,6 +159,7 @@ struct ReductionTarget {
   TermKind kind = TermKind::Sum;
   int light = -1;
   std::string deviation;
+  ToleranceProfile profile = ToleranceProfile::Strict;  // judged as the sweep judged it
 };
 
 /// The target for a failing result: its first failing term that is not the Sum (the

@@ -190,7 +190,9 @@ std::optional<std::string> stillFails(const State& st, const std::string& path, 
   }
   if (scenes.size() != 1) return std::nullopt;
   Backend* one[] = {&evaluator};
-  const CaseResult cr = checkScene(scenes[0], std::vector<Backend*>(one, one + 1), CheckOptions{});
+  CheckOptions check;
+  check.profile = t.profile;
+  const CaseResult cr = checkScene(scenes[0], std::vector<Backend*>(one, one + 1), check);
   const std::vector<EvaluatorResult> rs = evaluatorResults(cr);
   if (rs.empty()) return std::nullopt;
   const EvaluatorResult& r = rs[0];

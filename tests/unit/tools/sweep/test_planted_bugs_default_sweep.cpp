@@ -90,7 +90,7 @@ const std::map<std::string, TermKind>& expectedGlslBugKinds() {
       {"specular-without-facing-test", TermKind::Specular}, {"attenuation-off-ambient", TermKind::Ambient},
       {"spot-ignored-on-directional", TermKind::Diffuse},   {"back-face-front-normal", TermKind::Diffuse},
       {"rescale-as-normalize", TermKind::Diffuse},          {"half-vector-wrong-viewer", TermKind::Specular},
-      {"unguarded-pow", TermKind::Specular},
+      {"unguarded-pow", TermKind::Specular},        {"diffuse-half-percent-high", TermKind::Diffuse},
   };
   return m;
 }
