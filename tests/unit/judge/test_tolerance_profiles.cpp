@@ -20,9 +20,9 @@ TEST(ToleranceProfiles, ConformEpsilonIsOneStepPlusTwoToTheMinus13) {
   EXPECT_DOUBLE_EQ(conformEpsilon(8), 1.0 / 255 + 1.0 / 8192);
   EXPECT_NEAR(conformEpsilon(8), 0.0040436389, 1e-10);
   // b = 5 (RGB565's red and blue): 1/31 + 1/8192.
-  EXPECT_NEAR(conformEpsilon(5), 0.0323800, 1e-7);
+  EXPECT_NEAR(conformEpsilon(5), 0.03238013, 1e-8);  // 0.03225806 + 0.00012207
   // b = 6 (RGB565's green): 1/63 + 1/8192.
-  EXPECT_NEAR(conformEpsilon(6), 0.0159953, 1e-7);
+  EXPECT_NEAR(conformEpsilon(6), 0.01599509, 1e-8);  // 0.01587302 + 0.00012207
   EXPECT_DOUBLE_EQ(fixedPointStep(8), 1.0 / 255);
 }
 
@@ -156,7 +156,8 @@ TEST(ToleranceProfiles, StrictOnEightBitsJudgesTheBytesTheBoundRoundsToAndBounda
     EXPECT_EQ(r[0].channels[0].counted, 3u);
     EXPECT_EQ(r[0].channels[1].ambiguous, 0u);   // green 0 is far from any boundary
     EXPECT_TRUE(r[0].ambiguous_bits & kNearRoundingBoundary);
-    EXPECT_NEAR(r[0].channels[0].max_abs, 0.3 / 255, 1e-9);  // |100/255 − 100.2/255|
+    // |100/255 − 100.2/255|, the byte handed on as the float 100/255.
+    EXPECT_DOUBLE_EQ(r[0].channels[0].max_abs, 100.2 / 255 - double(100.0f / 255.0f));
   }
   // One step off where only one byte is right: a failure, however small the step.
   const auto bad = compareEvaluator(k.scene, k.samples, k.ev, tol, k.bytes({101, 50, 255, 0}), "e");
