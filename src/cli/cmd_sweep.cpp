@@ -14,6 +14,7 @@
 #include "cli/cli.hpp"
 #include "gl/common_isolate.hpp"
 #include "core/errors.hpp"
+#include "core/shard.hpp"
 #include "tools/sweep/sweep.hpp"
 #include "tools/sweep/sweep_backends.hpp"
 #include "tools/sweep/sweep_output.hpp"
@@ -23,7 +24,7 @@ namespace {
 
 struct SweepArgs {
   std::vector<std::string> include, exclude, scenes, corpus, user_glsl;
-  std::string case_list, shard, backends, out_dir = "glparity-sweep", junit, csv, failures, baseline;
+  std::string case_list, shard, shard_count, backends, out_dir = "glparity-sweep", junit, csv, failures, baseline;
   std::string reduce = "each";
   size_t random = 0;
   std::string seed;
@@ -56,22 +57,15 @@ size_t parseCount(const std::string& text, const std::string& what) {
   return size_t(v);
 }
 
-/// --shard I/N, else GTEST_SHARD_INDEX / GTEST_TOTAL_SHARDS (touching
-/// GTEST_SHARD_STATUS_FILE, as a gtest binary does to say it shards), else 0/1.
-std::pair<size_t, size_t> shardOf(const std::string& arg) {
-  if (!arg.empty()) {
-    const size_t slash = arg.find('/');
-    if (slash == std::string::npos) throw InputError("--shard", arg, "expected I/N (I from 0 to N-1)");
-    return {parseCount(arg.substr(0, slash), "--shard"), parseCount(arg.substr(slash + 1), "--shard")};
-  }
-  const char* total = std::getenv("GTEST_TOTAL_SHARDS");
-  const char* index = std::getenv("GTEST_SHARD_INDEX");
+/// The shard (core/shard.hpp: --shard, gtest's, GitLab's, a Kubernetes Indexed Job's
+/// variables); touches GTEST_SHARD_STATUS_FILE, as a gtest binary does to say it shards.
+Shard shardOf(const SweepArgs& a) {
+  const Shard s = resolveShard(ShardFlags{a.shard, a.shard_count});
   if (const char* status = std::getenv("GTEST_SHARD_STATUS_FILE")) {
     std::ofstream touch(status, std::ios::app);
     if (!touch) throw InputError(status, "", "cannot create GTEST_SHARD_STATUS_FILE");
   }
-  if (total && index) return {parseCount(index, "GTEST_SHARD_INDEX"), parseCount(total, "GTEST_TOTAL_SHARDS")};
-  return {0, 1};
+  return s;
 }
 
 std::vector<std::string> splitAll(const std::vector<std::string>& items) {
@@ -110,9 +104,9 @@ int sweepCommand(const SweepArgs& a) {
   std::vector<cases::Case> selected = doing(
       a.case_list.empty() ? std::string("selecting the cases") : "reading the case list " + quotedPath(a.case_list),
       [&] { return cases::selectCases(std::move(all), include, splitAll(a.exclude), a.case_list); });
-  const auto [shard_index, shard_count] = shardOf(a.shard);
+  const Shard shard = shardOf(a);
   const size_t selected_count = selected.size();
-  std::vector<cases::Case> mine = cases::shardCases(selected, shard_index, shard_count);
+  std::vector<cases::Case> mine = cases::shardCases(selected, shard.index, shard.count);
 
   std::vector<FailureEntry> baseline;
   if (!a.baseline.empty())
@@ -170,9 +164,9 @@ int sweepCommand(const SweepArgs& a) {
     };
 
   std::string head = "glparity sweep: " + std::to_string(mine.size()) + " cases";
-  if (shard_count > 1)
-    head += " (shard " + std::to_string(shard_index) + "/" + std::to_string(shard_count) + " of " +
-            std::to_string(selected_count) + ")";
+  if (!shard.source.empty())
+    head += " (shard " + std::to_string(shard.index) + "/" + std::to_string(shard.count) + " of " +
+            std::to_string(selected_count) + ", from " + shard.source + ")";
   if (a.random > 0) head += ", random states: --random " + std::to_string(a.random) + " --seed " + std::to_string(co.seed);
   head += "\nevaluators:";
   for (Backend* b : evaluators) head += " " + b->id();
@@ -278,7 +272,11 @@ GLP_REGISTER_COMMAND("sweep", 20, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--seed", a->seed, "Seed of the random states (printed; default: a new one each run)");
   sub->add_option("--shard", a->shard,
                   "Run shard I of N (I/N, I from 0): the cases at positions I, I+N, ...; default from "
-                  "GTEST_SHARD_INDEX / GTEST_TOTAL_SHARDS");
+                  "GTEST_SHARD_INDEX / GTEST_TOTAL_SHARDS, CI_NODE_INDEX / CI_NODE_TOTAL (GitLab, from 1), "
+                  "JOB_COMPLETION_INDEX (docs/runners.md)");
+  sub->add_option("--shard-count", a->shard_count,
+                  "The number of shards of a Kubernetes Indexed Job, whose JOB_COMPLETION_INDEX picks the shard "
+                  "(default GLP_SHARD_COUNT)");
   sub->add_option("--backends", a->backends,
                   std::string("Evaluators: ids or globs as for `run`, user-glsl:<name>, ff-egl-device:<name>; default ") +
                       sweep::kDefaultSweepBackends + " (or only the --user-glsl ones)");
