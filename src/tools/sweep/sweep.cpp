@@ -91,6 +91,22 @@ std::string signatureOf(const EvaluatorResult& r) {
 
 }  // namespace
 
+std::string reproducerPath(const std::string& case_name, const std::string& out_dir) {
+  return (fs::path(out_dir) / "repro" / (fileSafe(case_name) + ".json")).string();
+}
+
+nlohmann::json reproducerScene(const cases::Case& c, const std::string& out_dir) {
+  const Scene scene = cases::materialize(c);
+  json j = sceneToJson(scene, c.mesh,
+                       "glparity sweep reproducer of case " + c.name + ": `glparity run " +
+                           reproducerPath(c.name, out_dir) + "` replays it");
+  // The reproducer must read back as the very scene that failed.
+  const Scene back = parseScene(j.dump(), c.name + ".json").at(0);
+  const std::string diff = sceneDifference(scene, back);
+  if (!diff.empty()) throw std::logic_error("reproducer of " + c.name + " does not read back: " + diff);
+  return j;
+}
+
 std::string replayCommand(const std::string& scene_file, const Backend& evaluator) {
   return evaluator.replayCommand(scene_file);
 }
@@ -256,15 +272,8 @@ SweepResult runSweep(const std::vector<cases::Case>& all, const std::vector<Back
   for (const Failing& f : failing) {
     CaseOutcome& co = res.cases[f.c];
     if (repro.count(f.c)) continue;
-    const Scene scene = cases::materialize(all[f.c]);
-    json j = sceneToJson(scene, all[f.c].mesh,
-                         "glparity sweep reproducer of case " + co.name + ": `glparity run " +
-                             (repro_dir / (fileSafe(co.name) + ".json")).string() + "` replays it");
-    // The reproducer must read back as the very scene that failed.
-    const Scene back = parseScene(j.dump(), co.name + ".json").at(0);
-    const std::string diff = sceneDifference(scene, back);
-    if (!diff.empty()) throw std::logic_error("reproducer of " + co.name + " does not read back: " + diff);
-    co.reproducer = (repro_dir / (fileSafe(co.name) + ".json")).string();
+    json j = reproducerScene(all[f.c], o.out_dir);
+    co.reproducer = reproducerPath(co.name, o.out_dir);
     res.files.push_back({co.reproducer, j.dump(2) + "\n"});
     repro[f.c] = std::move(j);
   }

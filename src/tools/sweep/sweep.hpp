@@ -178,6 +178,13 @@ struct Reduction {
 Reduction reduceFailure(const nlohmann::json& scene_json, const std::string& path, Backend& evaluator,
                         const ReductionTarget& target, size_t max_evaluations);
 
+/// Where a sweep writes the reproducer of case `case_name`: OUT/repro/<case>.json.
+std::string reproducerPath(const std::string& case_name, const std::string& out_dir);
+
+/// The reproducer of a case: its exact scene (every value explicit) as a scene file,
+/// checked to read back as the very scene of the case (std::logic_error if not).
+nlohmann::json reproducerScene(const cases::Case& c, const std::string& out_dir);
+
 /// The command line that checks `scene_file` on `evaluator` alone: `glparity run FILE
 /// --backends ID`, or for a user's GLSL `glparity sweep --scene FILE --user-glsl NAME=PATH
 /// --reduce none` (the user's shader is not one of `run`'s evaluators).
