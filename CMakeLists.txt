@@ -171,10 +171,36 @@ file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/src/cli ${GLP_CLI_ROOT}/cli SYMBOLI
 target_include_directories(glparity PRIVATE ${GLP_CLI_ROOT})
 target_link_libraries(glparity PRIVATE ${GLP_TOOL_LIBS} CLI11::CLI11)
 
+# cases: glparity-cases, the sweep's cases as GoogleTest tests for the runners that run
+# gtest binaries (ctest, gtest-parallel, deqp-runner; docs/runners.md). Built beside
+# glparity when GoogleTest is found; src/cases/main.cpp is its main, the rest a layer.
+find_package(GTest QUIET)
+if(GTest_FOUND)
+  file(GLOB GLP_CASES_SOURCES CONFIGURE_DEPENDS src/cases/*.cpp)
+  list(FILTER GLP_CASES_SOURCES EXCLUDE REGEX "/main\\.cpp$")
+  glp_layer(glparity_cases cases SOURCES ${GLP_CASES_SOURCES})
+  target_link_libraries(glparity_cases PUBLIC glparity_sweep)
+  add_executable(glparity-cases src/cases/main.cpp)
+  target_link_libraries(glparity-cases PRIVATE glparity_cases GTest::gtest)
+else()
+  message(STATUS "glparity: GoogleTest not found (Debian: libgtest-dev): glparity-cases is left out")
+endif()
+include(GlparityCases)
+
 # --- install ------------------------------------------------------------------------
 # <prefix>/bin/glparity, its image module in <prefix>/lib/glparity/, the data it reads
 # (core/data_dir.hpp) in <prefix>/share/glparity/, the manual in <prefix>/share/doc/glparity/.
 install(TARGETS glparity RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(TARGET glparity-cases)
+  install(TARGETS glparity-cases RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+# find_package(glparity) in a project of its own: glparity_add_scene_tests() and the
+# imported glparity::glparity-cases (docs/runners.md).
+set(GLP_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/glparity)
+file(RELATIVE_PATH GLP_CONFIG_BINDIR_REL ${CMAKE_INSTALL_PREFIX}/${GLP_CMAKE_INSTALL_DIR}
+     ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR})
+configure_file(cmake/glparityConfig.cmake.in ${CMAKE_BINARY_DIR}/glparityConfig.cmake @ONLY)
+install(FILES ${CMAKE_BINARY_DIR}/glparityConfig.cmake cmake/GlparityCases.cmake DESTINATION ${GLP_CMAKE_INSTALL_DIR})
 install(TARGETS glparity_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/glparity)
 install(DIRECTORY scenes DESTINATION ${CMAKE_INSTALL_DATADIR}/glparity)
 install(DIRECTORY tests/scenes DESTINATION ${CMAKE_INSTALL_DATADIR}/glparity/tests)

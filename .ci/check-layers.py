@@ -41,6 +41,9 @@ ALLOWED = {
 TOOLS = ["sweep", "stability", "timing", "teach", "gl_errors"]
 for t in TOOLS:
     ALLOWED["tools/" + t] = {"tools/" + t} | BELOW_TOOLS
+# cases: glparity-cases, the second executable (GoogleTest tests of the sweep's cases):
+# beside cli at the top, but it takes the sweep only.
+ALLOWED["cases"] = {"cases", "tools/sweep"} | BELOW_TOOLS
 # Headers generated at build time (not in the tree), by the folder that includes them.
 GENERATED = {"glsl": {"glsl_sources.hpp"}}
 # The files that read or write the outcome's spelling (JSON, JUnit, CSV, failures file).

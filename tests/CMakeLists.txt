@@ -9,13 +9,14 @@ include(GoogleTest)
 # shared by several (cli_run.hpp, gl_skip.hpp, test_sweep_util.hpp) sit in unit/.
 file(GLOB_RECURSE GLP_TEST_SOURCES CONFIGURE_DEPENDS unit/*.cpp)
 add_executable(glparity_tests ${GLP_TEST_SOURCES})
-target_link_libraries(glparity_tests PRIVATE ${GLP_TOOL_LIBS} GTest::gtest GTest::gtest_main)
+target_link_libraries(glparity_tests PRIVATE ${GLP_TOOL_LIBS} glparity_cases GTest::gtest GTest::gtest_main)
 target_compile_definitions(glparity_tests PRIVATE
   GLP_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
-  GLP_CLI_PATH="$<TARGET_FILE:glparity>")
+  GLP_CLI_PATH="$<TARGET_FILE:glparity>"
+  GLP_CASES_PATH="$<TARGET_FILE:glparity-cases>")
 target_include_directories(glparity_tests PRIVATE ${PROJECT_BINARY_DIR}/generated  # glsl_sources.hpp
                            ${CMAKE_CURRENT_SOURCE_DIR}/unit)                 # the shared test helpers
-add_dependencies(glparity_tests glparity glparity_oiio)
+add_dependencies(glparity_tests glparity glparity-cases glparity_oiio)
 gtest_discover_tests(glparity_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 # Stand-alone reproducers of Mesa deviations (tests/repro/*.c, plain C against OSMesa,
@@ -59,3 +60,25 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME Layers.IncludeRules COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/.ci/check-layers.py)
   add_test(NAME Layers.PlantedEdgesRefused COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/.ci/check-layers.py --self-test)
 endif()
+
+# glparity-cases under the runners (tests/runners/check_runners.py drives it as
+# deqp-runner's gtest mode and gtest-parallel do; docs/runners.md): gtest's flags, groups
+# with a crash and a hang planted in their middle, one process per test and shards side
+# by side. Runners.Failures needs GL (77 = no context here: skipped).
+if(Python3_Interpreter_FOUND)
+  foreach(mode gtest deqp parallel failures)
+    string(SUBSTRING ${mode} 0 1 first)
+    string(TOUPPER ${first} first)
+    string(SUBSTRING ${mode} 1 -1 rest)
+    add_test(NAME Runners.${first}${rest}
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/runners/check_runners.py
+                     $<TARGET_FILE:glparity-cases> $<TARGET_FILE:glparity> ${mode})
+    set_tests_properties(Runners.${first}${rest} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+  endforeach()
+endif()
+
+# A scene folder as ctest tests, one per scene x evaluator, as a project of its own
+# would add it (cmake/GlparityCases.cmake).
+glparity_add_scene_tests(SceneFolder ${CMAKE_CURRENT_SOURCE_DIR}/runners/scenes
+                         BACKENDS reference-float ff-osmesa-llvmpipe glsl-vertex-llvmpipe
+                         PROPERTIES TIMEOUT 300)
