@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """Installs the build into a temporary prefix and runs the installed glparity from a
 folder outside the source tree: it must find its data (the default scene, the bunny)
-under <prefix>/share/glparity and its image module under <prefix>/lib/glparity.
+under <prefix>/share/glparity and its image module under <prefix>/lib/glparity; the
+installed glparity-cases lists the installed corpus, and a project of its own takes a
+scene folder as ctest tests through find_package(glparity) (docs/runners.md).
 
   check_install.py CMAKE BUILD_DIR
 Exit status 0 when every check holds, 1 otherwise (each failure printed).
@@ -11,6 +13,41 @@ import os
 import subprocess
 import sys
 import tempfile
+
+
+def check_cases(cmake, prefix, tmp, env):
+    """The installed glparity-cases, and find_package(glparity) in a project of its own
+    whose scene folder glparity_add_scene_tests turns into ctest tests."""
+    cases = os.path.join(prefix, "bin", "glparity-cases")
+    if not os.path.exists(cases):
+        return ["not installed: bin/glparity-cases"]
+    failures = []
+    r = subprocess.run([cases, "--gtest_list_tests", "--glp-backends=reference-float", "--glp-include=corpus.*"],
+                       cwd=tmp, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    if r.returncode != 0 or r.stdout.count("__referenceFloat") < 40:
+        failures.append("installed glparity-cases does not list the installed corpus: %s" % r.stdout[-2000:])
+    project = os.path.join(tmp, "downstream")
+    os.makedirs(os.path.join(project, "scenes"))
+    here = os.path.dirname(os.path.abspath(__file__))
+    with open(os.path.join(here, "..", "runners", "scenes", "spot_small.json")) as f, \
+            open(os.path.join(project, "scenes", "spot_small.json"), "w") as g:
+        g.write(f.read())
+    with open(os.path.join(project, "CMakeLists.txt"), "w") as f:
+        f.write("cmake_minimum_required(VERSION 3.20)\nproject(downstream NONE)\nenable_testing()\n"
+                "find_package(glparity REQUIRED)\n"
+                "glparity_add_scene_tests(Mine scenes BACKENDS reference-float)\n")
+    build = os.path.join(project, "build")
+    r = subprocess.run([cmake, "-S", project, "-B", build, "-DCMAKE_PREFIX_PATH=" + prefix], env=env,
+                       stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    if r.returncode != 0:
+        return failures + ["find_package(glparity) in a project of its own fails: %s" % r.stdout[-2000:]]
+    ctest = os.path.join(os.path.dirname(cmake), "ctest")
+    r = subprocess.run([ctest, "--test-dir", build, "--output-on-failure"], env=env,
+                       stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    if r.returncode != 0 or "Mine.Corpus.spot_small__referenceFloat" not in r.stdout or \
+            "100% tests passed, 0 tests failed out of 1" not in r.stdout:
+        failures.append("glparity_add_scene_tests in a project of its own: %s" % r.stdout[-2000:])
+    return failures
 
 
 def main():
@@ -49,6 +86,7 @@ def main():
                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         if r.returncode != 0 or len(r.stdout.splitlines()) < 40:
             failures.append("installed `glparity list 'corpus.*'` does not list the installed corpus: %s" % r.stdout[-2000:])
+        failures += check_cases(cmake, prefix, tmp, env)
     for f in failures:
         print("install check: " + f)
     return 1 if failures else 0
