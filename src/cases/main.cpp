@@ -64,6 +64,7 @@ class CaseTest : public testing::Test {
       if (requireGl()) GTEST_FAIL() << "GLP_REQUIRE_GL is set but " << id << " is unavailable: " << *why;
       GTEST_SKIP() << "skip: " << id << " is unavailable: " << *why;
     }
+    if (const std::optional<std::string>& bad = runner_.unusable(evaluator_)) GTEST_FAIL() << *bad;
     CaseVerdict v;
     try {
       v = runner_.run(case_, evaluator_);

@@ -39,24 +39,27 @@ void writeAtomically(const std::string& path, const std::string& content) {
 }  // namespace
 
 CaseRunner::CaseRunner(std::vector<std::unique_ptr<Backend>> evaluators, Options options)
-    : evaluators_(std::move(evaluators)), options_(std::move(options)), probed_(evaluators_.size()) {
+    : evaluators_(std::move(evaluators)), options_(std::move(options)), probed_(evaluators_.size()),
+      checked_(evaluators_.size()) {
   for (auto& b : evaluators_) b->setTimeout(options_.timeout_s);
 }
 
 const std::optional<std::string>& CaseRunner::unavailable(size_t k) {
-  if (!probed_.at(k)) {
-    Backend& b = *evaluators_[k];
-    std::optional<std::string> why = b.unavailableReason();
-    if (!why) {
-      try {
-        b.checkUsable(options_.timeout_s);
-      } catch (const InputError& e) {
-        why = std::string(e.what());
-      }
-    }
-    probed_[k] = std::move(why);
-  }
+  if (!probed_.at(k)) probed_[k] = evaluators_[k]->unavailableReason();
   return *probed_[k];
+}
+
+const std::optional<std::string>& CaseRunner::unusable(size_t k) {
+  if (!checked_.at(k)) {
+    std::optional<std::string> why;
+    try {
+      evaluators_[k]->checkUsable(options_.timeout_s);
+    } catch (const InputError& e) {
+      why = std::string(e.what());
+    }
+    checked_[k] = std::move(why);
+  }
+  return *checked_[k];
 }
 
 CaseVerdict CaseRunner::run(const Case& c, size_t k) {

@@ -35,9 +35,12 @@ class CaseRunner {
 
   const std::vector<std::unique_ptr<Backend>>& evaluators() const { return evaluators_; }
 
-  /// Why evaluator `k` cannot run here (or its user's shader does not compile), nullopt
-  /// when it can: asked once per evaluator, on its first test.
+  /// Why evaluator `k` cannot run here, nullopt when it can: asked once per evaluator, on
+  /// its first test.
   const std::optional<std::string>& unavailable(size_t k);
+  /// What is wrong with what the user gave for evaluator `k` (a user's shader that does not
+  /// compile: Backend::checkUsable), nullopt when nothing: asked once, after unavailable().
+  const std::optional<std::string>& unusable(size_t k);
 
   /// Checks case `c` on evaluator `k`; writes the reproducer under OUT/repro/ when the
   /// result fails (temporary name, then renamed). Throws InputError when it cannot write it.
@@ -46,7 +49,7 @@ class CaseRunner {
  private:
   std::vector<std::unique_ptr<Backend>> evaluators_;
   Options options_;
-  std::vector<std::optional<std::optional<std::string>>> probed_;
+  std::vector<std::optional<std::optional<std::string>>> probed_, checked_;
 };
 
 }  // namespace glp::cases

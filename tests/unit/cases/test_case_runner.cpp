@@ -94,6 +94,18 @@ TEST_F(Runner, NotApplicableIsNoFailure) {
   EXPECT_NE(v.message.find("n/a: "), std::string::npos) << v.message;
 }
 
+TEST_F(Runner, AUserShaderThatDoesNotCompileIsUnusableNotUnavailable) {
+  const fs::path shader = fs::temp_directory_path() / ("glparity-case-runner-" + std::to_string(getpid()) + ".vert");
+  std::ofstream(shader) << "void main() { this does not compile; }\n";
+  CaseRunner r(selectEvaluators("", {"bad=" + shader.string()}).backends, CaseRunner::Options{out.string(), false, 60});
+  ASSERT_EQ(r.evaluators().size(), 1u);
+  if (auto why = r.unavailable(0)) GLP_SKIP_WITHOUT_GL(*why);
+  const std::optional<std::string>& bad = r.unusable(0);
+  fs::remove(shader);
+  ASSERT_TRUE(bad) << "the test fails with the compiler's message";
+  EXPECT_NE(bad->find("does not compile"), std::string::npos) << *bad;
+}
+
 TEST_F(Runner, AnEvaluatorIsProbedOnce) {
   CaseRunner r = make("reference-float,ff-osmesa-llvmpipe");
   const std::optional<std::string>* first = &r.unavailable(1);
