@@ -52,7 +52,7 @@ def run(args, env=None, timeout=300, cwd=None):
     return p
 
 
-# --- what deqp-runner's gtest mode reads (its gtest_command.rs) -------------------------
+# --- what deqp-runner's gtest mode reads: the listing, the status lines ----------------
 GROUP_RE = re.compile(r"(\S*\.)")
 TEST_RE = re.compile(r"\s+(\S+)")
 STATUS_RE = re.compile(r"^\[\s*(OK|FAILED|SKIPPED)\s*\] (\S+)")
