@@ -67,6 +67,15 @@ if(GLP_SYSTEM_PYTHON3)
   set_tests_properties(Schemas.OutputsValidate PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 COST 500)
 endif()
 
+# The CI recipes of docs/ci/ (GitLab parallel:, a GitHub Actions matrix, a Kubernetes
+# Indexed Job) run as written: the shards side by side with each system's variables,
+# then the merge against a baseline (tests/ci/check_recipes.py). 77 = no GL context.
+if(GLP_SYSTEM_PYTHON3)
+  add_test(NAME CiRecipes.RunAsTheyAreWritten
+           COMMAND ${GLP_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/ci/check_recipes.py ${PROJECT_BINARY_DIR})
+  set_tests_properties(CiRecipes.RunAsTheyAreWritten PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 COST 800)
+endif()
+
 # The layer rules (docs/architecture.md): every include points down, no evaluator kind
 # read from an id or a concrete type outside src/gl/, no status read from a message or
 # compared as a string; and each rule refuses a breach planted in a copy of the tree.

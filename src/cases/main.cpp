@@ -15,7 +15,7 @@
 
 #include <gtest/gtest.h>
 
-#include "cases/names.hpp"
+#include "tools/sweep/test_names.hpp"
 #include "cases/options.hpp"
 #include "cases/run_case.hpp"
 #include "core/errors.hpp"

@@ -8,6 +8,7 @@
 #include "core/errors.hpp"
 #include "core/provenance.hpp"
 #include "report/report.hpp"
+#include "tools/sweep/sweep_baseline.hpp"
 #include "tools/sweep/sweep_json.hpp"
 #include "tools/sweep/sweep_merge.hpp"
 #include "tools/sweep/sweep_output.hpp"
@@ -61,7 +62,7 @@ int mergeCommand(const MergeArgs& a) {
   std::vector<FailureEntry> baseline;
   if (!a.baseline.empty())
     baseline = doing("reading the baseline " + quotedPath(a.baseline),
-                     [&] { return parseFailures(readAll(a.baseline, "baseline failures file"), a.baseline); });
+                     [&] { return parseFailuresFile(readAll(a.baseline, "baseline failures file"), a.baseline); });
   for (const ShardInput& s : shards)
     if (fs::weakly_canonical(s.dir) == fs::weakly_canonical(a.out_dir))
       throw InputError("--out", a.out_dir, "is the folder of the shard " + s.source + ": merge into another one");
@@ -114,7 +115,7 @@ int mergeCommand(const MergeArgs& a) {
     j["merged_from"].push_back(p);
   }
   writeFileAtomic(json_path, j.dump(1) + "\n");
-  writeFileAtomic(failures_path, failuresText(res));
+  writeFileAtomic(failures_path, failuresFileText(res, failures_path));
   // The JUnit's provenance: the merge's command and host, the sweep's tool version and start.
   SweepRunInfo junit_info = info;
   junit_info.command = commandLine();
@@ -160,9 +161,10 @@ GLP_REGISTER_COMMAND("merge", 21, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--junit", a->junit, "Write the merged JUnit XML here");
   sub->add_option("--csv", a->csv, "Write the merged CSV here");
   sub->add_option("--json", a->json, "Write the merged sweep document here (default OUT/sweep.json)");
-  sub->add_option("--failures", a->failures, "Write the merged failures file here (default OUT/failures.txt)");
+  sub->add_option("--failures", a->failures, "Write the merged failures file here (default OUT/failures.txt; a FILE ending in .csv is written in deqp-runner's failures.csv form)");
   sub->add_option("--baseline", a->baseline,
-                  "A failures file of an earlier sweep: only new failures fail (exit 1), fixed ones are reported");
+                  "A failures file of an earlier sweep (glparity's, or deqp-runner's failures.csv form for a .csv): only new "
+                  "failures fail (exit 1), fixed ones are reported");
   sub->add_flag("-q,--quiet", a->quiet, "Print nothing but errors");
   return [a] { return mergeCommand(*a); };
 });

@@ -17,6 +17,7 @@
 #include "core/shard.hpp"
 #include "tools/sweep/sweep.hpp"
 #include "tools/sweep/sweep_backends.hpp"
+#include "tools/sweep/sweep_baseline.hpp"
 #include "tools/sweep/sweep_json.hpp"
 #include "tools/sweep/sweep_output.hpp"
 #include "core/provenance.hpp"
@@ -29,7 +30,8 @@ namespace {
 struct SweepArgs {
   std::vector<std::string> include, exclude, scenes, corpus, user_glsl;
   std::string case_list, shard, shard_count, backends, out_dir = "glparity-sweep", junit, csv, json, failures, baseline;
-  std::string reduce = "each";
+  std::string reduce = "each", flakes;
+  int retry = 0;
   size_t random = 0;
   std::string seed;
   unsigned jobs = 0;
@@ -114,10 +116,15 @@ int sweepCommand(const SweepArgs& a) {
   const size_t selected_count = selected.size();
   std::vector<cases::Case> mine = cases::shardCases(selected, shard.index, shard.count);
 
+  std::vector<FlakePattern> flakes;
+  if (!a.flakes.empty())
+    flakes = doing("reading the flakes list " + quotedPath(a.flakes),
+                   [&] { return parseFlakes(readFile(a.flakes, "flakes list"), a.flakes); });
+  if (a.retry < 0) throw InputError("--retry", std::to_string(a.retry), "expected a number of retries, 0 or more");
   std::vector<FailureEntry> baseline;
   if (!a.baseline.empty())
     baseline = doing("reading the baseline " + quotedPath(a.baseline),
-                     [&] { return parseFailures(readFile(a.baseline, "baseline failures file"), a.baseline); });
+                     [&] { return parseFailuresFile(readFile(a.baseline, "baseline failures file"), a.baseline); });
 
   // A path join, not "OUT/failures.txt": an empty --out is the current folder, not the root.
   const std::string failures_path =
@@ -208,10 +215,14 @@ int sweepCommand(const SweepArgs& a) {
 
   SweepResult res = doing("running the sweep (outputs under " + quotedPath(a.out_dir) + ")",
                           [&] { return runSweep(mine, evaluators, opt); });
+  // Known flakes first (they need no second run), then the retries of what still fails.
+  const size_t known_flakes = applyKnownFlakes(res, flakes);
+  const size_t retried_flakes = doing("running the failing results again (--retry)",
+                                      [&] { return retryFailures(res, mine, evaluators, opt, a.retry); });
   if (progress) std::fprintf(stderr, "\r\x1b[K");
 
   for (const OutputFile& f : res.files) writeFileAtomic(f.path, f.content);
-  writeFileAtomic(failures_path, failuresText(res));
+  writeFileAtomic(failures_path, failuresFileText(res, failures_path));
   if (!a.junit.empty()) writeFileAtomic(a.junit, junitXml(res, info));
   if (!a.csv.empty()) writeFileAtomic(a.csv, csvText(res));
   const BaselineComparison cmp = compareWithBaseline(res, baseline, a.allow_deviations);
@@ -238,6 +249,14 @@ int sweepCommand(const SweepArgs& a) {
         << "):";
       for (const auto& [name, n] : by_deviation) o << " " << name << " x" << n;
       o << "\n";
+    }
+    if (known_flakes + retried_flakes > 0) {
+      o << "\nflakes (" << known_flakes + retried_flakes << ": " << known_flakes << " named by --flakes, "
+        << retried_flakes << " passed on --retry; they do not fail the sweep):\n";
+      size_t shown = 0;
+      for (const CaseOutcome& c : res.cases)
+        for (const EvaluatorResult& e : c.evaluators)
+          if (e.outcome == Outcome::Flake && ++shown <= 25) o << "  " << c.name << " [" << e.evaluator << "] " << e.reason << "\n";
     }
     auto listPairs = [&](const char* title, const std::vector<std::pair<std::string, std::string>>& v, bool detail) {
       if (v.empty()) return;
@@ -334,9 +353,17 @@ GLP_REGISTER_COMMAND("sweep", 20, [](CLI::App& app) -> std::function<int()> {
                   "cases' samples, print the table and write it as CSV here (default OUT/coverage.csv; "
                   "docs/coverage.md)")
       ->expected(0, 1);
-  sub->add_option("--failures", a->failures, "Write the failures file here (default OUT/failures.txt)");
+  sub->add_option("--failures", a->failures, "Write the failures file here (default OUT/failures.txt; a FILE ending in .csv is written in deqp-runner's failures.csv form)");
   sub->add_option("--baseline", a->baseline,
-                  "A failures file of an earlier sweep: only new failures fail (exit 1), fixed ones are reported");
+                  "A failures file of an earlier sweep (glparity's, or deqp-runner's failures.csv form for a .csv): only new "
+                  "failures fail (exit 1), fixed ones are reported");
+  sub->add_option("--retry", a->retry,
+                  "Run each failing result (fail, crash, timeout) again up to N times: one that passes is a flake, "
+                  "reported and not failing the sweep")
+      ->capture_default_str();
+  sub->add_option("--flakes", a->flakes,
+                  "A list of known flakes: regular expressions, one per line, matched against the glparity-cases test "
+                  "name and against \"<case> [<evaluator>]\"; a failure they match is a flake");
   sub->add_flag("--allow-known-deviations", a->allow_deviations,
                 "Known, named deviations (docs/deviations.md) are reported but do not fail the sweep");
   sub->add_option("--jobs", a->jobs, "Cases in parallel (default: the number of CPUs + 1)");

@@ -5,7 +5,7 @@ namespace glp {
 namespace {
 constexpr Outcome kAll[] = {Outcome::Pass,    Outcome::Fail, Outcome::Deviation,
                             Outcome::Crash,   Outcome::Timeout, Outcome::Skip,
-                            Outcome::NotApplicable};
+                            Outcome::NotApplicable, Outcome::Flake};
 }
 
 std::string outcomeName(Outcome o) {
@@ -17,6 +17,7 @@ std::string outcomeName(Outcome o) {
     case Outcome::Timeout: return "timeout";
     case Outcome::Skip: return "skip";
     case Outcome::NotApplicable: return "n/a";
+    case Outcome::Flake: return "flake";
   }
   return "fail";
 }

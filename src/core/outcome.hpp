@@ -17,9 +17,11 @@ enum class Outcome {
   Timeout,        // the isolated render ran past its time and was killed
   Skip,           // the evaluator cannot run here (not built, no context), with the reason
   NotApplicable,  // the evaluator cannot express the scene, with the reason
+  Flake,          // failed, then passed when run again (sweep --retry), or a failure a
+                  // known-flake pattern names (--flakes): reported, does not fail a sweep
 };
 
-/// "pass", "fail", "deviation", "crash", "timeout", "skip", "n/a".
+/// "pass", "fail", "deviation", "crash", "timeout", "skip", "n/a", "flake".
 std::string outcomeName(Outcome o);
 
 /// The outcome outcomeName() spells `text`; nullopt for any other text.

@@ -95,7 +95,7 @@ std::string colorOutcome(Outcome o, const std::string& text, bool color) {
   if (!color) return text;
   const char* code = o == Outcome::Pass                                   ? "32"    // green
                      : isFailure(o)                                       ? "1;31"  // bold red
-                     : o == Outcome::Deviation                            ? "35"    // magenta
+                     : o == Outcome::Deviation || o == Outcome::Flake     ? "35"    // magenta
                                                                           : "33";   // yellow: skip, n/a
   return std::string("\x1b[") + code + "m" + text + "\x1b[0m";
 }

@@ -14,8 +14,8 @@ namespace {
 
 using nlohmann::json;
 
-const Outcome kOutcomes[] = {Outcome::Pass,    Outcome::Fail, Outcome::Deviation,    Outcome::Crash,
-                             Outcome::Timeout, Outcome::Skip, Outcome::NotApplicable};
+const Outcome kOutcomes[] = {Outcome::Pass,    Outcome::Fail, Outcome::Deviation,     Outcome::Crash,
+                             Outcome::Timeout, Outcome::Skip, Outcome::NotApplicable, Outcome::Flake};
 
 const char* kindName(TermKind k) {
   switch (k) {

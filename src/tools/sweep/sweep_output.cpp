@@ -44,8 +44,8 @@ std::string csvField(const std::string& s) {
   return o + "\"";
 }
 
-const Outcome kOrder[] = {Outcome::Pass,    Outcome::Fail, Outcome::Deviation,    Outcome::Crash,
-                          Outcome::Timeout, Outcome::Skip, Outcome::NotApplicable};
+const Outcome kOrder[] = {Outcome::Pass,    Outcome::Fail, Outcome::Deviation,     Outcome::Crash,
+                          Outcome::Timeout, Outcome::Skip, Outcome::NotApplicable, Outcome::Flake};
 
 /// Every failing term, the images, the reproducers: the body of a JUnit failure.
 std::string details(const CaseOutcome& c, const EvaluatorResult& r) {
@@ -109,18 +109,18 @@ std::string summaryTable(const SweepResult& r) {
   auto row = [&](const std::string& name, Counts& k) {
     size_t sum = 0;
     for (Outcome x : kOrder) sum += k[x];
-    std::snprintf(line, sizeof line, "%-32s %7zu %7zu %9zu %6zu %7zu %6zu %6zu %7zu\n", name.c_str(), k[Outcome::Pass],
-                  k[Outcome::Fail], k[Outcome::Deviation], k[Outcome::Crash], k[Outcome::Timeout], k[Outcome::Skip],
-                  k[Outcome::NotApplicable], sum);
+    std::snprintf(line, sizeof line, "%-32s %7zu %7zu %9zu %6zu %7zu %6zu %6zu %6zu %7zu\n", name.c_str(),
+                  k[Outcome::Pass], k[Outcome::Fail], k[Outcome::Deviation], k[Outcome::Crash], k[Outcome::Timeout],
+                  k[Outcome::Skip], k[Outcome::NotApplicable], k[Outcome::Flake], sum);
     o << line;
   };
-  std::snprintf(line, sizeof line, "%-32s %7s %7s %9s %6s %7s %6s %6s %7s\n", "group (case x evaluator)", "pass",
-                "fail", "deviation", "crash", "timeout", "skip", "n/a", "total");
+  std::snprintf(line, sizeof line, "%-32s %7s %7s %9s %6s %7s %6s %6s %6s %7s\n", "group (case x evaluator)", "pass",
+                "fail", "deviation", "crash", "timeout", "skip", "n/a", "flake", "total");
   o << line;
   for (const std::string& g : groups) row(g, by_group[g]);
   o << "\n";
-  std::snprintf(line, sizeof line, "%-32s %7s %7s %9s %6s %7s %6s %6s %7s\n", "evaluator", "pass", "fail",
-                "deviation", "crash", "timeout", "skip", "n/a", "total");
+  std::snprintf(line, sizeof line, "%-32s %7s %7s %9s %6s %7s %6s %6s %6s %7s\n", "evaluator", "pass", "fail",
+                "deviation", "crash", "timeout", "skip", "n/a", "flake", "total");
   o << line;
   for (const std::string& e : r.evaluators) row(e, by_evaluator[e]);
   row("all", total);
@@ -152,6 +152,11 @@ std::string junitXml(const SweepResult& r, const SweepRunInfo& info) {
              << " [" << xmlEscape(e.evaluator) << "]\" time=\"" << num(t, "%.4f") << "\"";
       switch (e.outcome) {
         case Outcome::Pass: s.body << "/>\n"; continue;
+        case Outcome::Flake:
+          // Passes, as the JUnit readers that know flakes (Maven surefire's form) show it.
+          s.body << ">\n      <flakyFailure type=\"flake\" message=\"" << xmlEscape(e.reason) << "\">"
+                 << xmlEscape(details(c, e)) << "</flakyFailure>\n";
+          break;
         case Outcome::Skip:
         case Outcome::NotApplicable:
           ++s.skipped;

@@ -66,15 +66,25 @@ TEST_F(CliTolerance, EachProfileIsNamedWithEveryDerivationInTheJson) {
     const nlohmann::json doc = readJson(j);
     EXPECT_EQ(doc.at("tolerance_profile"), p);
     const std::string model = doc.at("tolerance_model");
-    if (std::string(p) != "strict") EXPECT_NE(model.find(std::string("profile ") + p), std::string::npos) << model;
+    if (std::string(p) != "strict") {
+      EXPECT_NE(model.find(std::string("profile ") + p), std::string::npos) << model;
+    }
     ASSERT_FALSE(doc.at("results").empty());
     for (const auto& res : doc.at("results")) {
       EXPECT_EQ(res.at("tolerance_profile"), p);
       const std::string d = res.at("tolerance_derivation");
-      if (std::string(p) == "spec") EXPECT_EQ(d.rfind("spec (u = 1e-5", 0), 0u) << d;
-      if (std::string(p) == "conform") EXPECT_EQ(d.rfind("conform on a float read-back", 0), 0u) << d;
-      if (std::string(p) == "piglit") EXPECT_EQ(d.rfind("piglit on a float read-back", 0), 0u) << d;
-      if (std::string(p) == "strict") EXPECT_EQ(d.find("read-back"), std::string::npos) << d;
+      if (std::string(p) == "spec") {
+        EXPECT_EQ(d.rfind("spec (u = 1e-5", 0), 0u) << d;
+      }
+      if (std::string(p) == "conform") {
+        EXPECT_EQ(d.rfind("conform on a float read-back", 0), 0u) << d;
+      }
+      if (std::string(p) == "piglit") {
+        EXPECT_EQ(d.rfind("piglit on a float read-back", 0), 0u) << d;
+      }
+      if (std::string(p) == "strict") {
+        EXPECT_EQ(d.find("read-back"), std::string::npos) << d;
+      }
     }
   }
 }

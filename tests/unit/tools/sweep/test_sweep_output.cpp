@@ -158,10 +158,11 @@ TEST(SweepOutput, FailuresFileRoundTripsAndDrivesTheBaseline) {
 }
 
 TEST(SweepOutput, SummaryCountsPerGroupAndEvaluator) {
+  // pass, fail, deviation, crash, timeout, skip, n/a, flake, total
   const std::string s = summaryTable(sample());
-  EXPECT_TRUE(std::regex_search(s, std::regex("\nlighting.spot +1 +1 +0 +0 +0 +0 +0 +2\n"))) << s;
-  EXPECT_TRUE(std::regex_search(s, std::regex("\ncorpus +2 +0 +0 +1 +0 +1 +0 +4\n"))) << s;
-  EXPECT_TRUE(std::regex_search(s, std::regex("\nall +4 +1 +1 +1 +0 +1 +0 +8\n"))) << s;
+  EXPECT_TRUE(std::regex_search(s, std::regex("\nlighting.spot +1 +1 +0 +0 +0 +0 +0 +0 +2\n"))) << s;
+  EXPECT_TRUE(std::regex_search(s, std::regex("\ncorpus +2 +0 +0 +1 +0 +1 +0 +0 +4\n"))) << s;
+  EXPECT_TRUE(std::regex_search(s, std::regex("\nall +4 +1 +1 +1 +0 +1 +0 +0 +8\n"))) << s;
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-#include "cases/names.hpp"
+#include "tools/sweep/test_names.hpp"
 
 #include "tools/sweep/cases.hpp"
 

@@ -1,11 +1,11 @@
-// cases/names.hpp: the gtest names of glparity-cases. Every case x evaluator gets a name
+// tools/sweep/test_names.hpp: the gtest names of glparity-cases. Every case x evaluator gets a name
 // of [A-Za-z0-9_] only, unique, that gives back its case and evaluator; the encoding is
 // one to one over any text. No GL needed.
 #include <set>
 
 #include <gtest/gtest.h>
 
-#include "cases/names.hpp"
+#include "tools/sweep/test_names.hpp"
 #include "gl/selection.hpp"
 #include "tools/sweep/cases.hpp"
 
@@ -104,7 +104,7 @@ TEST(CaseNames, TheEncodingIsOneToOneOverAnyText) {
   for (int k = 0; k < 20000; ++k) {
     const std::string a = texts[rng.below(texts.size())], b = texts[rng.below(texts.size())],
                       e = texts[1 + rng.below(texts.size() - 1)];
-    // A case name's first and last components are never empty (names.hpp).
+    // A case name's first and last components are never empty (test_names.hpp).
     const std::string name = "c" + a + (k % 3 ? "." + b : "") + "z";
     if (e.empty()) continue;  // an evaluator id is never empty
     const TestName t = testNameOf(name, e);
