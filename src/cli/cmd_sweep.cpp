@@ -208,6 +208,7 @@ int sweepCommand(const SweepArgs& a) {
   info.baseline = a.baseline;
   info.out_dir = a.out_dir;
   info.allow_known_deviations = a.allow_deviations;
+  info.tolerance_profile = profileName(tolerance);
   info.started = utcTimestamp();
   info.tool_version = toolVersion();
   info.command = commandLine();

@@ -4,7 +4,7 @@
   check_schemas.py BUILD_DIR
 
 Runs `run --json` (samples, --mode both, --mode mesh), `run --gl-errors --json`,
-`sweep --json --junit --csv` (passing, failing and skipped results), `stability --json`
+`sweep --json --junit --csv` (passing, failing, flaky and skipped results), `stability --json`
 and `timing --json` on small inputs, and validates each file against docs/schemas/:
 JSON Schema 2020-12 for the JSON, XML Schema for the JUnit, the CSV row schema for every
 CSV row (the header in the schema's order). Then checks what a schema cannot: the JUnit's
@@ -128,8 +128,11 @@ def main():
         validate("gle.json", gle_schema, gle)
         refuses("gle.json", gle_schema, gle, ["timestamp"])
 
-        # sweep: passes, a planted bug's failures, an evaluator that cannot run (exit 3).
-        r = run(exe, ["sweep", "--include", "corpus.directional*,lighting.attenuation.*", "--random", "2",
+        # sweep: passes, a planted bug's failures (one of them named a known flake), an
+        # evaluator that cannot run (exit 3).
+        with open(os.path.join(tmp, "flakes.txt"), "w") as f:
+            f.write("# one of the planted bug's failures, as if it were flaky\n^lighting\\.attenuation\\.linear \\[glsl-\n")
+        r = run(exe, ["sweep", "--flakes", "flakes.txt", "--include", "corpus.directional*,lighting.attenuation.*", "--random", "2",
                       "--seed", "7", "--backends",
                       "ff-osmesa-llvmpipe,glsl-vertex-llvmpipe+bug-attenuation-off-ambient,ff-egl-device:no-such-device",
                       "--reduce", "none", "--images", "1", "--out", "sw", "--json", "s.json", "--junit", "s.xml",
@@ -137,7 +140,7 @@ def main():
         s = read_json(os.path.join(tmp, "s.json"))
         validate("s.json", sweep_schema, s)
         summary = s["summary"]
-        for outcome in ("pass", "fail", "skip"):
+        for outcome in ("pass", "fail", "skip", "flake"):
             if summary[outcome] == 0:
                 fail("s.json: the sweep meant to cover %s results has none: %r" % (outcome, summary))
         if s["selection"]["seed"] != 7:

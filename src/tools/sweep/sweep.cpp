@@ -109,8 +109,9 @@ nlohmann::json reproducerScene(const cases::Case& c, const std::string& out_dir)
   return j;
 }
 
-std::string replayCommand(const std::string& scene_file, const Backend& evaluator) {
-  return evaluator.replayCommand(scene_file);
+std::string replayCommand(const std::string& scene_file, const Backend& evaluator, ToleranceProfile profile) {
+  return evaluator.replayCommand(scene_file) +
+         (profile == ToleranceProfile::Strict ? "" : " --tolerance " + profileName(profile));
 }
 
 const TermFailure* headlineFailure(const EvaluatorResult& r) {
@@ -282,7 +283,7 @@ SweepResult runSweep(const std::vector<cases::Case>& all, const std::vector<Back
   }
   for (const Failing& f : failing)
     if (!res.cases[f.c].reproducer.empty())
-      res.cases[f.c].evaluators[f.e].replay = replayCommand(res.cases[f.c].reproducer, *evaluators[f.e]);
+      res.cases[f.c].evaluators[f.e].replay = replayCommand(res.cases[f.c].reproducer, *evaluators[f.e], o.tolerance);
 
   // Images (heat maps of the failing terms) for the first few failing cases.
   std::set<size_t> imaged;
@@ -351,7 +352,7 @@ SweepResult runSweep(const std::vector<cases::Case>& all, const std::vector<Back
     target.profile = o.tolerance;
     Reduction red = reduceFailure(repro.at(jb.c), co.name + ".json", *evaluators[jb.e], target, o.max_evaluations);
     const std::string base = (repro_dir / (fileSafe(co.name) + "." + fileSafe(r.evaluator) + ".min")).string();
-    const std::string replay = replayCommand(base + ".json", *evaluators[jb.e]);
+    const std::string replay = replayCommand(base + ".json", *evaluators[jb.e], o.tolerance);
     red.scene["description"] = "glparity sweep: case " + co.name + " reduced for " + r.evaluator + ": " + red.failure +
                                ". State: " + red.summary + ". `" + replay + "` replays it, " + "`glparity state " +
                                shellWord(base + ".json") + "` prints its GL calls.";

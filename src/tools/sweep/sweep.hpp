@@ -192,8 +192,10 @@ nlohmann::json reproducerScene(const cases::Case& c, const std::string& out_dir)
 
 /// The command line that checks `scene_file` on `evaluator` alone: `glparity run FILE
 /// --backends ID`, or for a user's GLSL `glparity sweep --scene FILE --user-glsl NAME=PATH
-/// --reduce none` (the user's shader is not one of `run`'s evaluators).
-std::string replayCommand(const std::string& scene_file, const Backend& evaluator);
+/// --reduce none` (the user's shader is not one of `run`'s evaluators); with
+/// ` --tolerance P` when the profile is not the default.
+std::string replayCommand(const std::string& scene_file, const Backend& evaluator,
+                          ToleranceProfile profile = ToleranceProfile::Strict);
 
 /// One line of what a state holds: "1 light (light0 positional, spot 15 deg exp 128),
 /// two-sided, colour material back/diffuse, shininess 0".

@@ -273,6 +273,7 @@ json sweepToJson(const SweepResult& r, const SweepRunInfo& info) {
   root["selection"] = sel;
   root["shard"] = {{"index", info.shard_index}, {"count", info.shard_count}, {"source", info.shard_source}};
   root["allow_known_deviations"] = info.allow_known_deviations;
+  root["tolerance_profile"] = info.tolerance_profile;
   root["baseline"] = info.baseline.empty() ? json(nullptr) : json(info.baseline);
   root["started"] = info.started;
   root["out_dir"] = info.out_dir;
@@ -322,6 +323,7 @@ SweepDocument sweepFromJson(const json& doc, const std::string& path) {
   d.info.shard_count = rd.count(sh, "count", "/shard");
   d.info.shard_source = rd.str(sh, "source", "/shard");
   d.info.allow_known_deviations = rd.boolean(doc, "allow_known_deviations", "");
+  d.info.tolerance_profile = rd.str(doc, "tolerance_profile", "");
   if (!rd.at(doc, "baseline", "").is_null()) d.info.baseline = rd.str(doc, "baseline", "");
   d.info.started = rd.str(doc, "started", "");
   d.info.out_dir = rd.str(doc, "out_dir", "");

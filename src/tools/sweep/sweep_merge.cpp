@@ -34,6 +34,7 @@ std::vector<std::pair<std::string, std::string>> identity(const SweepDocument& d
           {"the number of selected cases", std::to_string(d.info.selected_cases)},
           {"the shard count", std::to_string(d.info.shard_count)},
           {"--allow-known-deviations", d.info.allow_known_deviations ? "on" : "off"},
+          {"--tolerance", d.info.tolerance_profile},
           {"tool_version", d.info.tool_version}};
 }
 

@@ -36,7 +36,7 @@ struct MergeResult {
 /// Merges the shards into `out_dir`. Throws InputError naming the file and the reason
 /// when the shards do not form one complete sweep: a shard missing or given twice, a
 /// case in two shards, shards of different sweeps (other evaluators, selection, seed,
-/// shard count, tool version or deviation policy), or a shard whose cases are not the
+/// shard count, tool version, tolerance profile or deviation policy), or a shard whose cases are not the
 /// ones its index selects.
 MergeResult mergeShards(const std::vector<ShardInput>& shards, const std::string& out_dir);
 

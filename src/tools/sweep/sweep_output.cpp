@@ -202,6 +202,7 @@ std::string junitXml(const SweepResult& r, const SweepRunInfo& info) {
   if (!info.command.empty()) prop("glparity.command", info.command);
   if (!info.started.empty()) prop("glparity.started_utc", info.started);
   prop("glparity.wall_s", num(r.total_ms / 1000, "%.3f"));
+  prop("glparity.tolerance_profile", info.tolerance_profile);
   if (info.random > 0) prop("glparity.seed", std::to_string(info.seed));
   prop("glparity.shard", std::to_string(info.shard_index) + "/" + std::to_string(info.shard_count) +
                              (info.shard_source.empty() ? "" : " (" + info.shard_source + ")"));

@@ -24,6 +24,7 @@ struct SweepRunInfo {
   std::string out_dir;             // --out: reproducers and images are under it
   std::string baseline;            // the baseline failures file ("" = none)
   bool allow_known_deviations = false;
+  std::string tolerance_profile = "strict";  // judge/tolerance_profile.hpp
   std::string started;             // UTC, ISO 8601 ("2026-12-18T15:31:26Z"), when the sweep began
   std::string tool_version, command, host;  // core/provenance.hpp
 };
