@@ -131,7 +131,8 @@ if(GLP_WITH_OSMESA)
                "GLP_OSMESA_LIBRARY=\"${GLP_OSMESA_REAL}\"")
 endif()
 if(GLP_WITH_EGL)
-  target_link_libraries(glparity_gl PUBLIC EGL::EGL)
+  # EGL::EGL, and dlopen for an implementation's libEGL (gl/egl_dispatch.hpp).
+  target_link_libraries(glparity_gl PUBLIC EGL::EGL ${CMAKE_DL_LIBS})
 endif()
 
 # report: text, JSON, images. Renders nothing. OpenImageIO is not linked: it sits in a

@@ -108,6 +108,12 @@ bool useColor(const std::string& mode);
 /// Splits "a,b,c" (empty items dropped).
 std::vector<std::string> splitList(const std::string& s);
 
+/// The help of --implementation NAME=KIND:PATH (run, sweep, explain, backends; docs/implementations.md).
+inline constexpr const char* kImplementationHelp =
+    "Also check another GL implementation given by path, NAME=KIND:PATH (repeatable): KIND osmesa (a libOSMesa), "
+    "egl (a libEGL) or egl-vendor (a glvnd EGL vendor JSON file); adds the evaluators <id>@NAME, loaded in their "
+    "own child processes (docs/implementations.md)";
+
 /// The evaluators of `sel` the user named that cannot run here, as (id, reason): exit code
 /// 3 after the command's output. A user's GLSL that does not compile is bad input: throws
 /// InputError before anything is written.

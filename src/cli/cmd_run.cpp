@@ -35,6 +35,7 @@ struct RunArgs {
   std::string color = "auto";
   bool gl_errors = false;
   std::vector<std::string> user_glsl;
+  std::vector<std::string> implementations;
   unsigned jobs = 0;  // 0: one per CPU
   bool no_workers = false;
   std::string tolerance = "strict";  // judge/tolerance_profile.hpp
@@ -48,7 +49,7 @@ int glErrorsCommand(const RunArgs& a) {
     throw InputError("--gl-errors", a.scenes.front(),
                      "--gl-errors sends its own catalogue of refused values and takes no scene file");
   if (a.mode != "samples") throw InputError("--gl-errors", "--mode", "--gl-errors has no mesh mode");
-  EvaluatorSelection sel = selectEvaluators(a.backends, a.user_glsl, "ff-*");
+  EvaluatorSelection sel = selectEvaluators(a.backends, a.user_glsl, "ff-*", a.implementations);
   const std::vector<std::pair<std::string, std::string>> missing = requestedUnavailable(sel);
   std::vector<Backend*> backends;
   bool any_ff = false;
@@ -92,7 +93,7 @@ int runCommand(const RunArgs& a) {
   std::vector<Scene> scenes = loadScenes(paths);
   EvaluatorSelection sel = doing(a.user_glsl.empty() ? std::string("selecting the evaluators")
                                                      : std::string("reading the --user-glsl shader(s)"),
-                                 [&] { return selectEvaluators(a.backends, a.user_glsl); });
+                                 [&] { return selectEvaluators(a.backends, a.user_glsl, "all", a.implementations); });
   const std::vector<std::pair<std::string, std::string>> missing = requestedUnavailable(sel);
 
   std::vector<Backend*> backends;
@@ -208,6 +209,7 @@ GLP_REGISTER_COMMAND("run", 10, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--user-glsl", a->user_glsl,
                   "Also check your own GLSL lighting shader (FILE or NAME=FILE; repeatable): the evaluator "
                   "user-glsl:NAME; alone, only it (docs/user-glsl.md)");
+  sub->add_option("--implementation", a->implementations, kImplementationHelp);
   sub->add_option("-j,--jobs", a->jobs, "Evaluators checked side by side (default: one per CPU); the report is the same")
       ->check(CLI::Range(1u, 256u));
   sub->add_flag("--no-workers", a->no_workers,
@@ -224,14 +226,27 @@ GLP_REGISTER_COMMAND("run", 10, [](CLI::App& app) -> std::function<int()> {
 // glparity backends: what this build and machine can run.
 GLP_REGISTER_COMMAND("backends", 90, [](CLI::App& app) -> std::function<int()> {
   auto spec = std::make_shared<std::string>();
+  auto impls = std::make_shared<std::vector<std::string>>();
   CLI::App* sub = app.add_subcommand("backends", "List the evaluators of this build and whether each can run here");
   sub->add_option("--backends", *spec, "Only these (ids or globs)");
-  return [spec] {
-    BackendSelection sel = selectBackends(*spec);
+  sub->add_option("--implementation", *impls, kImplementationHelp);
+  return [spec, impls] {
+    // The grammar of every subcommand; an implementation's evaluators count as named.
+    EvaluatorSelection sel = selectEvaluators(*spec, {}, "all", *impls);
+    const bool listing_all = splitList(*spec).empty();
     // Listed too, after the default selection they are not part of.
     const size_t defaults = sel.backends.size();
-    if (!sel.explicit_request)
-      for (auto& b : makeRgba8FixedFunctionBackends()) sel.backends.push_back(std::move(b));
+    if (listing_all) {
+      for (auto& b : makeRgba8FixedFunctionBackends()) {
+        sel.backends.push_back(std::move(b));
+        sel.requested.push_back(false);
+      }
+      if (!impls->empty())
+        for (auto& b : selectEvaluators("*-rgba8@*", {}, "all", *impls).backends) {
+          sel.backends.push_back(std::move(b));
+          sel.requested.push_back(true);
+        }
+    }
     // Each probe makes a context in a child process of its own: side by side.
     std::vector<std::optional<std::string>> reasons(sel.backends.size());
     parallelFor(sel.backends.size(), gl::forkSafeThreads(std::max(1u, std::thread::hardware_concurrency())),
@@ -242,7 +257,7 @@ GLP_REGISTER_COMMAND("backends", 90, [](CLI::App& app) -> std::function<int()> {
       const std::optional<std::string>& why = reasons[i];
       std::printf("%-28s %-12s %s%s%s\n", b->id().c_str(), why ? "unavailable" : "available",
                   b->description().c_str(), why ? ": " : "", why ? why->c_str() : "");
-      if (why) ++missing;
+      if (why && sel.requested[i]) ++missing;
     }
     if (sel.backends.size() > defaults)
       std::printf("the %zu -rgba8 evaluators (8-bit read-back) are not in the default selection: name them by id or "
@@ -254,7 +269,7 @@ GLP_REGISTER_COMMAND("backends", 90, [](CLI::App& app) -> std::function<int()> {
     std::printf("planted GLSL bugs (append +bug-<name> to a glsl-* id):");
     for (auto& n : plantedBugNames()) std::printf(" %s", n.c_str());
     std::printf("\n");
-    return (sel.explicit_request && missing) ? kExitUnavailable : kExitPass;
+    return missing ? kExitUnavailable : kExitPass;
   };
 });
 

@@ -27,7 +27,7 @@ namespace glp::cli {
 namespace {
 
 struct SweepArgs {
-  std::vector<std::string> include, exclude, scenes, corpus, user_glsl;
+  std::vector<std::string> include, exclude, scenes, corpus, user_glsl, implementations;
   std::string case_list, shard, shard_count, backends, out_dir = "glparity-sweep", junit, csv, json, failures, baseline;
   std::string reduce = "each";
   size_t random = 0;
@@ -150,7 +150,7 @@ int sweepCommand(const SweepArgs& a) {
   gl::setDriverEnvironment(driver_env);
   EvaluatorSelection sel = doing(a.user_glsl.empty() ? std::string("selecting the evaluators")
                                                      : std::string("reading the --user-glsl shader(s)"),
-                                 [&] { return selectSweepEvaluators(a.backends, a.user_glsl); });
+                                 [&] { return selectSweepEvaluators(a.backends, a.user_glsl, a.implementations); });
   const std::vector<std::pair<std::string, std::string>> missing = requestedUnavailable(sel, a.timeout_s);
   std::vector<Backend*> evaluators;
   for (auto& b : sel.backends) evaluators.push_back(b.get());
@@ -320,6 +320,7 @@ GLP_REGISTER_COMMAND("sweep", 20, [](CLI::App& app) -> std::function<int()> {
                "Compile Mesa's shaders without LLVM's IR optimization passes (GALLIVM_PERF=nopt in the GL "
                "workers): about twice the states per minute on new states; the renders are bit-identical on "
                "this Mesa (test FastCompile.*, docs/sweeps.md)");
+  sub->add_option("--implementation", a->implementations, kImplementationHelp);
   sub->add_option("--user-glsl", a->user_glsl,
                   "A user's GLSL vertex shader ([NAME=]FILE), checked as evaluator user-glsl:<name> (docs/user-glsl.md)");
   sub->add_option("--out", a->out_dir, "Directory for reproducers (repro/), images (images/) and failures.txt")

@@ -15,6 +15,7 @@
 #include "gl/common_passes.hpp"
 #include "gl/common_worker.hpp"
 #include "gl/gl_calls.hpp"
+#include "gl/implementations.hpp"
 #include "core/errors.hpp"
 
 namespace glp {
@@ -124,10 +125,22 @@ FixedFunctionBackend::FixedFunctionBackend(Platform platform, std::string driver
 
 std::string FixedFunctionBackend::id() const {
   if (!device_.empty()) return "ff-egl-device:" + device_;
-  return std::string(platform_ == Platform::Osmesa ? "ff-osmesa-" : "ff-egl-") + driver_ + (rgba8_ ? "-rgba8" : "");
+  return std::string(platform_ == Platform::Osmesa ? "ff-osmesa-" : "ff-egl-") + driver_ + (rgba8_ ? "-rgba8" : "") +
+         (impl_ ? "@" + impl_->name : "");
+}
+
+gl::IsolateOptions FixedFunctionBackend::isolation(double timeout_s) const {
+  gl::IsolateOptions o = isolateOptions(id(), driver_, timeout_s, platform_ == Platform::Egl, !device_.empty());
+  if (impl_)
+    for (auto& kv : impl_->childEnvironment()) o.env.push_back(std::move(kv));
+  return o;
 }
 
 std::string FixedFunctionBackend::description() const {
+  if (impl_) {
+    FixedFunctionBackend system(platform_, driver_, device_, rgba8_);
+    return system.description() + ", from " + impl_->describe();
+  }
   if (!device_.empty())
     return "legacy GL lighting (glLight/glMaterial) on EGL device " + device_ +
            " (its own driver), compatibility profile, RGBA32F FBO";
@@ -155,7 +168,7 @@ std::optional<std::string> FixedFunctionBackend::unavailableReason() {
   const std::string driver = driver_;
   const bool rgba8 = rgba8_;
   try {
-    gl::runIsolated(isolateOptions(id(), driver_, 60, p == Platform::Egl, !device_.empty()), 0,
+    gl::runIsolated(isolation(60), 0,
                     [&](gl::ChildOutput& out) {
                       auto ctx = makeContext(p, driver, device_, 4, 4, rgba8);
                       out.renderer = ctx->renderer();
@@ -293,7 +306,7 @@ RenderOutput FixedFunctionBackend::render(const Scene& scene, const SampleSet& s
                                           const std::vector<Pass>& passes) {
   if (platform_ == Platform::Osmesa) gl::preloadOsmesa();  // before the fork: the child inherits it
   gl::IsolatedResult r = gl::runEvaluatorBody(
-      isolateOptions(id(), driver_, timeout_s_, platform_ == Platform::Egl, !device_.empty()),
+      isolation(timeout_s_),
       gl::PassTarget::floatCount(scene, &samples, passes.size()),
       [&](gl::ChildOutput& out) { drawPasses(out, scene, &samples, passes); },
       scene, samples, passes,
@@ -305,7 +318,7 @@ MeshRenderOutput FixedFunctionBackend::renderMesh(const Scene& scene, const std:
   if (rgba8_) throw BackendUnavailable(id(), "mesh mode draws into a float target; the 8-bit evaluators have none");
   if (platform_ == Platform::Osmesa) gl::preloadOsmesa();
   gl::IsolatedResult r =
-      gl::runIsolated(isolateOptions(id(), driver_, timeout_s_, platform_ == Platform::Egl, !device_.empty()),
+      gl::runIsolated(isolation(timeout_s_),
                       gl::PassTarget::floatCount(scene, nullptr, passes.size()),
                       [&](gl::ChildOutput& out) { drawPasses(out, scene, nullptr, passes); });
   return gl::meshOutputFrom(r, passes.size(), scene.width, scene.height, false);
@@ -356,7 +369,7 @@ std::vector<GlCallObservation> FixedFunctionBackend::probeCalls(const std::vecto
   };
   if (p == Platform::Osmesa) gl::preloadOsmesa();
   gl::IsolatedResult r = gl::runIsolated(
-      isolateOptions(id(), driver_, timeout_s_, p == Platform::Egl, !device_.empty()), probes.size() * kFloats, body);
+      isolation(timeout_s_), probes.size() * kFloats, body);
   std::vector<GlCallObservation> obs(probes.size());
   for (size_t k = 0; k < probes.size(); ++k) {
     const float* o = r.data.data() + k * kFloats;

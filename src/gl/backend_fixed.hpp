@@ -16,6 +16,8 @@ namespace glp {
 namespace gl {
 struct Api;
 struct ChildOutput;
+struct Implementation;
+struct IsolateOptions;
 }
 
 /// One legacy GL call (gl/gl_calls.hpp); the GL error parity check (`run --gl-errors`) probes with it.
@@ -84,6 +86,10 @@ class FixedFunctionBackend : public Backend {
   /// Wall-clock limit for one render's child process (default 300 s).
   void setTimeout(double seconds) override { timeout_s_ = seconds; }
 
+  /// Renders with another GL implementation, given by path (gl/implementations.hpp):
+  /// its library is opened in the rendering child; the id gets "@<name>".
+  void setImplementation(std::shared_ptr<const gl::Implementation> impl) { impl_ = std::move(impl); }
+
  protected:
   /// Called in the rendering process after each pass's legacy state and matrices are
   /// set, right before its draw (a user's GLSL binds its program here; see
@@ -105,10 +111,14 @@ class FixedFunctionBackend : public Backend {
   void drawPasses(gl::ChildOutput& out, const Scene& scene, const SampleSet* samples,
                   const std::vector<Pass>& passes) const;
 
+  /// The child's options: driver environment, then the implementation's.
+  gl::IsolateOptions isolation(double timeout_s) const;
+
   Platform platform_;
   std::string driver_;
   std::string device_;
   bool rgba8_ = false;
+  std::shared_ptr<const gl::Implementation> impl_;  // null: the system's
   double timeout_s_ = 300;
   std::optional<std::optional<std::string>> unavailable_;  // cached probe
 };

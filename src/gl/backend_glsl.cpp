@@ -18,6 +18,7 @@
 #include "gl/common_passes.hpp"
 #include "gl/common_worker.hpp"
 #endif
+#include "gl/implementations.hpp"
 
 namespace glp {
 
@@ -59,6 +60,7 @@ std::string GlslBackend::id() const {
   std::string id = std::string(options_.stage == GlslOptions::Stage::PerVertex ? "glsl-vertex-" : "glsl-fragment-") +
                    (options_.robust ? "robust-" : "") + (options_.uber ? "uber-" : "") + driver_;
   if (options_.bug != GlslBug::None) id += "+bug-" + glslBugName(options_.bug);
+  if (impl_) id += "@" + impl_->name;
   return id;
 }
 
@@ -69,6 +71,7 @@ std::string GlslBackend::description() const {
   if (options_.robust) d += " (robust variant: scaled norms, guarded normalize and pow)";
   if (options_.uber) d += " (uber-shader variant: one program, every feature behind a uniform)";
   if (options_.bug != GlslBug::None) d += " (planted bug: " + glslBugName(options_.bug) + ")";
+  if (impl_) d += ", from " + impl_->describe();
   return d;
 }
 
@@ -264,11 +267,18 @@ void freeGeometry(const Api& g, const Geometry& geo) {
 
 }  // namespace
 
+gl::IsolateOptions GlslBackend::isolation(double timeout_s) const {
+  gl::IsolateOptions o = isolateOptions(id(), driver_, timeout_s);
+  if (impl_)
+    for (auto& kv : impl_->childEnvironment()) o.env.push_back(std::move(kv));
+  return o;
+}
+
 std::optional<std::string> GlslBackend::unavailableReason() {
   if (unavailable_) return *unavailable_;
   const std::string driver = driver_;
   try {
-    gl::runIsolated(isolateOptions(id(), driver_, 60), 0, [&](gl::ChildOutput& out) {
+    gl::runIsolated(isolation(60), 0, [&](gl::ChildOutput& out) {
       out.renderer = makeContext(driver, 4, 4)->renderer();
     });
     unavailable_ = std::optional<std::string>();
@@ -374,7 +384,7 @@ void GlslBackend::drawPasses(gl::ChildOutput& out, const Scene& scene, const Sam
 
 RenderOutput GlslBackend::render(const Scene& scene, const SampleSet& samples, const std::vector<Pass>& passes) {
   gl::IsolatedResult r = gl::runEvaluatorBody(
-      isolateOptions(id(), driver_, timeout_s_), gl::PassTarget::floatCount(scene, &samples, passes.size()),
+      isolation(timeout_s_), gl::PassTarget::floatCount(scene, &samples, passes.size()),
       [&](gl::ChildOutput& out) { drawPasses(out, scene, &samples, passes); }, scene, samples, passes,
       [this](const Scene& s, const SampleSet& ss, const std::vector<Pass>& ps) { return render(s, ss, ps); });
   return gl::sampleOutputFrom(r, passes.size(), samples.size());
@@ -382,7 +392,7 @@ RenderOutput GlslBackend::render(const Scene& scene, const SampleSet& samples, c
 
 MeshRenderOutput GlslBackend::renderMesh(const Scene& scene, const std::vector<Pass>& passes) {
   if (options_.uber) throw BackendUnavailable(id(), "the uber-shader variant has no mesh mode");
-  gl::IsolatedResult r = gl::runIsolated(isolateOptions(id(), driver_, timeout_s_),
+  gl::IsolatedResult r = gl::runIsolated(isolation(timeout_s_),
                                          gl::PassTarget::floatCount(scene, nullptr, passes.size()),
                                          [&](gl::ChildOutput& out) { drawPasses(out, scene, nullptr, passes); });
   return gl::meshOutputFrom(r, passes.size(), scene.width, scene.height,

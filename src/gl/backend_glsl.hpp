@@ -16,6 +16,8 @@
 namespace glp {
 namespace gl {
 struct ChildOutput;
+struct Implementation;
+struct IsolateOptions;
 }
 
 class GlslBackend : public Backend {
@@ -51,7 +53,14 @@ class GlslBackend : public Backend {
   /// Wall-clock limit for one render's child process (default 300 s).
   void setTimeout(double seconds) override { timeout_s_ = seconds; }
 
+  /// Renders with another GL implementation, given by path (gl/implementations.hpp):
+  /// its library is opened in the rendering child; the id gets "@<name>".
+  void setImplementation(std::shared_ptr<const gl::Implementation> impl) { impl_ = std::move(impl); }
+
  private:
+  /// The child's options: driver environment, then the implementation's.
+  gl::IsolateOptions isolation(double timeout_s) const;
+
   /// The one render path of both modes, run in the rendering process: the context,
   /// each pass's program (looked up by its GlslStateKey, generated and linked only on
   /// a miss), uniforms, draw and readback, and the timing frames. `samples` given:
@@ -63,6 +72,7 @@ class GlslBackend : public Backend {
 
   GlslOptions options_;
   std::string driver_;
+  std::shared_ptr<const gl::Implementation> impl_;  // null: the system's
   double timeout_s_ = 300;
   std::optional<std::optional<std::string>> unavailable_;  // cached probe
 };

@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "gl/common_context.hpp"
+#include "gl/egl_dispatch.hpp"  // every egl* call below: the process's EGL library
 #include "core/errors.hpp"
 
 namespace glp::gl {

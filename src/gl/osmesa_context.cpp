@@ -3,12 +3,15 @@
 #include <GL/osmesa.h>
 #include <dlfcn.h>
 
+#include <atomic>
 #include <cstdlib>
+#include <map>
 #include <mutex>
 #include <vector>
 
 #include "gl/common_context.hpp"
 #include "core/errors.hpp"
+#include "gl/implementations.hpp"
 
 #ifndef GLP_OSMESA_LIBRARY
 #define GLP_OSMESA_LIBRARY "libOSMesa.so"
@@ -26,11 +29,15 @@ struct OsmesaLib {
   std::string error;  // why it could not be loaded ("" when loaded)
 };
 
-OsmesaLib loadOsmesa() {
+/// The names to open: $GLP_OSMESA_LIBRARY alone when set (an implementation's rendering
+/// child gets it, gl/implementations.hpp), else libOSMesa.so.8, then the configure-time path.
+std::vector<std::string> requestedNames() {
+  if (const char* env = std::getenv("GLP_OSMESA_LIBRARY"); env && *env) return {env};
+  return {"libOSMesa.so.8", GLP_OSMESA_LIBRARY};
+}
+
+OsmesaLib loadOsmesa(const std::vector<std::string>& names) {
   OsmesaLib lib;
-  std::vector<std::string> names;
-  if (const char* env = std::getenv("GLP_OSMESA_LIBRARY"); env && *env) names.emplace_back(env);
-  else names = {"libOSMesa.so.8", GLP_OSMESA_LIBRARY};
   std::string tried;
   for (const std::string& n : names) {
     void* h = ::dlopen(n.c_str(), RTLD_NOW | RTLD_LOCAL);
@@ -39,23 +46,43 @@ OsmesaLib loadOsmesa() {
       tried += (tried.empty() ? "" : "; ") + std::string(why ? why : n + ": dlopen failed");
       continue;
     }
-    lib.CreateContextAttribs = reinterpret_cast<decltype(lib.CreateContextAttribs)>(::dlsym(h, "OSMesaCreateContextAttribs"));
-    lib.MakeCurrent = reinterpret_cast<decltype(lib.MakeCurrent)>(::dlsym(h, "OSMesaMakeCurrent"));
-    lib.DestroyContext = reinterpret_cast<decltype(lib.DestroyContext)>(::dlsym(h, "OSMesaDestroyContext"));
-    lib.GetProcAddress = reinterpret_cast<decltype(lib.GetProcAddress)>(::dlsym(h, "OSMesaGetProcAddress"));
-    if (lib.CreateContextAttribs && lib.MakeCurrent && lib.DestroyContext && lib.GetProcAddress) return lib;
-    tried += (tried.empty() ? "" : "; ") + n + ": not an OSMesa library (OSMesaCreateContextAttribs and the like are missing)";
+    std::string missing;
+    auto sym = [&](const char* name) {
+      void* p = ::dlsym(h, name);
+      if (!p) missing += (missing.empty() ? "" : ", ") + std::string(name);
+      return p;
+    };
+    lib.CreateContextAttribs = reinterpret_cast<decltype(lib.CreateContextAttribs)>(sym("OSMesaCreateContextAttribs"));
+    lib.MakeCurrent = reinterpret_cast<decltype(lib.MakeCurrent)>(sym("OSMesaMakeCurrent"));
+    lib.DestroyContext = reinterpret_cast<decltype(lib.DestroyContext)>(sym("OSMesaDestroyContext"));
+    lib.GetProcAddress = reinterpret_cast<decltype(lib.GetProcAddress)>(sym("OSMesaGetProcAddress"));
+    if (missing.empty()) return lib;
+    tried += (tried.empty() ? "" : "; ") + n + ": not an OSMesa library (it lacks " + missing + ")";
     lib = OsmesaLib{};
   }
   lib.error = "cannot open libOSMesa: " + tried;
   return lib;
 }
 
+/// The library of requestedNames(), opened once per name list: a child that inherited
+/// the parent's preloaded library still opens the one its environment names. The last
+/// one is found without a lock (a child forked while another thread of the parent held
+/// the lock would wait forever).
 const OsmesaLib& osmesaLib() {
-  static std::once_flag once;
-  static OsmesaLib lib;
-  std::call_once(once, [] { lib = loadOsmesa(); });
-  return lib;
+  struct Entry {
+    std::vector<std::string> names;
+    OsmesaLib lib;
+  };
+  static std::atomic<const Entry*> last{nullptr};
+  static std::mutex m;
+  static auto* libs = new std::map<std::vector<std::string>, const Entry*>;  // never destroyed
+  const std::vector<std::string> names = requestedNames();
+  if (const Entry* e = last.load(std::memory_order_acquire); e && e->names == names) return e->lib;
+  std::lock_guard<std::mutex> lock(m);
+  const Entry*& e = (*libs)[names];
+  if (!e) e = new Entry{names, loadOsmesa(names)};
+  last.store(e, std::memory_order_release);
+  return e->lib;
 }
 
 void* osmesaGetProc(const char* name) {
@@ -119,7 +146,9 @@ class OsmesaContext final : public GlContext {
 
 }  // namespace
 
-void preloadOsmesa() { (void)osmesaLib(); }
+void preloadOsmesa() {
+  if (osmesaPreloadEnabled()) (void)osmesaLib();
+}
 
 std::unique_ptr<GlContext> createOsmesaContext(int width, int height, bool rgba8) {
   return std::make_unique<OsmesaContext>(width, height, rgba8);

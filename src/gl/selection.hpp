@@ -43,13 +43,19 @@ EvaluatorItem parseEvaluatorItem(const std::string& item);
 /// stem) or "NAME=FILE", each the evaluator user-glsl:<name>. An empty `spec` selects
 /// `default_spec`, or only the user's GLSL when there is some. Throws InputError (an
 /// unreadable file, a name given twice, an item that matches nothing).
+/// `implementations` are --implementation arguments, NAME=KIND:PATH (gl/implementations.hpp):
+/// each adds evaluators "<id>@NAME" that render with that library. An item holding '@'
+/// names them ("ff-osmesa-llvmpipe@NAME", "*@NAME"; globs without '@' never match them);
+/// the float evaluators of an implementation that no item names are added after the
+/// others. Either way they count as named by the user.
 struct EvaluatorSelection {
   std::vector<std::unique_ptr<Backend>> backends;
   /// Per backend: named by the user (its absence is exit code 3), or a default.
   std::vector<bool> requested;
 };
 EvaluatorSelection selectEvaluators(const std::string& spec, const std::vector<std::string>& user_glsl = {},
-                                    const std::string& default_spec = "all");
+                                    const std::string& default_spec = "all",
+                                    const std::vector<std::string>& implementations = {});
 
 /// The opt-in evaluators, taken by exact id only (never by a glob): the uber-shader and
 /// robust GLSL variants (backend_glsl.hpp).

@@ -9,6 +9,7 @@
 
 #include "gl/backend_fixed.hpp"
 #include "gl/backend_user_glsl.hpp"
+#include "gl/implementations.hpp"
 #include "core/errors.hpp"
 #include "core/format.hpp"
 
@@ -29,8 +30,9 @@ std::vector<std::string> split(const std::string& s) {
 }  // namespace
 
 EvaluatorSelection selectEvaluators(const std::string& spec, const std::vector<std::string>& user_glsl,
-                                    const std::string& default_spec) {
+                                    const std::string& default_spec, const std::vector<std::string>& implementations) {
   EvaluatorSelection sel;
+  gl::ImplementationEvaluators impls(implementations);
   std::map<std::string, std::unique_ptr<Backend>> users;  // by id
   std::vector<std::string> user_order;
   for (const std::string& arg : user_glsl) {
@@ -57,6 +59,10 @@ EvaluatorSelection selectEvaluators(const std::string& spec, const std::vector<s
   const bool explicit_spec = !split(spec).empty();
   const std::string effective = explicit_spec ? spec : (users.empty() ? default_spec : "");
   for (const std::string& item : split(effective)) {
+    if (gl::ImplementationEvaluators::names(item)) {
+      for (auto& b : impls.take(item)) push(std::move(b), true);
+      continue;
+    }
     const EvaluatorItem what = parseEvaluatorItem(item);
     if (what.kind == EvaluatorItem::Kind::UserGlsl) {
       auto it = users.find(item);
@@ -74,6 +80,7 @@ EvaluatorSelection selectEvaluators(const std::string& spec, const std::vector<s
   }
   for (const std::string& id : user_order)
     if (users.count(id)) push(std::move(users[id]), true);
+  for (auto& b : impls.unnamed()) push(std::move(b), true);
   return sel;
 }
 

@@ -2,8 +2,9 @@
 
 namespace glp::sweep {
 
-EvaluatorSelection selectSweepEvaluators(const std::string& spec, const std::vector<std::string>& user_glsl) {
-  return selectEvaluators(spec, user_glsl, kDefaultSweepBackends);
+EvaluatorSelection selectSweepEvaluators(const std::string& spec, const std::vector<std::string>& user_glsl,
+                                         const std::vector<std::string>& implementations) {
+  return selectEvaluators(spec, user_glsl, kDefaultSweepBackends, implementations);
 }
 
 }  // namespace glp::sweep

@@ -15,7 +15,8 @@ inline constexpr const char* kDefaultSweepBackends = "ff-osmesa-llvmpipe,ff-osme
 using glp::EvaluatorSelection;
 
 /// selectEvaluators (gl/selection.hpp, the grammar every subcommand shares) with the
-/// sweep's defaults above.
-EvaluatorSelection selectSweepEvaluators(const std::string& spec, const std::vector<std::string>& user_glsl);
+/// sweep's defaults above; `implementations`: --implementation arguments.
+EvaluatorSelection selectSweepEvaluators(const std::string& spec, const std::vector<std::string>& user_glsl,
+                                         const std::vector<std::string>& implementations = {});
 
 }  // namespace glp::sweep
