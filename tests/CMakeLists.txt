@@ -34,6 +34,13 @@ if(GLP_WITH_OSMESA)
   endforeach()
 endif()
 
+# A library with all of OSMesa's and EGL's entry points glparity opens but one each, for the
+# tests of --implementation (unit/gl/test_implementations.cpp: the missing symbol is named).
+enable_language(C)
+add_library(glp_test_partial_gl SHARED implementations/partial_gl.c)
+target_compile_definitions(glparity_tests PRIVATE GLP_PARTIAL_GL_PATH="$<TARGET_FILE:glp_test_partial_gl>")
+add_dependencies(glparity_tests glp_test_partial_gl)
+
 # The pinned outputs (tests/pinned/): the corpus run's JSON and a 300-state random sweep's
 # CSV, failures file and reproducers, compared, timings aside, with copies made before the
 # code was last reorganized (.ci/pinned.py). 77 = no GL context here (skipped).

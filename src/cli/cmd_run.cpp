@@ -251,11 +251,12 @@ GLP_REGISTER_COMMAND("backends", 90, [](CLI::App& app) -> std::function<int()> {
     std::vector<std::optional<std::string>> reasons(sel.backends.size());
     parallelFor(sel.backends.size(), gl::forkSafeThreads(std::max(1u, std::thread::hardware_concurrency())),
                 [&](size_t i) { reasons[i] = sel.backends[i]->unavailableReason(); });
-    int missing = 0;
+    int missing = 0, width = 28;
+    for (auto& b : sel.backends) width = std::max(width, int(b->id().size()));
     for (size_t i = 0; i < sel.backends.size(); ++i) {
       auto& b = sel.backends[i];
       const std::optional<std::string>& why = reasons[i];
-      std::printf("%-28s %-12s %s%s%s\n", b->id().c_str(), why ? "unavailable" : "available",
+      std::printf("%-*s %-12s %s%s%s\n", width, b->id().c_str(), why ? "unavailable" : "available",
                   b->description().c_str(), why ? ": " : "", why ? why->c_str() : "");
       if (why && sel.requested[i]) ++missing;
     }
