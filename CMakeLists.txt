@@ -131,7 +131,8 @@ if(GLP_WITH_OSMESA)
                "GLP_OSMESA_LIBRARY=\"${GLP_OSMESA_REAL}\"")
 endif()
 if(GLP_WITH_EGL)
-  target_link_libraries(glparity_gl PUBLIC EGL::EGL)
+  # dl: the GLES1 evaluators' fallback to libGLESv1_CM.so.1 (gl/gles1_api.hpp), opened, never linked.
+  target_link_libraries(glparity_gl PUBLIC EGL::EGL ${CMAKE_DL_LIBS})
 endif()
 
 # report: text, JSON, images. Renders nothing. OpenImageIO is not linked: it sits in a

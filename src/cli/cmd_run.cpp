@@ -10,6 +10,7 @@
 #include "core/errors.hpp"
 #include "core/parallel.hpp"
 #include "gl/backend_fixed.hpp"
+#include "gl/backend_gles1.hpp"
 #include "gl/common_isolate.hpp"
 #include "gl/common_worker.hpp"
 #include "tools/gl_errors/gl_errors.hpp"
@@ -232,6 +233,9 @@ GLP_REGISTER_COMMAND("backends", 90, [](CLI::App& app) -> std::function<int()> {
     const size_t defaults = sel.backends.size();
     if (!sel.explicit_request)
       for (auto& b : makeRgba8FixedFunctionBackends()) sel.backends.push_back(std::move(b));
+    const size_t with_rgba8 = sel.backends.size();
+    if (!sel.explicit_request)
+      for (auto& b : makeGles1Backends()) sel.backends.push_back(std::move(b));
     // Each probe makes a context in a child process of its own: side by side.
     std::vector<std::optional<std::string>> reasons(sel.backends.size());
     parallelFor(sel.backends.size(), gl::forkSafeThreads(std::max(1u, std::thread::hardware_concurrency())),
@@ -244,10 +248,14 @@ GLP_REGISTER_COMMAND("backends", 90, [](CLI::App& app) -> std::function<int()> {
                   b->description().c_str(), why ? ": " : "", why ? why->c_str() : "");
       if (why) ++missing;
     }
-    if (sel.backends.size() > defaults)
+    if (with_rgba8 > defaults)
       std::printf("the %zu -rgba8 evaluators (8-bit read-back) are not in the default selection: name them by id or "
                   "a glob holding \"rgba8\" (docs/tolerance-profiles.md)\n",
-                  sel.backends.size() - defaults);
+                  with_rgba8 - defaults);
+    if (sel.backends.size() > with_rgba8)
+      std::printf("the %zu ff-gles1-* evaluators (OpenGL ES 1.1, 8-bit read-back) are not in the default selection: "
+                  "name them by id or a glob holding \"gles1\" (docs/gles1.md)\n",
+                  sel.backends.size() - with_rgba8);
     std::printf("opt-in, by exact id only (not matched by globs):");
     for (auto& b : makeOptInBackends()) std::printf(" %s", b->id().c_str());
     std::printf("\n");

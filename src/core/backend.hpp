@@ -90,6 +90,14 @@ class Backend {
   /// (the default), 8 for an RGBA8 buffer read as GL_UNSIGNED_BYTE. The judge rounds the
   /// reference as such a buffer would (judge/tolerance_profile.hpp).
   virtual int colorBits() const { return 0; }
+  /// Whether the evaluator converts the scene's values on their way to GL (the GLES 1.1
+  /// fixed-point entry points take 16.16 values; docs/gles1.md). The judge then has the
+  /// reference light what GL receives: convertInputs() of the scene and the samples, which
+  /// the evaluator also renders (converting them again changes nothing). Default: false, GL
+  /// receives the scene's floats.
+  virtual bool convertsInputs() const { return false; }
+  /// Rewrites `scene` and `samples` into the values GL receives from this evaluator.
+  virtual void convertInputs(Scene& scene, SampleSet& samples) const { (void)scene, (void)samples; }
   /// Why this backend cannot evaluate `scene` at all (e.g. the Phong model has no
   /// fixed-function counterpart), or nullopt. Reported as status "n/a".
   virtual std::optional<std::string> notApplicable(const Scene&) const { return std::nullopt; }

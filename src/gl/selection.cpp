@@ -3,6 +3,7 @@
 #include <fnmatch.h>
 
 #include "gl/backend_fixed.hpp"
+#include "gl/backend_gles1.hpp"
 #include "gl/backend_glsl.hpp"
 #include "gl/backend_reference.hpp"
 #include "core/errors.hpp"
@@ -127,6 +128,15 @@ BackendSelection selectBackends(const std::string& spec_in) {
         for (auto& h : sel.backends) have = have || h->id() == b->id();
         if (!have) sel.backends.push_back(std::move(b));
       }
+    // The GLES 1.1 evaluators (backend_gles1.hpp): likewise, by an item that names "gles1".
+    if (item.find("gles1") != std::string::npos)
+      for (auto& b : makeGles1Backends()) {
+        if (fnmatch(item.c_str(), b->id().c_str(), 0) != 0) continue;
+        matched = true;
+        bool have = false;
+        for (auto& h : sel.backends) have = have || h->id() == b->id();
+        if (!have) sel.backends.push_back(std::move(b));
+      }
     if (!matched) {
       // Opt-in evaluators (the uber-shader and robust GLSL variants) are taken by their
       // exact id only, so that a glob such as glsl-* keeps meaning the project's GLSL.
@@ -144,15 +154,19 @@ BackendSelection selectBackends(const std::string& spec_in) {
       // The evaluator may exist in general but have been left out of this build.
       std::vector<std::string> rgba8_ids;
       for (auto& b : makeRgba8FixedFunctionBackends()) rgba8_ids.push_back(b->id());
+      std::vector<std::string> gles1_ids;
+      for (auto& b : makeGles1Backends()) gles1_ids.push_back(b->id());
       std::vector<std::string_view> every(ids.begin(), ids.end());
       every.insert(every.end(), opt_ids.begin(), opt_ids.end());
       every.insert(every.end(), rgba8_ids.begin(), rgba8_ids.end());
+      every.insert(every.end(), gles1_ids.begin(), gles1_ids.end());
       const std::string near = scene_detail::nearestName(item, every);
       throw InputError("--backends", item,
                        "matches no evaluator in this build" + (near.empty() ? "" : " (did you mean '" + near + "'?)") +
                            "; known: " + knownList(ids) +
                            (opt_ids.empty() ? "" : "; opt-in, by exact id: " + knownList(opt_ids)) +
                            (rgba8_ids.empty() ? "" : "; 8-bit read-back, by a name with rgba8: " + knownList(rgba8_ids)) +
+                           (gles1_ids.empty() ? "" : "; OpenGL ES 1.1, by a name with gles1: " + knownList(gles1_ids)) +
                            " (run `glparity backends`)");
     }
   }

@@ -11,7 +11,9 @@ namespace glp {
 ///   "" or "all"   every evaluator compiled in (an unavailable one is reported as skip);
 ///   otherwise     a comma-separated list of ids or globs ("ff-*", "glsl-vertex-llvmpipe"),
 ///                 where the 8-bit read-back evaluators ("ff-osmesa-llvmpipe-rgba8") are
-///                 matched only by an item that names "rgba8" ("ff-*-rgba8", an id),
+///                 matched only by an item that names "rgba8" ("ff-*-rgba8", an id), and
+///                 the OpenGL ES 1.1 ones ("ff-gles1-llvmpipe") only by one that names
+///                 "gles1" ("ff-gles1-*", an id),
 ///                 where a GLSL id may carry a planted bug, for demonstrations and tests:
 ///                 "glsl-vertex-llvmpipe+bug-attenuation-off-ambient".
 /// `explicit_request` is true when the user named evaluators: then one that cannot run

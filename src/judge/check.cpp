@@ -51,8 +51,29 @@ CaseResult checkScene(const Scene& scene, const std::vector<Backend*>& backends,
     bs.kind = b->kind();
     bs.description = b->description();
     bs.readback_bits = b->colorBits();
-    Attempt<RenderOutput> at =
-        attemptRender<RenderOutput>(*b, scene, [&] { return b->render(scene, d.samples, passes); });
+    // An evaluator that converts its inputs (Backend::convertsInputs: GLES 1.1's 16.16 values)
+    // is judged against the reference of what GL receives from it, and renders those values.
+    struct Converted {
+      Scene scene;
+      SampleSet samples;
+      ref::SampleEvaluation<double> reference;
+      CaseTolerance tol;
+      std::vector<Pass> passes;
+    };
+    std::optional<Converted> conv;
+    if (b->convertsInputs() && !b->notApplicable(scene)) {
+      conv.emplace(Converted{scene, d.samples, {}, {}, {}});
+      b->convertInputs(conv->scene, conv->samples);
+      conv->reference = ref::evaluateSamples<double>(conv->scene.state, conv->scene.eyeFromObject, conv->samples);
+      conv->tol = deriveTolerances(conv->scene, conv->samples, conv->reference, toleranceModelFor(options.profile));
+      conv->passes = makePasses(conv->scene.state);
+    }
+    const Scene& sc = conv ? conv->scene : scene;
+    const SampleSet& ss = conv ? conv->samples : d.samples;
+    const ref::SampleEvaluation<double>& ev = conv ? conv->reference : d.reference;
+    const CaseTolerance& base = conv ? conv->tol : tol;
+    const std::vector<Pass>& ps = conv ? conv->passes : passes;
+    Attempt<RenderOutput> at = attemptRender<RenderOutput>(*b, scene, [&] { return b->render(sc, ss, ps); });
     bs.available = at.outcome != Outcome::Skip;
     if (at.rendered()) {
       RenderOutput& out = *at.output;
@@ -61,10 +82,10 @@ CaseResult checkScene(const Scene& scene, const std::vector<Backend*>& backends,
       bs.setup_ms = out.setup_ms;
       bs.render_ms = out.render_ms;
       bs.readback_ms = out.readback_ms;
-      const CaseTolerance judged = judgedTolerance(tol, options.profile, b->colorBits());
-      o.results = compareEvaluator(scene, d.samples, d.reference, judged, out, bs.id);
-      classifyDeviations(scene, d.samples, d.reference, judged, out, bs.id, bs.kind, o.results);
-      if (options.observer) options.observer->evaluator(scene, d.samples, d.reference, judged, out, bs.id);
+      const CaseTolerance judged = judgedTolerance(base, options.profile, b->colorBits());
+      o.results = compareEvaluator(sc, ss, ev, judged, out, bs.id);
+      classifyDeviations(sc, ss, ev, judged, out, bs.id, bs.kind, o.results);
+      if (options.observer) options.observer->evaluator(sc, ss, ev, judged, out, bs.id);
       bs.status = overallStatus(o.results, bs.id);
       o.out = std::move(out);
     } else {
@@ -72,7 +93,7 @@ CaseResult checkScene(const Scene& scene, const std::vector<Backend*>& backends,
       // The terms of a render that failed, crashed or hung are failures; the evaluator's
       // status says which.
       const bool failed = at.outcome != Outcome::Skip && at.outcome != Outcome::NotApplicable;
-      o.results = notCompared(d.reference, judgedTolerance(tol, options.profile, b->colorBits()), bs.id,
+      o.results = notCompared(ev, judgedTolerance(base, options.profile, b->colorBits()), bs.id,
                               failed ? Outcome::Fail : at.outcome, at.reason);
       bs.status = at.outcome;
     }
