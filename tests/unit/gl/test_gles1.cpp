@@ -5,13 +5,20 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fnmatch.h>
+
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <set>
 #include <random>
 
 #include <GL/gl.h>
+#include <nlohmann/json.hpp>
 
 #include "core/scene.hpp"
 #include "gl/backend_gles1.hpp"
+#include "gl/common_worker.hpp"
 #include "gl/gles1_calls.hpp"
 #include "gl/gles1_fixed.hpp"
 #include "gl/selection.hpp"
@@ -252,6 +259,78 @@ TEST(Gles1Render, TheDefaultSceneUnderConformPassesOrIsNotApplicable) {
     }
   }
   EXPECT_EQ(passed, 8u);  // blinn-6.94 and blinn-23 on each of the four; phong-23 is n/a
+}
+
+/// The corpus (tests/scenes/*.json and the default scene) under --tolerance conform: every
+/// result of the four GLES1 evaluators passes, is n/a with a reason, or fails with a known
+/// deviation that tests/known_deviations.json pins for that scene and evaluator; each pin whose
+/// glob covers them and whose scene they can express still occurs on them.
+TEST(Gles1Render, TheCorpusUnderConformPassesIsNotApplicableOrShowsAPinnedDeviation) {
+  namespace fs = std::filesystem;
+  std::string why;
+  std::vector<std::unique_ptr<Backend>> owned;
+  for (const char* id : {"ff-gles1-llvmpipe", "ff-gles1-softpipe", "ff-gles1-fixed-llvmpipe", "ff-gles1-fixed-softpipe"}) {
+    auto b = available(id, why);
+    if (!b) GLP_SKIP_WITHOUT_GL(why);
+    owned.push_back(std::move(b));
+  }
+  std::vector<Backend*> backends;
+  for (auto& b : owned) backends.push_back(b.get());
+  struct Pin {
+    std::string scene, backends, deviation;
+  };
+  std::vector<Pin> pins;
+  std::ifstream f(fs::path(GLP_TEST_DIR) / "known_deviations.json");
+  const nlohmann::json pinned_json = nlohmann::json::parse(f);
+  for (auto& p : pinned_json.at("pins")) pins.push_back({p.at("scene"), p.at("backends"), p.at("deviation")});
+  ASSERT_FALSE(pins.empty());
+  std::vector<std::string> files = {std::string(GLP_SOURCE_DIR) + "/scenes/default.json"};
+  for (auto& e : fs::directory_iterator(fs::path(GLP_TEST_DIR) / "scenes"))
+    if (e.path().extension() == ".json") files.push_back(e.path().string());
+  std::sort(files.begin(), files.end());
+  CheckOptions opt;
+  opt.profile = ToleranceProfile::Conform;
+  opt.jobs = 2;
+  // As `glparity run` renders: in persistent workers that keep their GLES 1.1 context.
+  struct Workers {
+    Workers() { gl::setPersistentWorkers(true); }
+    ~Workers() {
+      gl::stopWorkers();
+      gl::setPersistentWorkers(false);
+    }
+  } workers;
+  size_t passed = 0, not_applicable = 0;
+  std::set<std::string> seen, expected;
+  for (const std::string& file : files) {
+    const std::string stem = fs::path(file).stem().string();
+    for (const Scene& scene : loadSceneFile(file)) {
+      const CaseResult cr = checkScene(scene, backends, opt);
+      for (const BackendStatus& bs : cr.backends) {
+        if (bs.status == Outcome::NotApplicable) {
+          ++not_applicable;
+          EXPECT_FALSE(bs.reason.empty()) << scene.name << " " << bs.id;
+          continue;
+        }
+        for (const Pin& p : pins)
+          if (p.scene == stem && fnmatch(p.backends.c_str(), bs.id.c_str(), 0) == 0)
+            expected.insert(stem + "|" + bs.id + "|" + p.deviation);
+        EXPECT_NE(bs.status, Outcome::Skip) << scene.name << " " << bs.id << ": " << bs.reason;
+      }
+      for (const TermComparison& r : cr.results) {
+        if (r.status == Outcome::Pass) ++passed;
+        if (r.status != Outcome::Fail) continue;
+        bool pinned = false;
+        for (const Pin& p : pins)
+          pinned = pinned || (p.scene == stem && p.deviation == r.deviation && fnmatch(p.backends.c_str(), r.backend.c_str(), 0) == 0);
+        EXPECT_TRUE(pinned) << scene.name << " " << r.backend << " " << r.term.label() << " fails"
+                            << (r.deviation.empty() ? " with no known deviation" : " with the unpinned deviation " + r.deviation);
+        seen.insert(stem + "|" + r.backend + "|" + r.deviation);
+      }
+    }
+  }
+  for (const std::string& e : expected) EXPECT_TRUE(seen.count(e)) << "pinned deviation no longer occurs: " << e;
+  EXPECT_GT(passed, 100u);
+  EXPECT_GT(not_applicable, 0u);
 }
 
 /// An emission of float value e whose 8-bit byte changes under the 16.16 rule: e lies below
