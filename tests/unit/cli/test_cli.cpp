@@ -169,7 +169,9 @@ TEST_F(Cli, PlantedBugExitsOneAndNamesTheTerm) {
   bool ambient_failed = false;
   for (auto& res : j.at("results")) {
     if (res["label"] == "light0.ambient") ambient_failed = res["status"] == "fail";
-    if (res["label"] == "light0.diffuse" || res["label"] == "light0.specular") EXPECT_EQ(res["status"], "pass");
+    if (res["label"] == "light0.diffuse" || res["label"] == "light0.specular") {
+      EXPECT_EQ(res["status"], "pass");
+    }
   }
   EXPECT_TRUE(ambient_failed);
 }

@@ -191,12 +191,16 @@ TEST(Gles1Calls, OnlyGles11CallsAreLeft) {
     const gl::GlCall& c = it.call;
     EXPECT_NE(int(c.fn), int(gl::GlCall::Fn::ClampColor));
     EXPECT_NE(int(c.fn), int(gl::GlCall::Fn::ColorMaterial));
-    if (c.fn == gl::GlCall::Fn::LightModeli) EXPECT_EQ(c.a, unsigned(GL_LIGHT_MODEL_TWO_SIDE));
+    if (c.fn == gl::GlCall::Fn::LightModeli) {
+      EXPECT_EQ(c.a, unsigned(GL_LIGHT_MODEL_TWO_SIDE));
+    }
     if (c.fn == gl::GlCall::Fn::Materialfv || c.fn == gl::GlCall::Fn::Materialf) {
       EXPECT_EQ(c.a, unsigned(GL_FRONT_AND_BACK));
       ++materials;
       // The front material's value (the back one is unused without two-sided lighting).
-      if (c.fn == gl::GlCall::Fn::Materialfv && c.b == GL_DIFFUSE) EXPECT_EQ(c.values[0], 0.5f);
+      if (c.fn == gl::GlCall::Fn::Materialfv && c.b == GL_DIFFUSE) {
+        EXPECT_EQ(c.values[0], 0.5f);
+      }
     }
   }
   EXPECT_GE(materials, 5u);
@@ -251,7 +255,9 @@ TEST(Gles1Render, TheDefaultSceneUnderConformPassesOrIsNotApplicable) {
     for (const BackendStatus& bs : cr.backends) {
       EXPECT_TRUE(bs.status == Outcome::Pass || bs.status == Outcome::NotApplicable)
           << scene.name << " " << bs.id << ": " << outcomeName(bs.status) << " " << bs.reason;
-      if (bs.status == Outcome::NotApplicable) EXPECT_NE(bs.reason.find("Phong"), std::string::npos) << bs.reason;
+      if (bs.status == Outcome::NotApplicable) {
+        EXPECT_NE(bs.reason.find("Phong"), std::string::npos) << bs.reason;
+      }
       if (bs.status == Outcome::Pass) {
         ++passed;
         EXPECT_NE(bs.version.find("OpenGL ES-CM 1."), std::string::npos) << bs.version;

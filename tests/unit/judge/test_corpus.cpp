@@ -102,10 +102,11 @@ TEST_P(Corpus, EveryEvaluatorPassesOrShowsAPinnedDeviation) {
     // Only demand the pin where an evaluator it covers ran.
     bool covered = false;
     for (Backend* b : backends) covered = covered || fnmatch(p.backends.c_str(), b->id().c_str(), 0) == 0;
-    if (covered)
+    if (covered) {
       EXPECT_TRUE(pins_seen.count(p.scene + "|" + p.backends + "|" + p.deviation))
           << "pinned deviation " << p.deviation << " on " << p.backends
           << " no longer occurs: unpin it in tests/known_deviations.json";
+    }
   }
 }
 

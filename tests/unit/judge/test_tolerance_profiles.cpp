@@ -216,7 +216,9 @@ TEST(ToleranceProfiles, StrictIsTheDefaultModelAndSpecIsLooserOnEveryTerm) {
     for (int c = 0; c < 3; ++c) EXPECT_GE(spec.terms[t].abs[c], dflt.terms[t].abs[c]) << c;
     // The wider error bands exclude at least what strict excludes.
     for (size_t i = 0; i < s.size(); ++i)
-      if (dflt.ambiguous[t][i]) EXPECT_TRUE(spec.ambiguous[t][i]) << i;
+      if (dflt.ambiguous[t][i]) {
+        EXPECT_TRUE(spec.ambiguous[t][i]) << i;
+      }
   }
   // The diffuse bound grows with u: 5u relative alone is 5e-5 of the peak under spec.
   size_t diffuse = 0;

@@ -218,8 +218,9 @@ TEST(Images, ReferenceImagesAreUprightMaskedAndExact) {
       const float m = exr.at(x, y, M);
       EXPECT_TRUE(m == 0.f || m == 1.f);
       mask_count += m == 1.f;
-      if (m == 0.f)
+      if (m == 0.f) {
         for (int c : {R, G, B, A}) EXPECT_EQ(exr.at(x, y, c), 0.f);
+      }
     }
   EXPECT_EQ(mask_count, 3);
   EXPECT_EQ(exr.at(0, 2, M), 1.f);

@@ -150,7 +150,9 @@ TEST_F(SweepMerge, FourShardsSideBySideMergeIntoTheUnshardedSweep) {
   // The text files alike (the images carry their creation date).
   for (const auto& [k, v] : wf) {
     const std::string ext = fs::path(k).extension().string();
-    if ((ext == ".json" || ext == ".c") && mf.count(k)) EXPECT_EQ(mf.at(k), v) << k;
+    if ((ext == ".json" || ext == ".c") && mf.count(k)) {
+      EXPECT_EQ(mf.at(k), v) << k;
+    }
   }
 
   // A shard missing, given twice, or of another sweep: exit 2, naming it; nothing written.
