@@ -5,6 +5,7 @@
 #pragma once
 #include <array>
 #include <glm/glm.hpp>
+#include "reference/vertex_input.hpp"
 
 namespace glp {
 
@@ -72,6 +73,13 @@ struct LightingState {
   /// The modelview in force when light positions / spot directions were specified.
   dmat4 eyeFromLight{1.0};
   bool clamp_color = true;      // GL_CLAMP_VERTEX_COLOR (its initial value is TRUE)
+  /// glFrontFace(GL_CW): a polygon wound clockwise in window space faces front, which
+  /// picks the material and the normal's sign under two-sided lighting.
+  bool front_face_cw = false;
+  /// The vertex arrays' types (glNormalPointer / glColorPointer): GL lights the
+  /// converted values (reference/vertex_input.hpp).
+  AttribType normal_type = AttribType::Float;
+  AttribType color_type = AttribType::Float;
 };
 
 /// GL's initial lighting state, with GL_LIGHT0's white diffuse and specular.

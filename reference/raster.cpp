@@ -18,6 +18,10 @@ void SampleSet::resize(size_t n) {
   for (auto& v : tri_b_obj) v.resize(n);
   triangle.resize(n);
   for (auto& v : bary) v.resize(n);
+  for (auto& v : nrm_int)
+    if (!v.empty()) v.resize(n);
+  for (auto& v : color_int)
+    if (!v.empty()) v.resize(n);
 }
 
 namespace {
@@ -39,7 +43,7 @@ SampleSet rasterizeSamples(const Mesh& mesh, const glm::dmat4& eyeFromObject,
 
 SampleSet rasterizeSamplesAt(const Mesh& mesh, const glm::dmat4& eyeFromObject,
                              const glm::dmat4& clipFromEye, int width, int height,
-                             double offset_x, double offset_y) {
+                             double offset_x, double offset_y, bool front_face_cw) {
   const glm::dmat4 clipFromObject = clipFromEye * eyeFromObject;
   const glm::dmat4 objectFromClip = glm::inverse(clipFromObject);
   std::vector<Hit> hits(static_cast<size_t>(width) * static_cast<size_t>(height));
@@ -88,7 +92,7 @@ SampleSet rasterizeSamplesAt(const Mesh& mesh, const glm::dmat4& eyeFromObject,
         // Perspective-correct barycentrics: the exact ray/triangle intersection.
         const double p0 = l0 / clip[0].w, p1 = l1 / clip[1].w, p2 = l2 / clip[2].w;
         const double sum = p0 + p1 + p2;
-        h = {z, t, p0 / sum, p1 / sum, p2 / sum, area > 0, true};
+        h = {z, t, p0 / sum, p1 / sum, p2 / sum, (area > 0) != front_face_cw, true};
       }
     }
   }
@@ -98,6 +102,7 @@ SampleSet rasterizeSamplesAt(const Mesh& mesh, const glm::dmat4& eyeFromObject,
   s.height = height;
   s.offset_x = offset_x;
   s.offset_y = offset_y;
+  s.front_face_cw = front_face_cw;
   size_t n = 0;
   for (const Hit& h : hits) n += h.hit ? 1 : 0;
   s.resize(n);
@@ -143,8 +148,11 @@ SampleSet rasterizeSamplesAt(const Mesh& mesh, const glm::dmat4& eyeFromObject,
         const glm::dvec4 o = objectFromClip * ndc;
         return glm::dvec3(o) / o.w;
       };
-      const glm::dvec3 a = unproject(x + kSampleOffset, y + kCornerNear);
-      const glm::dvec3 bb = unproject(x + kCornerNear, y + kSampleOffset);
+      // At the default offset (0.75, 0.10) and (0.10, 0.75) of the pixel; elsewhere the
+      // same place relative to the sample, where drawShiftX/Y puts them back.
+      const double dx = s.drawShiftX(), dy = s.drawShiftY();
+      const glm::dvec3 a = unproject(x + kSampleOffset - dx, y + kCornerNear - dy);
+      const glm::dvec3 bb = unproject(x + kCornerNear - dx, y + kSampleOffset - dy);
       for (int k = 0; k < 3; ++k) {
         s.tri_a_obj[k][i] = static_cast<float>(a[k]);
         s.tri_b_obj[k][i] = static_cast<float>(bb[k]);
@@ -153,6 +161,15 @@ SampleSet rasterizeSamplesAt(const Mesh& mesh, const glm::dmat4& eyeFromObject,
     }
   }
   return s;
+}
+
+glm::dmat4 shiftedProjection(const glm::dmat4& clipFromEye, int width, int height, double dx, double dy) {
+  if (dx == 0 && dy == 0) return clipFromEye;
+  // window x = (ndc_x + 1) * width / 2: dx pixels are 2 dx / width in NDC, i.e. clip.x += that * clip.w.
+  glm::dmat4 t(1.0);
+  t[3][0] = 2.0 * dx / width;
+  t[3][1] = 2.0 * dy / height;
+  return t * clipFromEye;
 }
 
 }  // namespace glp

@@ -17,6 +17,7 @@
 #include <vector>
 #include <glm/glm.hpp>
 #include "reference/mesh.hpp"
+#include "reference/vertex_input.hpp"
 
 namespace glp {
 
@@ -33,17 +34,30 @@ struct SampleSet {
   std::array<std::vector<float>, 3> pos_obj;   // object-space position (w = 1)
   std::array<std::vector<float>, 3> nrm_obj;   // object-space normal (glNormal)
   std::array<std::vector<float>, 4> color;     // glColor (per-vertex colour)
-  std::vector<uint8_t> front_facing;           // facing of the source triangle in window space
-  std::array<std::vector<float>, 3> tri_a_obj; // object-space corner at window offset (0.75,0.10)
-  std::array<std::vector<float>, 3> tri_b_obj; // object-space corner at window offset (0.10,0.75)
+  std::vector<uint8_t> front_facing;           // the source triangle faces front (under glFrontFace)
+  std::array<std::vector<float>, 3> tri_a_obj; // object-space corner at window offset (0, -0.65) from the sample
+  std::array<std::vector<float>, 3> tri_b_obj; // object-space corner at window offset (-0.65, 0) from the sample
+  /// The integers GL receives when the scene gives normals / colours in an integer type
+  /// (LightingState::normal_type / color_type; empty for float). nrm_obj / color then
+  /// hold their GL 2.1 conversions (reference/vertex_input.hpp), rounded to float.
+  std::array<std::vector<int32_t>, 3> nrm_int;
+  std::array<std::vector<int32_t>, 4> color_int;
+  AttribType normal_type = AttribType::Float, color_type = AttribType::Float;
+  /// glFrontFace(GL_CW) was in force: front_facing[i] is then set for samples whose
+  /// triangle turns clockwise in window space, and the tiny triangles keep that turn.
+  bool front_face_cw = false;
   // Where the sample came from (mesh mode: the Gouraud reference and the edge tests):
   std::vector<uint32_t> triangle;              // index into Mesh::triangles
   std::array<std::vector<double>, 3> bary;     // perspective-correct barycentrics of its corners
   /// Window offset of the sample point inside its pixel: (kSampleOffset, kSampleOffset)
-  /// for the aligned samples, (kPixelCentre, kPixelCentre) for mesh mode. The tiny
-  /// triangle's corners (tri_a_obj, tri_b_obj) are always at the fixed offsets above,
-  /// so only samples at the default offset may be drawn as tiny triangles.
+  /// for the aligned samples by default, (kPixelCentre, kPixelCentre) for the scene's
+  /// "sample_at": "center" and for mesh mode. The GL evaluators draw the samples with the
+  /// projection moved by drawShift() in window space (lighting, done in eye space, never
+  /// sees it), so that every sample lands at +kSampleOffset inside its pixel and its tiny
+  /// triangle at the corners above.
   double offset_x = kSampleOffset, offset_y = kSampleOffset;
+  double drawShiftX() const { return kSampleOffset - offset_x; }
+  double drawShiftY() const { return kSampleOffset - offset_y; }
   size_t size() const { return px.size(); }
   void resize(size_t n);
 };
@@ -57,8 +71,13 @@ SampleSet rasterizeSamples(const Mesh& mesh, const glm::dmat4& eyeFromObject,
 /// (mesh mode: the pixel centre, and points a fraction of a pixel away from it).
 /// Coverage is inclusive (a point exactly on an edge counts for every triangle
 /// sharing it; the nearest depth wins), unlike GL's fill rules.
+/// `front_face_cw`: glFrontFace(GL_CW), clockwise triangles face front.
 SampleSet rasterizeSamplesAt(const Mesh& mesh, const glm::dmat4& eyeFromObject,
                              const glm::dmat4& clipFromEye, int width, int height,
-                             double offset_x, double offset_y);
+                             double offset_x, double offset_y, bool front_face_cw = false);
+
+/// `clipFromEye` moved by (dx, dy) pixels in window space for a width x height viewport:
+/// the projection the GL evaluators draw samples with (SampleSet::drawShiftX/Y).
+glm::dmat4 shiftedProjection(const glm::dmat4& clipFromEye, int width, int height, double dx, double dy);
 
 }  // namespace glp

@@ -35,7 +35,7 @@ int explainCommand(const ExplainArgs& a) {
   std::vector<size_t> index;
   doing("finding the pixel " + a.pixel + " in " + quotedPath(path), [&] {
     for (const Scene& s : scenes) {
-      sets.push_back(rasterizeSamples(s.mesh, s.eyeFromObject, s.clipFromEye, s.width, s.height));
+      sets.push_back(sceneSamples(s));
       index.push_back(teach::findSample(sets.back(), x, y, s.name));
     }
   });

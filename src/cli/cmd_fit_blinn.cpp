@@ -30,7 +30,7 @@ GLP_REGISTER_COMMAND("fit-blinn", 43, [](CLI::App& app) -> std::function<int()> 
     std::vector<Scene> scenes = teach::pickVariants(loadScenes({path}), a->variant, path);
     const Scene& scene = scenes.front();
     const SampleSet samples = doing("rasterizing the scene " + scene.name, [&] {
-      return rasterizeSamples(scene.mesh, scene.eyeFromObject, scene.clipFromEye, scene.width, scene.height);
+      return sceneSamples(scene);
     });
     const teach::PhongFitReport r =
         doing("fitting the scene " + scene.name, [&] { return teach::fitBlinnToPhong(scene, samples, a->phong); });

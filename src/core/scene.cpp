@@ -25,7 +25,29 @@ using scene_detail::Reader;
 const std::vector<std::string_view> kTopLevelKeys = {
     "description", "mesh", "transform", "camera", "image", "lights", "light_space", "light_modelview",
     "material", "front_material", "back_material", "light_model", "color_material", "normalize",
-    "rescale_normal", "specular_model", "clamp_color", "colors_8bit", "variants"};
+    "rescale_normal", "specular_model", "clamp_color", "colors_8bit", "front_face", "normal_type", "color_type",
+    "sample_at", "variants"};
+
+AttribType readAttribType(const Reader& rd, const json& root, const char* key, bool color) {
+  const json* v = field(root, key);
+  if (v == nullptr) return AttribType::Float;
+  std::vector<std::string_view> choices = {"float", "byte", "short", "int", "fixed"};
+  if (color) choices.insert(choices.begin() + 2, "ubyte");
+  const std::string name = rd.choice(*v, child("", key), choices);
+  for (AttribType t : {AttribType::Float, AttribType::Byte, AttribType::UnsignedByte, AttribType::Short,
+                       AttribType::Int, AttribType::Fixed})
+    if (attribTypeName(t) == name) return t;
+  return AttribType::Float;
+}
+
+/// "front_face", "normal_type", "color_type", "sample_at" (docs/vertex-inputs.md).
+void readVertexInputs(const Reader& rd, const json& root, Scene& s) {
+  if (const json* v = field(root, "front_face")) s.state.front_face_cw = rd.choice(*v, "/front_face", {"ccw", "cw"}) == "cw";
+  s.state.normal_type = readAttribType(rd, root, "normal_type", false);
+  s.state.color_type = readAttribType(rd, root, "color_type", true);
+  if (const json* v = field(root, "sample_at"))
+    s.sample_at_center = rd.choice(*v, "/sample_at", {"offset", "center"}) == "center";
+}
 
 /// Image width or height: 1 to kMaxImageSide, a memory cap (every evaluator keeps
 /// several RGBA float images, and the reference one sample per pixel).
@@ -105,6 +127,7 @@ Scene buildScene(const Reader& rd, const json& root, const std::string& scene_di
   s.clipFromEye = cam.clipFromEye;
   checkMatrices(rd, root, s.eyeFromObject, s.clipFromEye);
   s.state = scene_detail::readLighting(rd, root, eight_bit, scene_detail::toFloat(cam.eyeFromWorld), worldFromObject);
+  readVertexInputs(rd, root, s);
   return s;
 }
 
@@ -194,6 +217,18 @@ std::vector<Scene> loadSceneFile(const std::string& path) {
 std::string variantName(const Scene& scene) {
   const size_t slash = scene.name.rfind('/');
   return slash == std::string::npos ? std::string() : scene.name.substr(slash + 1);
+}
+
+}  // namespace glp
+
+namespace glp {
+
+SampleSet sceneSamples(const Scene& scene) {
+  const double offset = scene.sample_at_center ? kPixelCentre : kSampleOffset;
+  SampleSet s = rasterizeSamplesAt(scene.mesh, scene.eyeFromObject, scene.clipFromEye, scene.width, scene.height,
+                                   offset, offset, scene.state.front_face_cw);
+  applyAttribTypes(scene.state.normal_type, scene.state.color_type, s);
+  return s;
 }
 
 }  // namespace glp

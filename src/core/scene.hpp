@@ -6,6 +6,7 @@
 #include "reference/gl_state.hpp"
 #include "reference/mesh.hpp"
 #include "core/mesh_io.hpp"
+#include "reference/samples.hpp"
 
 namespace glp {
 
@@ -17,7 +18,15 @@ struct Scene {
   glm::dmat4 clipFromEye{1.0};    // projection
   int width = 256, height = 256;
   LightingState state;
+  /// "sample_at": "center" samples the surface under each pixel centre, "offset" (the
+  /// default) at +0.75 px (reference/samples.hpp).
+  bool sample_at_center = false;
 };
+
+/// The scene's aligned lighting samples: rasterized at its sample offset under its
+/// glFrontFace, with normals and colours in the types its vertex arrays give them
+/// (applyAttribTypes). What every evaluator of the scene lights.
+SampleSet sceneSamples(const Scene& scene);
 
 /// Loads a scene file; a file with a "variants" array yields one Scene per variant
 /// (each variant is a JSON merge patch applied to the base object). Throws InputError.

@@ -125,6 +125,10 @@ json sceneToJson(const Scene& scene, const json& mesh, const std::string& descri
   j["rescale_normal"] = s.rescale_normal;
   j["clamp_color"] = s.clamp_color;
   j["specular_model"] = s.specular_model == SpecularModel::Phong ? "phong" : "blinn";
+  if (s.front_face_cw) j["front_face"] = "cw";
+  if (s.normal_type != AttribType::Float) j["normal_type"] = std::string(attribTypeName(s.normal_type));
+  if (s.color_type != AttribType::Float) j["color_type"] = std::string(attribTypeName(s.color_type));
+  if (scene.sample_at_center) j["sample_at"] = "center";
   return j;
 }
 

@@ -39,10 +39,11 @@ void checkGl(const Api& g, const std::string& where) {
 
 /// The calls of each pass (gl/gl_calls.hpp: the ones `glparity state` prints), built once
 /// per render.
-std::vector<gl::GlCallList> passCalls(const Scene& scene, const std::vector<Pass>& passes) {
+std::vector<gl::GlCallList> passCalls(const Scene& scene, const SampleSet* samples, const std::vector<Pass>& passes) {
   std::vector<gl::GlCallList> calls;
   calls.reserve(passes.size());
-  for (const Pass& pass : passes) calls.push_back(gl::lightingCalls(pass.state, scene.clipFromEye, scene.eyeFromObject));
+  const glm::dmat4 proj = samples ? gl::sampleDrawProjection(scene, *samples) : scene.clipFromEye;
+  for (const Pass& pass : passes) calls.push_back(gl::lightingCalls(pass.state, proj, scene.eyeFromObject));
   return calls;
 }
 
@@ -155,6 +156,9 @@ std::string FixedFunctionBackend::description() const {
 }
 
 std::optional<std::string> FixedFunctionBackend::notApplicable(const Scene& scene) const {
+  if (scene.state.normal_type == AttribType::Fixed || scene.state.color_type == AttribType::Fixed)
+    return "GL 2.1's glNormalPointer and glColorPointer take no GL_FIXED (OpenGL ES 1.1 does: the ff-gles1-* "
+           "evaluators)";
   if (scene.state.specular_model != SpecularModel::Phong) return std::nullopt;
   for (const TermId& t : activeTerms(scene.state))
     if (t.kind == TermKind::Specular) return "the Phong R·V model has no fixed-function counterpart";
@@ -186,6 +190,8 @@ namespace {
 /// scene's mesh with its indices.
 struct VertexSet {
   std::vector<float> position, normal, color;
+  AttribType normal_type = AttribType::Float, color_type = AttribType::Float;
+  std::vector<unsigned char> normal_packed, color_packed;  // gl::SampleTriangles
   std::vector<uint32_t> indices;
   bool indexed = false;  // mesh mode
   GLsizei vertex_count = 0;
@@ -202,6 +208,10 @@ VertexSet vertexSet(const Scene& scene, const SampleSet* samples, bool zero_vert
     v.position = std::move(t.position);
     v.normal = std::move(t.normal);
     v.color = std::move(t.color);
+    v.normal_type = t.normal_type;
+    v.color_type = t.color_type;
+    v.normal_packed = std::move(t.normal_packed);
+    v.color_packed = std::move(t.color_packed);
   } else {
     gl::MeshArrays m = gl::buildMeshArrays(scene.mesh, zero_vertex_color);
     v.vertex_count = GLsizei(m.vertexCount());
@@ -216,8 +226,10 @@ VertexSet vertexSet(const Scene& scene, const SampleSet* samples, bool zero_vert
 
 void pointAt(const Api& g, const VertexSet& v) {
   g.VertexPointer(3, GL_FLOAT, 0, v.position.data());
-  g.NormalPointer(GL_FLOAT, 0, v.normal.data());
-  g.ColorPointer(4, GL_FLOAT, 0, v.color.data());
+  if (v.normal_type == AttribType::Float) g.NormalPointer(GL_FLOAT, 0, v.normal.data());
+  else g.NormalPointer(attribTypeGlEnum(v.normal_type), 0, v.normal_packed.data());
+  if (v.color_type == AttribType::Float) g.ColorPointer(4, GL_FLOAT, 0, v.color.data());
+  else g.ColorPointer(4, attribTypeGlEnum(v.color_type), 0, v.color_packed.data());
 }
 
 void drawVertices(const Api& g, const VertexSet& v) {
@@ -247,6 +259,7 @@ void FixedFunctionBackend::drawPasses(gl::ChildOutput& out, const Scene& scene, 
   // point is its one vertex).
   g.ShadeModel(mesh ? GL_SMOOTH : GL_FLAT);
   if (!mesh && g.ProvokingVertex) g.ProvokingVertex(GL_LAST_VERTEX_CONVENTION);
+  // glFrontFace itself is in each pass's calls (gl::lightingCalls).
   g.PixelStorei(GL_PACK_ALIGNMENT, 1);
   g.ClearColor(0, 0, 0, 0);
   g.EnableClientState(GL_VERTEX_ARRAY);
@@ -255,7 +268,7 @@ void FixedFunctionBackend::drawPasses(gl::ChildOutput& out, const Scene& scene, 
   checkGl(g, mesh ? "mesh mode state setup" : "fixed state setup");
   out.setup_ms += msSince(t_setup);
   const size_t per_pass = target.floatsPerPass();
-  const std::vector<gl::GlCallList> calls = passCalls(scene, passes);
+  const std::vector<gl::GlCallList> calls = passCalls(scene, samples, passes);
 
   for (size_t k = 0; k < passes.size(); ++k) {
     const Pass& pass = passes[k];

@@ -62,6 +62,9 @@ std::shared_ptr<gl::GlContext> makeContext(const std::string& driver, int w, int
 struct Arrays {
   std::vector<float> position, normal, color;
   std::vector<GLfixed> xposition, xnormal, xcolor;
+  // Normals / colours the scene gives in an integer type go to GL in it (gl::SampleTriangles).
+  AttribType normal_type = AttribType::Float, color_type = AttribType::Float;
+  std::vector<unsigned char> normal_packed, color_packed;
   GLsizei count = 0;
 };
 
@@ -84,6 +87,10 @@ Arrays arrays(const SampleSet& samples, bool zero_color, gl::SampleShape shape, 
     a.normal = std::move(t.normal);
     a.color = std::move(t.color);
   }
+  a.normal_type = t.normal_type;
+  a.color_type = t.color_type;
+  a.normal_packed = std::move(t.normal_packed);
+  a.color_packed = std::move(t.color_packed);
   return a;
 }
 
@@ -97,6 +104,8 @@ void pointAt(const gl::Gles1Api& g, const Arrays& a, bool fixed) {
     g.NormalPointer(GL_FLOAT, 0, a.normal.data());
     g.ColorPointer(4, GL_FLOAT, 0, a.color.data());
   }
+  if (a.normal_type != AttribType::Float) g.NormalPointer(attribTypeGlEnum(a.normal_type), 0, a.normal_packed.data());
+  if (a.color_type != AttribType::Float) g.ColorPointer(4, attribTypeGlEnum(a.color_type), 0, a.color_packed.data());
 }
 
 }  // namespace
@@ -114,6 +123,11 @@ std::string Gles1Backend::description() const {
 
 std::optional<std::string> Gles1Backend::notApplicable(const Scene& scene) const {
   if (auto why = gl::gles1NotApplicable(scene.state)) return why;
+  if (scene.state.normal_type == AttribType::Int)
+    return "OpenGL ES 1.1's glNormalPointer takes GL_BYTE, GL_SHORT, GL_FIXED and GL_FLOAT, not GL_INT";
+  if (isSignedInteger(scene.state.color_type))
+    return std::string("OpenGL ES 1.1's glColorPointer takes GL_UNSIGNED_BYTE, GL_FIXED and GL_FLOAT, not ") +
+           std::string(attribTypeGlName(scene.state.color_type));
   if (!fixed_) return std::nullopt;
   if (auto bad = gl::fixedRangeProblem(scene)) return "a value outside the 16.16 fixed-point range: " + *bad;
   for (const auto& p : scene.mesh.positions)
@@ -197,8 +211,9 @@ RenderOutput Gles1Backend::render(const Scene& scene, const SampleSet& samples, 
     const size_t per_pass = samples.size() * 4;
     auto draw = [&](size_t k) {
       const Pass& pass = passes[k];
-      gl::makeGles1Calls(g, gl::gles1Calls(gl::lightingCalls(pass.state, scene.clipFromEye, scene.eyeFromObject)),
-                         fixed);
+      gl::makeGles1Calls(
+          g, gl::gles1Calls(gl::lightingCalls(pass.state, gl::sampleDrawProjection(scene, samples), scene.eyeFromObject)),
+          fixed);
       const Arrays* v = &vertices;
       if (pass.zero_vertex_color) {
         if (!black) black = arrays(samples, true, shape, fixed);

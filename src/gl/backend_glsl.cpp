@@ -212,6 +212,7 @@ void setUniforms(const Api& g, const Program& p, const std::vector<GlslUniformVa
 /// buffer (recorded in the VAO).
 struct Geometry {
   GLuint vao = 0, vbo = 0, ebo = 0;
+  GLuint typed_vbo = 0;  // normals and colours the scene gives in an integer type
   GLsizei count = 0;  // vertices drawn, or indices in mesh mode
   bool indexed = false;
   GLenum mode = GL_TRIANGLES;
@@ -251,6 +252,22 @@ Geometry uploadGeometry(const Api& g, const Scene& scene, const SampleSet* sampl
   g.EnableVertexAttribArray(kGlslPositionLocation);
   g.EnableVertexAttribArray(kGlslNormalLocation);
   g.EnableVertexAttribArray(kGlslColorLocation);
+  if (samples && (samples->normal_type != AttribType::Float || samples->color_type != AttribType::Float)) {
+    // Integer normals / colours: normalized attributes of that type (glVertexAttribPointer
+    // with normalized = GL_TRUE converts as glNormalPointer / glColorPointer do).
+    const gl::SampleTriangles t = gl::buildSampleTriangles(*samples, zero_vertex_color, gl::sampleShapeFor(scene));
+    std::vector<unsigned char> bytes(t.normal_packed);
+    const size_t color_at = (bytes.size() + 15) / 16 * 16;
+    bytes.resize(color_at);
+    bytes.insert(bytes.end(), t.color_packed.begin(), t.color_packed.end());
+    g.GenBuffers(1, &geo.typed_vbo);
+    g.BindBuffer(GL_ARRAY_BUFFER, geo.typed_vbo);
+    g.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(bytes.size()), bytes.data(), GL_STATIC_DRAW);
+    if (t.normal_type != AttribType::Float)
+      g.VertexAttribPointer(kGlslNormalLocation, 3, t.normalGlType(), GL_TRUE, 0, nullptr);
+    if (t.color_type != AttribType::Float)
+      g.VertexAttribPointer(kGlslColorLocation, 4, t.colorGlType(), GL_TRUE, 0, reinterpret_cast<const void*>(color_at));
+  }
   return geo;
 }
 
@@ -262,10 +279,17 @@ void drawGeometry(const Api& g, const Geometry& geo) {
 void freeGeometry(const Api& g, const Geometry& geo) {
   g.DeleteBuffers(1, &geo.vbo);
   if (geo.ebo) g.DeleteBuffers(1, &geo.ebo);
+  if (geo.typed_vbo) g.DeleteBuffers(1, &geo.typed_vbo);
   g.DeleteVertexArrays(1, &geo.vao);
 }
 
 }  // namespace
+
+std::optional<std::string> GlslBackend::notApplicable(const Scene& scene) const {
+  if (scene.state.normal_type == AttribType::Fixed || scene.state.color_type == AttribType::Fixed)
+    return "a core 3.3 context's glVertexAttribPointer takes no GL_FIXED (GL 4.1 added it)";
+  return std::nullopt;
+}
 
 gl::IsolateOptions GlslBackend::isolation(double timeout_s) const {
   gl::IsolateOptions o = isolateOptions(id(), driver_, timeout_s);
@@ -305,6 +329,7 @@ void GlslBackend::drawPasses(gl::ChildOutput& out, const Scene& scene, const Sam
   g.Disable(GL_CULL_FACE);
   g.Disable(GL_BLEND);
   if (!mesh && g.ProvokingVertex) g.ProvokingVertex(GL_LAST_VERTEX_CONVENTION);  // the sample is last
+  g.FrontFace(scene.state.front_face_cw ? GL_CW : GL_CCW);  // gl_FrontFacing follows it
   g.PixelStorei(GL_PACK_ALIGNMENT, 1);
   g.ClearColor(0, 0, 0, 0);
   const Geometry geo = uploadGeometry(g, scene, samples, false);
@@ -337,7 +362,9 @@ void GlslBackend::drawPasses(gl::ChildOutput& out, const Scene& scene, const Sam
     const Program& prog = it->second;
     g.UseProgram(prog.id);
     pass_program[k] = &prog;
-    pass_uniforms[k] = glslUniformValues(prog.source, pass.state, scene.eyeFromObject, scene.clipFromEye, pass.clamp);
+    pass_uniforms[k] = glslUniformValues(prog.source, pass.state, scene.eyeFromObject,
+                                         samples ? gl::sampleDrawProjection(scene, *samples) : scene.clipFromEye,
+                                         pass.clamp);
     setUniforms(g, prog, pass_uniforms[k]);
     const Geometry* geom = &geo;
     if (pass.zero_vertex_color) {

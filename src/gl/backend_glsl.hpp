@@ -38,6 +38,8 @@ class GlslBackend : public Backend {
   /// Probes once, in an isolated child, whether a core 3.3 EGL context can be made
   /// with the requested driver; the answer is cached.
   std::optional<std::string> unavailableReason() override;
+  /// GL_FIXED normals or colours (a core 3.3 context has none).
+  std::optional<std::string> notApplicable(const Scene& scene) const override;
   /// Renders every pass in one isolated child (context of scene.width x height).
   /// Throws BackendUnavailable (no context, wrong driver) or BackendError (shader
   /// compile or link failure with the info log, a GL error, a crash, the timeout).

@@ -150,7 +150,7 @@ void UserGlslBackend::checkCompiles(double timeout_s) {
       R"({"mesh": {"type": "plane", "level": 1}, "image": {"width": 4, "height": 4}, "lights": [{}]})",
       "user-glsl-compile-check.json");
   const Scene& scene = scenes.at(0);
-  const SampleSet samples = rasterizeSamples(scene.mesh, scene.eyeFromObject, scene.clipFromEye, scene.width, scene.height);
+  const SampleSet samples = sceneSamples(scene);
   setTimeout(timeout_s);
   try {
     render(scene, samples, makePasses(scene.state));

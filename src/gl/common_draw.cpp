@@ -17,9 +17,11 @@ template <class Emit> void forEachVertex(const SampleSet& s, SampleShape shape, 
       emit(i, 2);
       continue;
     }
-    const bool front = s.front_facing[i] != 0;
-    emit(i, front ? 1 : 0);  // front: B, A, C is counter-clockwise in window space
-    emit(i, front ? 0 : 1);
+    // B, A, C turns counter-clockwise in window space, A, B, C clockwise; the front
+    // ones turn as glFrontFace says (SampleSet::front_face_cw).
+    const bool ccw = (s.front_facing[i] != 0) != s.front_face_cw;
+    emit(i, ccw ? 1 : 0);
+    emit(i, ccw ? 0 : 1);
     emit(i, 2);
   }
 }
@@ -50,15 +52,57 @@ SampleTriangles buildSampleTriangles(const SampleSet& s, bool zero_vertex_color,
   t.position.resize(n * 3);
   t.normal.resize(n * 3);
   t.color.resize(n * 4);
+  // A pass that needs black vertex colours sends float zeros: a signed integer 0 is not 0
+  // under GL 2.1's conversion.
+  const bool int_normals = s.normal_type != AttribType::Float && s.nrm_int[0].size() == s.size();
+  const bool int_colors = !zero_vertex_color && s.color_type != AttribType::Float && s.color_int[0].size() == s.size();
+  std::vector<int32_t> ni(int_normals ? n * 3 : 0), ci(int_colors ? n * 4 : 0);
   size_t v = 0;
   forEachVertex(s, shape, [&](size_t i, int c) {
     corner(s, i, c, &t.position[v * 3]);
     for (int k = 0; k < 3; ++k) t.normal[v * 3 + k] = s.nrm_obj[k][i];
     for (int k = 0; k < 4; ++k) t.color[v * 4 + k] = zero_vertex_color ? 0.0f : s.color[k][i];
+    if (int_normals)
+      for (int k = 0; k < 3; ++k) ni[v * 3 + k] = s.nrm_int[k][i];
+    if (int_colors)
+      for (int k = 0; k < 4; ++k) ci[v * 4 + k] = s.color_int[k][i];
     ++v;
   });
+  if (int_normals) {
+    t.normal_type = s.normal_type;
+    t.normal_packed = packComponents(s.normal_type, ni);
+  }
+  if (int_colors) {
+    t.color_type = s.color_type;
+    t.color_packed = packComponents(s.color_type, ci);
+  }
   return t;
 }
+
+std::vector<unsigned char> packComponents(AttribType t, const std::vector<int32_t>& values) {
+  std::vector<unsigned char> out;
+  auto put = [&](auto x) {
+    const auto* p = reinterpret_cast<const unsigned char*>(&x);
+    out.insert(out.end(), p, p + sizeof x);
+  };
+  for (int32_t c : values) {
+    switch (t) {
+      case AttribType::Byte: put(int8_t(c)); break;
+      case AttribType::UnsignedByte: put(uint8_t(c)); break;
+      case AttribType::Short: put(int16_t(c)); break;
+      case AttribType::Int:
+      case AttribType::Fixed: put(int32_t(c)); break;
+      case AttribType::Float: put(float(c)); break;
+    }
+  }
+  return out;
+}
+
+glm::dmat4 sampleDrawProjection(const Scene& scene, const SampleSet& samples) {
+  return shiftedProjection(scene.clipFromEye, scene.width, scene.height, samples.drawShiftX(), samples.drawShiftY());
+}
+
+unsigned sampleFrontFace(const SampleSet& samples) { return samples.front_face_cw ? GL_CW : GL_CCW; }
 
 std::vector<float> buildInterleavedSampleTriangles(const SampleSet& s, bool zero_vertex_color, SampleShape shape) {
   std::vector<float> out(s.size() * (shape == SampleShape::Points ? 1 : 3) * kInterleavedStride);

@@ -45,8 +45,30 @@ struct SampleTriangles {
   std::vector<float> position;  // 3 floats per vertex (object space)
   std::vector<float> normal;    // 3 floats per vertex (object space)
   std::vector<float> color;     // 4 floats per vertex (RGBA)
+  /// Normals and colours as GL receives them when the scene gives them in an integer
+  /// type (SampleSet::nrm_int / color_int): packed in that type, tightly; `normal` /
+  /// `color` still hold the floats (their conversions).
+  AttribType normal_type = AttribType::Float, color_type = AttribType::Float;
+  std::vector<unsigned char> normal_packed, color_packed;
   size_t vertexCount() const { return position.size() / 3; }
+  /// The type and pointer to give glNormalPointer / glColorPointer (or glVertexAttribPointer).
+  unsigned normalGlType() const { return attribTypeGlEnum(normal_type); }
+  unsigned colorGlType() const { return attribTypeGlEnum(color_type); }
+  const void* normalData() const { return normal_type == AttribType::Float ? (const void*)normal.data() : normal_packed.data(); }
+  const void* colorData() const { return color_type == AttribType::Float ? (const void*)color.data() : color_packed.data(); }
 };
+
+/// `values` (integers of type t) packed as GL reads an array of t: 1, 2 or 4 bytes each,
+/// native byte order.
+std::vector<unsigned char> packComponents(AttribType t, const std::vector<int32_t>& values);
+
+/// The projection the samples are drawn with: the scene's, moved so that each sample lies
+/// at +0.75 inside its pixel (SampleSet::drawShiftX/Y; the scene's own for the default
+/// sample offset).
+glm::dmat4 sampleDrawProjection(const Scene& scene, const SampleSet& samples);
+
+/// glFrontFace's argument for the samples (GL_CW or GL_CCW).
+unsigned sampleFrontFace(const SampleSet& samples);
 
 /// Builds the tiny triangles; `zero_vertex_color` gives every vertex colour
 /// (0,0,0,0) (Pass::zero_vertex_color).

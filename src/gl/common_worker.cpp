@@ -104,6 +104,11 @@ std::vector<char> encodeJob(const Scene& scene, const SampleSet& s, const std::v
     for (const auto& v : *arr) w.putVector(v);
   for (const auto& v : s.color) w.putVector(v);
   w.putVector(s.front_facing);
+  w.put(s.front_face_cw);
+  w.put(s.normal_type);
+  w.put(s.color_type);
+  for (const auto& v : s.nrm_int) w.putVector(v);
+  for (const auto& v : s.color_int) w.putVector(v);
   w.putVector(passes);
   return std::move(w.bytes);
 }
@@ -129,6 +134,11 @@ WorkerJob decodeJob(const std::vector<char>& bytes, size_t& float_count) {
     for (auto& v : *arr) r.getVector(v);
   for (auto& v : s.color) r.getVector(v);
   r.getVector(s.front_facing);
+  s.front_face_cw = r.get<bool>();
+  s.normal_type = r.get<AttribType>();
+  s.color_type = r.get<AttribType>();
+  for (auto& v : s.nrm_int) r.getVector(v);
+  for (auto& v : s.color_int) r.getVector(v);
   r.getVector(job.passes);
   return job;
 }

@@ -39,6 +39,7 @@ namespace glp::gl {
   X(void, DrawBuffer, (GLenum), true)                                                 \
   X(void, ClampColor, (GLenum, GLenum), false)                                        \
   X(void, ProvokingVertex, (GLenum), false)                                           \
+  X(void, FrontFace, (GLenum), true)                                                  \
   /* legacy (compatibility profile) lighting and matrices */                          \
   X(void, Lightfv, (GLenum, GLenum, const GLfloat*), true)                            \
   X(void, Lightf, (GLenum, GLenum, GLfloat), true)                                    \

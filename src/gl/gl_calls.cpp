@@ -248,6 +248,13 @@ GlCallList lightingCalls(const LightingState& s, const dmat4& clipFromEye, const
         "back faces are lit like front faces, with n and the front material");
   model(s.model.separate_specular, GL_LIGHT_MODEL_COLOR_CONTROL, GL_SEPARATE_SPECULAR_COLOR,
         "GL_LIGHT_MODEL_COLOR_CONTROL", "GL_SINGLE_COLOR", "the specular sum is part of c_pri");
+  if (s.front_face_cw) {
+    w.section("Polygon facing: clockwise polygons face front, which picks the material and the normal's sign under "
+              "two-sided lighting (GL 2.1 §2.14.1)");
+    w.call(GlCall::scalar(F::FrontFace, GL_CW, 0, 0));
+  } else {
+    w.restore(GlCall::scalar(F::FrontFace, GL_CCW, 0, 0));
+  }
   w.section("Normals (GL 2.1 §2.11.3)");
   if (s.normalize) w.call(cap(F::Enable, GL_NORMALIZE));
   else w.rely("GL_NORMALIZE", "disabled", "normals are used with the length M⁻¹ gives them", {cap(F::Disable, GL_NORMALIZE)});

@@ -18,11 +18,13 @@ struct GlCall {
   enum class Fn {
     Lightf, Materialf, LightModeli, ColorMaterial,  // also the GL error probes (run --gl-errors)
     Enable, Disable, MatrixMode, LoadIdentity, LoadMatrixf, Lightfv, Materialfv, LightModelfv, ClampColor,
+    FrontFace,
   };
   Fn fn = Fn::Lightf;
   unsigned a = 0, b = 0;  // Lightf(v): light, pname; Materialf(v): face, pname; LightModeli, LightModelfv:
                           // pname; ColorMaterial: face, mode; Enable, Disable: the capability;
-                          // MatrixMode: the mode; ClampColor: target, GL_TRUE or GL_FALSE
+                          // MatrixMode: the mode; ClampColor: target, GL_TRUE or GL_FALSE;
+                          // FrontFace: GL_CW or GL_CCW
   double value = 0;       // Lightf, Materialf: the value; LightModeli: the parameter (an int)
   std::vector<float> values;  // Lightfv, Materialfv, LightModelfv: the vector; LoadMatrixf: 16, column-major
   std::string name;           // the name of `values` in the printed C ("light0_ambient")

@@ -21,6 +21,7 @@ void makeCall(const Api& g, const GlCall& c) {
     case F::Materialfv: g.Materialfv(GLenum(c.a), GLenum(c.b), c.values.data()); break;
     case F::LightModelfv: g.LightModelfv(GLenum(c.a), c.values.data()); break;
     case F::ClampColor: g.ClampColor(GLenum(c.a), GLenum(c.b)); break;
+    case F::FrontFace: g.FrontFace(GLenum(c.a)); break;
   }
 }
 

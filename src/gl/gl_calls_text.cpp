@@ -53,6 +53,8 @@ std::string enumName(unsigned e) {
     case kClampVertexColor: return "GL_CLAMP_VERTEX_COLOR";
     case kClampFragmentColor: return "GL_CLAMP_FRAGMENT_COLOR";
     case kClampReadColor: return "GL_CLAMP_READ_COLOR";
+    case GL_CW: return "GL_CW";
+    case GL_CCW: return "GL_CCW";
     case kFixedOnly: return "GL_FIXED_ONLY";
   }
   return enumHex(e);
@@ -67,7 +69,7 @@ std::string leadingArgs(const GlCall& c) {
     case F::Lightf: case F::Lightfv: case F::Materialf: case F::Materialfv: case F::ColorMaterial:
       return enumName(c.a) + ", " + enumName(c.b);
     case F::LightModeli: case F::LightModelfv: case F::Enable: case F::Disable: case F::MatrixMode:
-    case F::ClampColor:
+    case F::ClampColor: case F::FrontFace:
       return enumName(c.a);
     case F::LoadIdentity: case F::LoadMatrixf: return "";
   }
@@ -90,6 +92,7 @@ const char* fnName(GlCall::Fn fn) {
     case F::Materialfv: return "glMaterialfv";
     case F::LightModelfv: return "glLightModelfv";
     case F::ClampColor: return "glClampColor";
+    case F::FrontFace: return "glFrontFace";
   }
   return "gl";
 }
@@ -141,7 +144,8 @@ std::string callText(const GlCall& c) {
       break;
     case F::ClampColor: then(c.b == kFixedOnly ? enumName(c.b) : boolName(c.b)); break;
     case F::Lightfv: case F::Materialfv: case F::LightModelfv: case F::LoadMatrixf: then(c.name); break;
-    case F::ColorMaterial: case F::Enable: case F::Disable: case F::MatrixMode: case F::LoadIdentity: break;
+    case F::ColorMaterial: case F::Enable: case F::Disable: case F::MatrixMode: case F::LoadIdentity:
+    case F::FrontFace: break;
   }
   return std::string(fnName(c.fn)) + "(" + args + ")";
 }

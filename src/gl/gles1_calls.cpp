@@ -104,6 +104,7 @@ void makeGles1Calls(const Gles1Api& g, const GlCallList& list, bool fixed) {
       case F::Enable: g.Enable(a); break;
       case F::Disable: g.Disable(a); break;
       case F::MatrixMode: g.MatrixMode(a); break;
+      case F::FrontFace: g.FrontFace(a); break;
       case F::LoadIdentity: g.LoadIdentity(); break;
       case F::LoadMatrixf:
         if (fixed) g.LoadMatrixx(fixedValues(c.values).data());

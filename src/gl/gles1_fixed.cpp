@@ -59,15 +59,19 @@ template <class M, class F> void forEachMatrixValue(const std::string& name, M& 
     for (int r = 0; r < 4; ++r) f(name + " [" + std::to_string(c) + "][" + std::to_string(r) + "]", m[c][r]);
 }
 
-/// Every float array of the samples the fixed evaluators send: positions, corners, normals, colours.
+/// Every float array of the samples the fixed evaluators send as GL_FIXED: positions,
+/// corners, and normals and colours unless the scene gives them in an integer type (then
+/// they go to GL in that type, SampleSet::nrm_int / color_int).
 template <class F> void forEachSampleArray(SampleSet& s, F&& f) {
+  const bool int_normals = !s.nrm_int[0].empty(), int_colors = !s.color_int[0].empty();
   for (int k = 0; k < 3; ++k) {
     f("vertex position", s.pos_obj[size_t(k)]);
     f("vertex position", s.tri_a_obj[size_t(k)]);
     f("vertex position", s.tri_b_obj[size_t(k)]);
-    f("normal", s.nrm_obj[size_t(k)]);
+    if (!int_normals) f("normal", s.nrm_obj[size_t(k)]);
   }
-  for (int k = 0; k < 4; ++k) f("vertex colour", s.color[size_t(k)]);
+  if (!int_colors)
+    for (int k = 0; k < 4; ++k) f("vertex colour", s.color[size_t(k)]);
 }
 
 }  // namespace

@@ -22,8 +22,7 @@ CaseResult checkScene(const Scene& scene, const std::vector<Backend*>& backends,
 
   CheckData local;
   CheckData& d = data ? *data : local;
-  d.samples = rasterizeSamples(scene.mesh, scene.eyeFromObject, scene.clipFromEye, scene.width,
-                               scene.height);
+  d.samples = sceneSamples(scene);
   cr.samples = d.samples.size();
   const auto t0 = clock::now();
   d.reference = ref::evaluateSamples<double>(scene.state, scene.eyeFromObject, d.samples);

@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <optional>
 
 #include "judge/tolerance.hpp"
+#include "reference/evaluate_samples.hpp"
 
 namespace glp {
 
@@ -23,6 +25,9 @@ struct SampleContext {
   double value, reference;
   double tolerance;  // what a correct float implementation is allowed at this value
   double half_step;  // FailingValue::half_step
+  /// The reference lit with the scene's integer normals and colours converted by GL 4.2's
+  /// signed rule instead of GL 2.1's (for rules with needs_gl42_inputs; else null).
+  const ref::SampleEvaluation<double>* gl42 = nullptr;
 };
 
 struct Rule {
@@ -34,6 +39,8 @@ struct Rule {
   /// Whether its wrong values may be NaN or ±Inf. Only such a rule explains a non-finite
   /// value; every other rule's model is a finite number, which NaN never matches.
   bool non_finite = false;
+  /// Whether `explains` reads SampleContext::gl42.
+  bool needs_gl42_inputs = false;
 };
 
 double shininessAt(const Scene& s, bool front) {
@@ -142,6 +149,29 @@ bool mesaLitExponentAt(const SampleContext& c) {
   return left <= c.tolerance + slack && moved + c.half_step > left;
 }
 
+/// The value agrees with the model's and the model is what moved it (as for the LIT
+/// exponent), a fixed-point read-back holding the clamped model rounded.
+bool agreesWithModel(const SampleContext& c, double model, double slack) {
+  double reference = c.reference;
+  if (c.half_step > 0) {
+    model = std::clamp(model, 0.0, 1.0);
+    reference = std::clamp(reference, 0.0, 1.0);
+  }
+  const double moved = std::abs(model - reference), left = std::abs(c.value - model);
+  return left <= c.tolerance + slack && moved + c.half_step > left;
+}
+
+/// Mesa converts signed normalized normals and colours by GL 4.2's rule: the value is the
+/// reference lit with those inputs (SampleContext::gl42). The model's own float error is
+/// that of the reference it is (the tolerance covers it).
+bool signedGl42At(const SampleContext& c) {
+  if (c.gl42 == nullptr || c.term >= c.gl42->values.size()) return false;
+  const double model = c.gl42->values[c.term][4 * c.sample + size_t(c.channel)];
+  return std::isfinite(model) && agreesWithModel(c, model, 0);
+}
+
+bool onMesa(const std::string& b) { return contains(b, "llvmpipe") || contains(b, "softpipe"); }
+
 const std::vector<Rule>& rules() {
   static const std::vector<Rule> r = {
       {{"mesa-color-material-back-only",
@@ -182,6 +212,17 @@ const std::vector<Rule>& rules() {
          return false;
        },
        mesaLitExponentAt},
+      {{"mesa-signed-normalized-gl42-rule",
+        "Mesa converts normals and colours given as GL_BYTE, GL_SHORT or GL_INT by GL 4.2's rule "
+        "max(c / (2^(b-1) - 1), -1), in every API it offers, instead of the (2c + 1) / (2^b - 1) of GL 2.1 "
+        "Table 2.9 (the rule of GL up to 4.1, GLES 1.1 and GLES 2.0): a byte 0 is 0 instead of 1/255, and "
+        "127 and -127 are 1 and -1 instead of 1 and -0.992 (measured on Mesa 22.3 llvmpipe and softpipe, "
+        "fixed function, GLSL attributes and GLES 1.1)"},
+       [](const Scene& s, const std::string& b, EvaluatorKind kind) {
+         return kind != EvaluatorKind::Reference && onMesa(b) &&
+                (isSignedInteger(s.state.normal_type) || isSignedInteger(s.state.color_type));
+       },
+       signedGl42At, /*non_finite=*/false, /*needs_gl42_inputs=*/true},
   };
   return r;
 }
@@ -219,8 +260,18 @@ std::string explainDeviation(const Scene& scene, const SampleSet& samples, const
                              EvaluatorKind kind) {
   if (failing.empty() || term >= ev.terms.size()) return "";
   std::vector<const Rule*> applicable;
+  bool need_gl42 = false;
   for (const Rule& rule : rules())
-    if (rule.applies(scene, backend_id, kind)) applicable.push_back(&rule);
+    if (rule.applies(scene, backend_id, kind)) {
+      applicable.push_back(&rule);
+      need_gl42 = need_gl42 || rule.needs_gl42_inputs;
+    }
+  std::optional<ref::SampleEvaluation<double>> gl42;
+  if (need_gl42) {
+    SampleSet converted = samples;
+    applyAttribTypes(scene.state.normal_type, scene.state.color_type, converted, SignedRule::Gl42);
+    gl42 = ref::evaluateSamples<double>(scene.state, scene.eyeFromObject, converted);
+  }
   // explained[k][f]: rule k explains failing value f.
   std::vector<std::vector<bool>> explained(applicable.size(), std::vector<bool>(failing.size(), false));
   for (size_t k = 0; k < applicable.size(); ++k) {
@@ -229,7 +280,8 @@ std::string explainDeviation(const Scene& scene, const SampleSet& samples, const
       const FailingValue& v = failing[f];
       explained[k][f] = (std::isfinite(v.value) || applicable[k]->non_finite) &&
                         applicable[k]->explains(SampleContext{scene, samples, ev, term, v.sample, v.channel,
-                                                              v.value, v.reference, v.tolerance, v.half_step});
+                                                              v.value, v.reference, v.tolerance, v.half_step,
+                                                              gl42 ? &*gl42 : nullptr});
       all = all && explained[k][f];
     }
     if (all) return applicable[k]->info.name;  // one deviation explains everything

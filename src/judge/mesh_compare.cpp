@@ -237,7 +237,16 @@ MeshCaseResult checkSceneMesh(const Scene& scene, const std::vector<Backend*>& b
     mc.coverage_status = s;
     return mc;
   };
+  // Mesh mode draws the mesh's own float arrays; integer-typed normals and colours are the
+  // samples mode's (docs/vertex-inputs.md).
+  const bool typed = scene.state.normal_type != AttribType::Float || scene.state.color_type != AttribType::Float;
   for (Backend* b : backends) {
+    if (typed) {
+      cr.evaluators.push_back(notCompared(b, Outcome::NotApplicable,
+                                          "mesh mode draws float normals and colours; the scene's normal_type / "
+                                          "color_type are checked in samples mode (glparity run without --mesh)"));
+      continue;
+    }
     Attempt<MeshRenderOutput> at =
         attemptRender<MeshRenderOutput>(*b, scene, [&] { return b->renderMesh(scene, passes); });
     if (!at.rendered()) {

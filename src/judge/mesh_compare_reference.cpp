@@ -270,7 +270,7 @@ MeshReference buildMeshReference(const Scene& scene) {
   r.vertices = mesh.positions.size();
   r.triangles = mesh.triangles.size();
   r.pixels = rasterizeSamplesAt(mesh, scene.eyeFromObject, scene.clipFromEye, scene.width, scene.height,
-                                kPixelCentre, kPixelCentre);
+                                kPixelCentre, kPixelCentre, scene.state.front_face_cw);
   r.sample_of_pixel = pixelMap(r.pixels);
   r.terms = activeTerms(scene.state);
   r.per_pixel = ref::evaluateSamples<double>(scene.state, scene.eyeFromObject, r.pixels);
@@ -293,7 +293,8 @@ MeshReference buildMeshReference(const Scene& scene) {
   const std::array<std::array<double, 2>, 4> moves{{{d, 0}, {-d, 0}, {0, d}, {0, -d}}};
   for (const auto& mv : moves) {
     const SampleSet ps = rasterizeSamplesAt(mesh, scene.eyeFromObject, scene.clipFromEye, scene.width,
-                                            scene.height, kPixelCentre + mv[0], kPixelCentre + mv[1]);
+                                            scene.height, kPixelCentre + mv[0], kPixelCentre + mv[1],
+                                            scene.state.front_face_cw);
     const std::vector<int32_t> map = pixelMap(ps);
     const ref::SampleEvaluation<double> ev = ref::evaluateSamples<double>(scene.state, scene.eyeFromObject, ps);
     const std::vector<std::vector<double>> g = gouraudAt(ps, mesh, vl, r.terms, plan.clamp);

@@ -157,7 +157,7 @@ FigureResult writeFigure(const std::vector<Scene>& variants, const std::vector<B
     Column c;
     c.title = columnTitle(s);
     c.scene = s;
-    c.samples = rasterizeSamples(s.mesh, s.eyeFromObject, s.clipFromEye, s.width, s.height);
+    c.samples = sceneSamples(s);
     c.ev = ref::evaluateSamples<double>(s.state, s.eyeFromObject, c.samples);
     return c;
   };

@@ -66,7 +66,7 @@ struct CaseRef {
 CaseRef makeCaseRef(const Scene& scene) {
   CaseRef r;
   r.scene = scene;
-  r.samples = rasterizeSamples(scene.mesh, scene.eyeFromObject, scene.clipFromEye, scene.width, scene.height);
+  r.samples = sceneSamples(scene);
   r.ev = ref::evaluateSamples<double>(scene.state, scene.eyeFromObject, r.samples);
   r.tol = deriveTolerances(scene, r.samples, r.ev);
   r.passes = makePasses(scene.state);
