@@ -75,8 +75,11 @@ TEST_P(Corpus, EveryEvaluatorPassesOrShowsAPinnedDeviation) {
         continue;
       }
       if (r.status == Outcome::NotApplicable) {
-        EXPECT_EQ(cr.model, "phong") << "n/a is only expected for the Phong model: " << r.reason;
-        EXPECT_EQ(r.backend.rfind("ff-", 0), 0u) << r.reason;
+        // Phong has no fixed-function counterpart; GL_FIXED arrays exist in OpenGL ES only.
+        const bool fixed_arrays = scene.state.normal_type == AttribType::Fixed || scene.state.color_type == AttribType::Fixed;
+        EXPECT_TRUE(cr.model == "phong" || fixed_arrays)
+            << "n/a is only expected for the Phong model and GL_FIXED arrays: " << r.reason;
+        if (!fixed_arrays) EXPECT_EQ(r.backend.rfind("ff-", 0), 0u) << r.reason;
         continue;
       }
       ASSERT_EQ(r.status, Outcome::Fail) << "unexpected status for an available evaluator: " << r.reason;
