@@ -33,6 +33,18 @@ if(GLP_WITH_OSMESA)
     set_tests_properties(Repro.${repro} PROPERTIES SKIP_RETURN_CODE 2 TIMEOUT 120)
   endforeach()
 endif()
+# The GLES 1.1 one (plain C against libEGL and libGLESv1_CM), on llvmpipe, the driver it is about.
+find_library(GLP_GLESV1_CM_LIBRARY NAMES GLESv1_CM)
+find_path(GLP_GLES1_INCLUDE_DIR GLES/gl.h)
+if(GLP_WITH_EGL AND GLP_GLESV1_CM_LIBRARY AND GLP_GLES1_INCLUDE_DIR)
+  enable_language(C)
+  add_executable(repro_llvmpipe_gl_fixed_array_scale repro/llvmpipe-gl-fixed-array-scale.c)
+  target_include_directories(repro_llvmpipe_gl_fixed_array_scale PRIVATE ${GLP_GLES1_INCLUDE_DIR})
+  target_link_libraries(repro_llvmpipe_gl_fixed_array_scale PRIVATE EGL::EGL ${GLP_GLESV1_CM_LIBRARY})
+  add_test(NAME Repro.llvmpipe-gl-fixed-array-scale COMMAND repro_llvmpipe_gl_fixed_array_scale)
+  set_tests_properties(Repro.llvmpipe-gl-fixed-array-scale PROPERTIES SKIP_RETURN_CODE 2 TIMEOUT 120
+                       ENVIRONMENT "GALLIUM_DRIVER=llvmpipe;LIBGL_ALWAYS_SOFTWARE=1")
+endif()
 
 # A library with all of OSMesa's and EGL's entry points glparity opens but one each, for the
 # tests of --implementation (unit/gl/test_implementations.cpp: the missing symbol is named).

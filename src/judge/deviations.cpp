@@ -5,6 +5,7 @@
 #include <functional>
 
 #include "judge/tolerance.hpp"
+#include "reference/evaluate_samples.hpp"
 
 namespace glp {
 
@@ -142,6 +143,56 @@ bool mesaLitExponentAt(const SampleContext& c) {
   return left <= c.tolerance + slack && moved + c.half_step > left;
 }
 
+/// What llvmpipe reads from a GL_FIXED vertex array: its vertex fetch (gallivm,
+/// lp_build_extract_soa_chan) scales a 32-bit fixed-point channel by 1/(2^16 - 1) instead
+/// of 1/2^16, fl(fl(k) * fl(1/65535)). `v` is a value the fixed-point evaluator sent as the
+/// GLfixed k = v * 65536 (a multiple of 2^-16: the judge lights the converted scene).
+float llvmpipeFixedFetch(float v) {
+  const double k = std::nearbyint(double(v) * 65536.0);
+  return float(double(float(k)) * double(float(1.0 / 65535.0)));
+}
+
+/// The sample's term and channel lit with its position, normal and colour as llvmpipe
+/// fetches them from the GL_FIXED arrays (everything else, the state and the matrices,
+/// goes through glLightxv, glMaterialxv, glLoadMatrixx, which convert k / 65536 exactly).
+double llvmpipeFixedArrayModel(const SampleContext& c) {
+  const SampleSet& s = c.samples;
+  const size_t i = c.sample;
+  SampleSet one;
+  one.width = s.width;
+  one.height = s.height;
+  one.offset_x = s.offset_x;
+  one.offset_y = s.offset_y;
+  one.resize(1);
+  one.px[0] = s.px[i];
+  one.py[0] = s.py[i];
+  one.front_facing[0] = s.front_facing[i];
+  for (int k = 0; k < 3; ++k) {
+    one.pos_obj[k][0] = llvmpipeFixedFetch(s.pos_obj[k][i]);
+    one.nrm_obj[k][0] = llvmpipeFixedFetch(s.nrm_obj[k][i]);
+    one.tri_a_obj[k][0] = llvmpipeFixedFetch(s.tri_a_obj[k][i]);
+    one.tri_b_obj[k][0] = llvmpipeFixedFetch(s.tri_b_obj[k][i]);
+  }
+  for (int k = 0; k < 4; ++k) one.color[k][0] = llvmpipeFixedFetch(s.color[k][i]);
+  const auto ev = ref::evaluateSamples<double>(c.scene.state, c.scene.eyeFromObject, one, 1);
+  if (c.term >= ev.terms.size() || !(ev.terms[c.term] == c.ev.terms[c.term])) return c.reference;
+  return ev.values[c.term][size_t(c.channel)];
+}
+
+bool llvmpipeFixedArrayAt(const SampleContext& c) {
+  double model = llvmpipeFixedArrayModel(c);
+  double reference = c.reference;
+  if (c.half_step > 0) {  // an 8-bit read-back holds the clamped value, rounded
+    model = std::clamp(model, 0.0, 1.0);
+    reference = std::clamp(reference, 0.0, 1.0);
+  }
+  // As for mesaLitExponentAt: the value agrees with the model, and the model is what
+  // moved it away from the reference (by a few 1e-6: only a value that lands next to a
+  // rounding boundary of the 8-bit buffer shows it).
+  const double moved = std::abs(model - reference), left = std::abs(c.value - model);
+  return left <= c.tolerance && moved + c.half_step > left;
+}
+
 const std::vector<Rule>& rules() {
   static const std::vector<Rule> r = {
       {{"mesa-color-material-back-only",
@@ -182,6 +233,17 @@ const std::vector<Rule>& rules() {
          return false;
        },
        mesaLitExponentAt},
+      {{"llvmpipe-gl-fixed-array-scale",
+        "llvmpipe reads a GL_FIXED vertex array (glNormalPointer, glColorPointer, glVertexPointer "
+        "with GL_FIXED) as k / 65535 instead of the 16.16 value k / 65536: every fixed-point "
+        "normal, colour and position is 1.0000153 times too large, which moves a lit value by a "
+        "few 1e-6 and so a byte next to a rounding boundary by one step (measured on Mesa 22.3 "
+        "llvmpipe; softpipe reads k / 65536)"},
+       [](const Scene& s, const std::string& b, EvaluatorKind kind) {
+         (void)s;
+         return kind == EvaluatorKind::FixedFunction && contains(b, "gles1-fixed") && contains(b, "llvmpipe");
+       },
+       llvmpipeFixedArrayAt},
   };
   return r;
 }

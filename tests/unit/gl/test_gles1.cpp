@@ -414,5 +414,31 @@ TEST(Gles1Render, TheFixedEvaluatorDiffersFromTheFloatOneExactlyByTheConversion)
   }
 }
 
+// Under strict, the default scene on the fixed-point evaluators: softpipe passes (every
+// non-excluded byte is the nearest one of what GL received), llvmpipe has bytes one step
+// off, and every such failing term is the known deviation llvmpipe-gl-fixed-array-scale
+// (its GL_FIXED arrays read as k / 65535; tests/repro/llvmpipe-gl-fixed-array-scale.c).
+// When Mesa fixes it, llvmpipe passes and this test fails: unpin it here and in
+// docs/deviations.md.
+TEST(Gles1Render, UnderStrictTheFixedLlvmpipeEvaluatorShowsTheNamedGlFixedArrayDeviation) {
+  std::string why;
+  auto llvmpipe = available("ff-gles1-fixed-llvmpipe", why);
+  if (!llvmpipe) GLP_SKIP_WITHOUT_GL(why);
+  auto softpipe = available("ff-gles1-fixed-softpipe", why);
+  if (!softpipe) GLP_SKIP_WITHOUT_GL(why);
+  size_t named = 0;
+  for (const Scene& scene : loadSceneFile(std::string(GLP_SOURCE_DIR) + "/scenes/default.json")) {
+    if (llvmpipe->notApplicable(scene)) continue;
+    const CaseResult cr = checkScene(scene, {llvmpipe.get(), softpipe.get()}, CheckOptions{});
+    for (const TermComparison& r : cr.results) {
+      if (r.status != Outcome::Fail) continue;
+      EXPECT_EQ(r.backend, "ff-gles1-fixed-llvmpipe") << scene.name << " " << r.term.label() << ": " << r.reason;
+      EXPECT_EQ(r.deviation, "llvmpipe-gl-fixed-array-scale") << scene.name << " " << r.term.label() << ": " << r.reason;
+      named += r.deviation == "llvmpipe-gl-fixed-array-scale";
+    }
+  }
+  EXPECT_GT(named, 0u) << "the deviation no longer occurs on the default scene";
+}
+
 }  // namespace
 }  // namespace glp

@@ -220,6 +220,85 @@ TEST(KnownDeviations, MesaLitExponentNeedsAnAttenuatedOrSpotLight) {
   for (const TermComparison& r : f) EXPECT_EQ(r.deviation, "") << r.term.label();
 }
 
+// ---- llvmpipe-gl-fixed-array-scale ----------------------------------------------------------
+
+/// An 8-bit evaluator that lights each sample with its position, normal and colour read
+/// from GL_FIXED arrays through `fetch` (the GLfixed k = v * 65536 to a float), clamps and
+/// rounds each value to a byte: llvmpipe's k / 65535 or another scale.
+class FixedFetchBackend : public Backend {
+ public:
+  FixedFetchBackend(std::string id, double scale) : id_(std::move(id)), scale_(scale) {}
+  std::string id() const override { return id_; }
+  std::string description() const override { return "model of a GL_FIXED vertex fetch"; }
+  EvaluatorKind kind() const override { return EvaluatorKind::FixedFunction; }
+  int colorBits() const override { return 8; }
+  /// The samples as the fixed-point evaluators send them: multiples of 2^-16.
+  bool convertsInputs() const override { return true; }
+  void convertInputs(Scene& scene, SampleSet& samples) const override {
+    (void)scene;
+    auto round16 = [](std::vector<float>& v) {
+      for (float& x : v) x = float(std::nearbyint(double(x) * 65536.0) / 65536.0);
+    };
+    for (int k = 0; k < 3; ++k) round16(samples.pos_obj[k]), round16(samples.nrm_obj[k]), round16(samples.tri_a_obj[k]),
+        round16(samples.tri_b_obj[k]);
+    for (int k = 0; k < 4; ++k) round16(samples.color[k]);
+  }
+  RenderOutput render(const Scene& scene, const SampleSet& samples, const std::vector<Pass>&) override {
+    SampleSet fetched = samples;
+    auto fetch = [&](std::vector<float>& v) {
+      for (float& x : v) x = float(double(float(std::nearbyint(double(x) * 65536.0))) * double(float(scale_)));
+    };
+    for (int k = 0; k < 3; ++k) fetch(fetched.pos_obj[k]), fetch(fetched.nrm_obj[k]), fetch(fetched.tri_a_obj[k]),
+        fetch(fetched.tri_b_obj[k]);
+    for (int k = 0; k < 4; ++k) fetch(fetched.color[k]);
+    const auto ev = ref::evaluateSamples<double>(scene.state, scene.eyeFromObject, fetched, 1);
+    RenderOutput o;
+    for (const auto& p : ev.values) {
+      o.passes.emplace_back();
+      for (double v : p) o.passes.back().push_back(float(std::nearbyint(std::clamp(v, 0.0, 1.0) * 255.0) / 255.0));
+    }
+    return o;
+  }
+
+ private:
+  std::string id_;
+  double scale_;
+};
+
+/// The default scene's Blinn case (its samples converted by the backend above).
+Scene fixedPointDefaultScene() {
+  for (Scene s : loadSceneFile(std::string(GLP_SOURCE_DIR) + "/scenes/default.json"))
+    if (s.name.find("blinn-23") != std::string::npos) return s;
+  throw std::runtime_error("default.json: no blinn-23 case");
+}
+
+TEST(KnownDeviations, LlvmpipeFixedArrayScaleIsListed) {
+  EXPECT_NE(deviationDescription("llvmpipe-gl-fixed-array-scale").find("k / 65535"), std::string::npos);
+}
+
+// Lighting the GL_FIXED arrays as k / 65535 moves values by a few 1e-6: under strict the
+// bytes next to a rounding boundary go one step up, and every such failing term of the
+// fixed-point llvmpipe evaluator is named; from another evaluator, or with another scale,
+// the same kind of failure stays a plain one.
+TEST(KnownDeviations, LlvmpipeFixedArrayScaleNamesTheBytesItMoves) {
+  const Scene scene = fixedPointDefaultScene();
+  FixedFetchBackend right("ff-gles1-fixed-llvmpipe", 1.0 / 65536.0);
+  EXPECT_TRUE(failures(scene, right).empty()) << "k / 65536, rounded to bytes, passes strict";
+  FixedFetchBackend llvmpipe("ff-gles1-fixed-llvmpipe", 1.0 / 65535.0);
+  const std::vector<TermComparison> f = failures(scene, llvmpipe);
+  ASSERT_FALSE(f.empty()) << "some byte of the default scene lies next to a rounding boundary";
+  for (const TermComparison& r : f) EXPECT_EQ(r.deviation, "llvmpipe-gl-fixed-array-scale") << r.term.label() << ": " << r.reason;
+  FixedFetchBackend softpipe("ff-gles1-fixed-softpipe", 1.0 / 65535.0);
+  for (const TermComparison& r : failures(scene, softpipe)) EXPECT_EQ(r.deviation, "") << r.term.label();
+  FixedFetchBackend floats("ff-gles1-llvmpipe", 1.0 / 65535.0);
+  for (const TermComparison& r : failures(scene, floats)) EXPECT_EQ(r.deviation, "") << r.term.label();
+  // Ten times the error (k / 65526.2): bytes move that the rule's scale does not move.
+  FixedFetchBackend worse("ff-gles1-fixed-llvmpipe", (1.0 + 10.0 / 65535.0) / 65536.0);
+  const std::vector<TermComparison> w = failures(scene, worse);
+  ASSERT_FALSE(w.empty());
+  for (const TermComparison& r : w) EXPECT_EQ(r.deviation, "") << r.term.label();
+}
+
 // ---- the spot cone edge at 90° -------------------------------------------------------------
 
 TEST(SpotCutoffEdge, CosineOfTheCutoffIsExactWhereItIsRational) {
