@@ -39,17 +39,18 @@ std::optional<std::string> gles1NotApplicable(const LightingState& s) {
     return "the Phong R·V model has no fixed-function counterpart";
   if (s.model.local_viewer && specular)
     return "GLES 1.1 has no local viewer: glLightModel takes GL_LIGHT_MODEL_AMBIENT and GL_LIGHT_MODEL_TWO_SIDE "
-           "only, the viewer is at infinity (OpenGL ES 1.1 §2.12.2)";
+           "only, the viewer is at infinity (OpenGL ES 1.1, \"Lighting Parameter Specification\")";
   if (s.model.separate_specular && specular)
     return "GLES 1.1 has no GL_SEPARATE_SPECULAR_COLOR (GL_LIGHT_MODEL_COLOR_CONTROL): the specular sum is always "
-           "part of the one lit colour (OpenGL ES 1.1 §2.12.2)";
+           "part of the one lit colour (OpenGL ES 1.1, \"Lighting Parameter Specification\")";
   if (s.color_material.enabled &&
       (s.color_material.face != Face::FrontAndBack || s.color_material.mode != ColorMaterialMode::AmbientAndDiffuse))
     return "GLES 1.1 has no glColorMaterial: GL_COLOR_MATERIAL tracks the current colour with the ambient and "
-           "diffuse of both faces only (OpenGL ES 1.1 §2.12.3)";
+           "diffuse of both faces only (OpenGL ES 1.1, \"ColorMaterial\")";
   if (s.model.two_side && !sameMaterial(s.front, s.back))
     return "GLES 1.1 has one material for both faces: glMaterial takes GL_FRONT_AND_BACK only, and two-sided "
-           "lighting lights back faces with the front material and the reversed normal (OpenGL ES 1.1 §2.12.2)";
+           "lighting lights back faces with the front material and the reversed normal (OpenGL ES 1.1, \"Lighting "
+           "Parameter Specification\")";
   return std::nullopt;
 }
 

@@ -152,14 +152,14 @@ TEST(Gles1NotApplicable, WhatGles11LacksIsNamedWithItsSection) {
   auto lv = reason(R"("light_model": {"local_viewer": true})");
   ASSERT_TRUE(lv);
   EXPECT_NE(lv->find("local viewer"), std::string::npos);
-  EXPECT_NE(lv->find("§2.12.2"), std::string::npos);
+  EXPECT_NE(lv->find("\"Lighting Parameter Specification\""), std::string::npos);
   auto ss = reason(R"("light_model": {"separate_specular": true})");
   ASSERT_TRUE(ss);
   EXPECT_NE(ss->find("GL_SEPARATE_SPECULAR_COLOR"), std::string::npos);
   auto cm = reason(R"("color_material": {"enabled": true, "face": "front", "mode": "ambient_and_diffuse"})");
   ASSERT_TRUE(cm);
   EXPECT_NE(cm->find("glColorMaterial"), std::string::npos);
-  EXPECT_NE(cm->find("§2.12.3"), std::string::npos);
+  EXPECT_NE(cm->find("\"ColorMaterial\""), std::string::npos);
   EXPECT_TRUE(reason(R"("color_material": {"enabled": true, "face": "front_and_back", "mode": "diffuse"})"));
   EXPECT_FALSE(reason(R"("color_material": {"enabled": true, "face": "front_and_back", "mode": "ambient_and_diffuse"})"));
   auto two = reason(R"("light_model": {"two_side": true}, "back_material": {"diffuse": [0.1, 0.2, 0.3]})");
