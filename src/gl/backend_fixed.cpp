@@ -104,18 +104,8 @@ std::shared_ptr<gl::GlContext> makeContext(FixedFunctionBackend::Platform p, con
 
 gl::IsolateOptions isolateOptions(const std::string& id, const std::string& driver, double timeout_s,
                                   bool egl, bool device = false) {
-  gl::IsolateOptions o;
-  o.backend = id;
-  o.timeout_s = timeout_s;
   // On an EGL device the device's own driver runs (a GPU vendor's library included).
-  if (device) return o;
-  o.env = {{"GALLIUM_DRIVER", driver}, {"LIBGL_ALWAYS_SOFTWARE", "1"}};
-  // glvnd would otherwise let a GPU vendor (e.g. NVIDIA's) claim the surfaceless
-  // platform first; the software drivers live in Mesa's vendor library.
-  const char* mesa_vendor = "/usr/share/glvnd/egl_vendor.d/50_mesa.json";
-  if (egl && !std::getenv("__EGL_VENDOR_LIBRARY_FILENAMES") && access(mesa_vendor, R_OK) == 0)
-    o.env.emplace_back("__EGL_VENDOR_LIBRARY_FILENAMES", mesa_vendor);
-  return o;
+  return gl::driverIsolateOptions(id, device ? "" : driver, timeout_s, egl);
 }
 
 }  // namespace

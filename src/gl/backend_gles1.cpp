@@ -33,15 +33,7 @@ void checkGl(const gl::Gles1Api& g, const std::string& where) {
 }
 
 gl::IsolateOptions isolateOptions(const std::string& id, const std::string& driver, double timeout_s) {
-  gl::IsolateOptions o;
-  o.backend = id;
-  o.timeout_s = timeout_s;
-  o.env = {{"GALLIUM_DRIVER", driver}, {"LIBGL_ALWAYS_SOFTWARE", "1"}};
-  // As for the desktop EGL evaluators (backend_fixed.cpp): Mesa's vendor library first.
-  const char* mesa_vendor = "/usr/share/glvnd/egl_vendor.d/50_mesa.json";
-  if (!std::getenv("__EGL_VENDOR_LIBRARY_FILENAMES") && access(mesa_vendor, R_OK) == 0)
-    o.env.emplace_back("__EGL_VENDOR_LIBRARY_FILENAMES", mesa_vendor);
-  return o;
+  return gl::driverIsolateOptions(id, driver, timeout_s, true);
 }
 
 #ifdef GLP_HAVE_EGL

@@ -128,16 +128,7 @@ std::shared_ptr<gl::GlContext> makeContext(const std::string& driver, int w, int
 }
 
 gl::IsolateOptions isolateOptions(const std::string& id, const std::string& driver, double timeout_s) {
-  gl::IsolateOptions o;
-  o.backend = id;
-  o.timeout_s = timeout_s;
-  o.env = {{"GALLIUM_DRIVER", driver}, {"LIBGL_ALWAYS_SOFTWARE", "1"}};
-  // As in backend_fixed.cpp: keep glvnd from handing the surfaceless platform to a GPU
-  // vendor library; the software drivers live in Mesa's.
-  const char* mesa_vendor = "/usr/share/glvnd/egl_vendor.d/50_mesa.json";
-  if (!std::getenv("__EGL_VENDOR_LIBRARY_FILENAMES") && access(mesa_vendor, R_OK) == 0)
-    o.env.emplace_back("__EGL_VENDOR_LIBRARY_FILENAMES", mesa_vendor);
-  return o;
+  return gl::driverIsolateOptions(id, driver, timeout_s, true);
 }
 
 GLuint compileShader(const Api& g, GLenum type, const std::string& src, const std::string& backend,

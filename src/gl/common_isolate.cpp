@@ -106,6 +106,18 @@ std::vector<std::pair<std::string, std::string>> driverEnvironment() {
   return driverEnvStore();
 }
 
+IsolateOptions driverIsolateOptions(const std::string& backend, const std::string& driver, double timeout_s, bool egl) {
+  IsolateOptions o;
+  o.backend = backend;
+  o.timeout_s = timeout_s;
+  if (driver.empty()) return o;
+  o.env = {{"GALLIUM_DRIVER", driver}, {"LIBGL_ALWAYS_SOFTWARE", "1"}};
+  const char* mesa_vendor = "/usr/share/glvnd/egl_vendor.d/50_mesa.json";
+  if (egl && !std::getenv("__EGL_VENDOR_LIBRARY_FILENAMES") && access(mesa_vendor, R_OK) == 0)
+    o.env.emplace_back("__EGL_VENDOR_LIBRARY_FILENAMES", mesa_vendor);
+  return o;
+}
+
 IsolateOptions withDriverEnvironment(const IsolateOptions& o) {
   IsolateOptions r = o;
   for (auto& kv : driverEnvironment()) r.env.push_back(std::move(kv));

@@ -45,6 +45,14 @@ struct IsolateOptions {
   std::vector<std::pair<std::string, std::string>> env;
 };
 
+/// The options of a child that renders on Mesa's Gallium `driver` ("llvmpipe", "softpipe"):
+/// GALLIUM_DRIVER=driver and LIBGL_ALWAYS_SOFTWARE=1; with `egl` also glvnd's
+/// __EGL_VENDOR_LIBRARY_FILENAMES set to Mesa's vendor file when it exists and the variable
+/// is not set already (glvnd would otherwise let a GPU vendor, NVIDIA's say, claim the
+/// surfaceless platform first; the software drivers live in Mesa's vendor library). An empty
+/// `driver` sets nothing: the child renders on whatever renderer its library gives.
+IsolateOptions driverIsolateOptions(const std::string& backend, const std::string& driver, double timeout_s, bool egl);
+
 /// Environment every GL child (a per-render child or a persistent worker) gets after
 /// its evaluator's own IsolateOptions::env: driver settings that apply to the whole
 /// run, e.g. GALLIVM_PERF=nopt for `glparity sweep --fast-compile`. An empty value
