@@ -13,6 +13,7 @@
 #include "gl/backend_gles1.hpp"
 #include "gl/common_isolate.hpp"
 #include "gl/common_worker.hpp"
+#include "gl/implementations.hpp"
 #include "tools/gl_errors/gl_errors.hpp"
 #include "judge/mesh_compare.hpp"
 #include "report/mesh_report.hpp"
@@ -243,7 +244,7 @@ GLP_REGISTER_COMMAND("backends", 90, [](CLI::App& app) -> std::function<int()> {
         sel.requested.push_back(false);
       }
       if (!impls->empty())
-        for (auto& b : selectEvaluators("*-rgba8@*", {}, "all", *impls).backends) {
+        for (auto& b : gl::ImplementationEvaluators(*impls).rgba8Backends()) {
           sel.backends.push_back(std::move(b));
           sel.requested.push_back(true);
         }

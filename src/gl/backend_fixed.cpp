@@ -115,8 +115,8 @@ FixedFunctionBackend::FixedFunctionBackend(Platform platform, std::string driver
 
 std::string FixedFunctionBackend::id() const {
   if (!device_.empty()) return "ff-egl-device:" + device_;
-  return std::string(platform_ == Platform::Osmesa ? "ff-osmesa-" : "ff-egl-") + driver_ + (rgba8_ ? "-rgba8" : "") +
-         (impl_ ? "@" + impl_->name : "");
+  return std::string(platform_ == Platform::Osmesa ? "ff-osmesa" : "ff-egl") + (driver_.empty() ? "" : "-" + driver_) +
+         (rgba8_ ? "-rgba8" : "") + (impl_ ? "@" + impl_->name : "");
 }
 
 gl::IsolateOptions FixedFunctionBackend::isolation(double timeout_s) const {
@@ -127,6 +127,10 @@ gl::IsolateOptions FixedFunctionBackend::isolation(double timeout_s) const {
 }
 
 std::string FixedFunctionBackend::description() const {
+  if (impl_ && driver_.empty())
+    return std::string("legacy GL lighting (glLight/glMaterial) on the library's own renderer through EGL surfaceless, "
+                       "compatibility profile, ") +
+           (rgba8_ ? "RGBA8 FBO read back as GL_UNSIGNED_BYTE" : "RGBA32F FBO") + ", from " + impl_->describe();
   if (impl_) {
     FixedFunctionBackend system(platform_, driver_, device_, rgba8_);
     return system.description() + ", from " + impl_->describe();

@@ -14,6 +14,7 @@
 #include "gl/gles1_calls.hpp"
 #include "gl/gles1_context.hpp"
 #include "gl/gles1_fixed.hpp"
+#include "gl/implementations.hpp"
 
 namespace glp {
 namespace {
@@ -95,13 +96,25 @@ void pointAt(const gl::Gles1Api& g, const Arrays& a, bool fixed) {
 
 Gles1Backend::Gles1Backend(std::string driver, bool fixed) : driver_(std::move(driver)), fixed_(fixed) {}
 
-std::string Gles1Backend::id() const { return std::string(fixed_ ? "ff-gles1-fixed-" : "ff-gles1-") + driver_; }
+std::string Gles1Backend::id() const {
+  return std::string(fixed_ ? "ff-gles1-fixed" : "ff-gles1") + (driver_.empty() ? "" : "-" + driver_) +
+         (impl_ ? "@" + impl_->name : "");
+}
+
+gl::IsolateOptions Gles1Backend::isolation(double timeout_s) const {
+  gl::IsolateOptions o = isolateOptions(id(), driver_, timeout_s);
+  if (impl_)
+    for (auto& kv : impl_->childEnvironment()) o.env.push_back(std::move(kv));
+  return o;
+}
 
 std::string Gles1Backend::description() const {
-  return "OpenGL ES 1.1 lighting on Mesa " + driver_ + " through EGL surfaceless, " +
+  return "OpenGL ES 1.1 lighting on " + (driver_.empty() ? "the library's own renderer" : "Mesa " + driver_) +
+         " through EGL surfaceless, " +
          (fixed_ ? "16.16 fixed-point entry points (glLightxv, glMaterialxv, GL_FIXED arrays)"
                  : "float entry points (glLightfv, glMaterialfv, GL_FLOAT arrays)") +
-         ", RGBA8 OES framebuffer object read back as GL_UNSIGNED_BYTE";
+         ", RGBA8 OES framebuffer object read back as GL_UNSIGNED_BYTE" +
+         (impl_ ? ", from " + impl_->describe() : "");
 }
 
 std::optional<std::string> Gles1Backend::notApplicable(const Scene& scene) const {
@@ -137,7 +150,7 @@ std::optional<std::string> Gles1Backend::unavailableReason() {
 #else
   const std::string driver = driver_;
   try {
-    gl::runIsolated(isolateOptions(id(), driver_, 60), 0, [&](gl::ChildOutput& out) {
+    gl::runIsolated(isolation(60), 0, [&](gl::ChildOutput& out) {
       auto ctx = makeContext(driver, 4, 4);
       out.renderer = ctx->renderer();
     });
@@ -223,7 +236,7 @@ RenderOutput Gles1Backend::render(const Scene& scene, const SampleSet& samples, 
         [&](int r) { checkGl(g, "timed frame " + std::to_string(r)); });
   };
   gl::IsolatedResult r = gl::runEvaluatorBody(
-      isolateOptions(id(), driver_, timeout_s_), passes.size() * samples.size() * 4, body, scene, samples, passes,
+      isolation(timeout_s_), passes.size() * samples.size() * 4, body, scene, samples, passes,
       [this](const Scene& s, const SampleSet& ss, const std::vector<Pass>& ps) { return render(s, ss, ps); });
   return gl::sampleOutputFrom(r, passes.size(), samples.size());
 #endif

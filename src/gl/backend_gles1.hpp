@@ -21,13 +21,19 @@
 #include "core/backend.hpp"
 
 namespace glp {
+namespace gl {
+struct Implementation;
+struct IsolateOptions;
+}  // namespace gl
 
 class Gles1Backend : public Backend {
  public:
-  /// `driver`: the Gallium driver, "llvmpipe" or "softpipe"; `fixed`: the 16.16 entry points.
+  /// `driver`: the Gallium driver, "llvmpipe" or "softpipe", or "" for whatever renderer the
+  /// library gives (an implementation's, gl/implementations.hpp); `fixed`: the 16.16 entry points.
   Gles1Backend(std::string driver, bool fixed);
 
-  /// "ff-gles1-llvmpipe", "ff-gles1-softpipe", "ff-gles1-fixed-llvmpipe", "ff-gles1-fixed-softpipe".
+  /// "ff-gles1-llvmpipe", "ff-gles1-softpipe", "ff-gles1-fixed-llvmpipe", "ff-gles1-fixed-softpipe";
+  /// without a driver "ff-gles1", "ff-gles1-fixed"; with an implementation "…@NAME".
   std::string id() const override;
   std::string description() const override;
   EvaluatorKind kind() const override { return EvaluatorKind::FixedFunction; }
@@ -46,10 +52,17 @@ class Gles1Backend : public Backend {
   RenderOutput render(const Scene& scene, const SampleSet& samples, const std::vector<Pass>& passes) override;
   /// No mesh mode (its target is a float framebuffer): BackendUnavailable.
   void setTimeout(double seconds) override { timeout_s_ = seconds; }
+  /// Renders with another GL implementation (gl/implementations.hpp, KIND egl-gles1): its
+  /// libEGL and libGLESv1_CM are opened in the rendering child; the id gets "@<name>".
+  void setImplementation(std::shared_ptr<const gl::Implementation> impl) { impl_ = std::move(impl); }
 
  private:
+  /// The child's options: driver environment, then the implementation's.
+  gl::IsolateOptions isolation(double timeout_s) const;
+
   std::string driver_;
   bool fixed_ = false;
+  std::shared_ptr<const gl::Implementation> impl_;  // null: the system's
   double timeout_s_ = 300;
   std::optional<std::optional<std::string>> unavailable_;
 };

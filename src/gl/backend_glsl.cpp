@@ -57,8 +57,9 @@ GlslBackend::GlslBackend(const GlslOptions& options, std::string driver)
     : options_(options), driver_(std::move(driver)) {}
 
 std::string GlslBackend::id() const {
-  std::string id = std::string(options_.stage == GlslOptions::Stage::PerVertex ? "glsl-vertex-" : "glsl-fragment-") +
-                   (options_.robust ? "robust-" : "") + (options_.uber ? "uber-" : "") + driver_;
+  std::string id = std::string(options_.stage == GlslOptions::Stage::PerVertex ? "glsl-vertex" : "glsl-fragment") +
+                   (options_.robust ? "-robust" : "") + (options_.uber ? "-uber" : "") +
+                   (driver_.empty() ? "" : "-" + driver_);
   if (options_.bug != GlslBug::None) id += "+bug-" + glslBugName(options_.bug);
   if (impl_) id += "@" + impl_->name;
   return id;
@@ -67,7 +68,8 @@ std::string GlslBackend::id() const {
 std::string GlslBackend::description() const {
   std::string d = std::string("the project's GLSL lighting, ") +
                   (options_.stage == GlslOptions::Stage::PerVertex ? "per vertex" : "per fragment") +
-                  ", on Mesa " + driver_ + " through EGL surfaceless, core 3.3, RGBA32F FBO";
+                  ", on " + (driver_.empty() ? "the library's own renderer" : "Mesa " + driver_) +
+                  " through EGL surfaceless, core 3.3, RGBA32F FBO";
   if (options_.robust) d += " (robust variant: scaled norms, guarded normalize and pow)";
   if (options_.uber) d += " (uber-shader variant: one program, every feature behind a uniform)";
   if (options_.bug != GlslBug::None) d += " (planted bug: " + glslBugName(options_.bug) + ")";

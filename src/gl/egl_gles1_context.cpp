@@ -5,9 +5,11 @@
 #include <EGL/eglext.h>
 #include <dlfcn.h>
 
+#include <cstdlib>
 #include <cstring>
 
 #include "core/errors.hpp"
+#include "gl/egl_dispatch.hpp"  // every egl* call below: the process's EGL library
 
 namespace glp::gl {
 
@@ -43,10 +45,19 @@ bool hasExtension(const char* list, const char* name) {
 
 void* eglProc(const char* name) { return reinterpret_cast<void*>(eglGetProcAddress(name)); }
 
-/// libGLESv1_CM.so.1, opened on first need with RTLD_LOCAL (its gl* names stay out of the
-/// process's global scope), for an EGL whose eglGetProcAddress gives no core functions.
+/// The GLES 1.1 library, opened on first need with RTLD_LOCAL (its gl* names stay out of the
+/// process's global scope), for what the EGL's eglGetProcAddress does not give: the one
+/// $GLP_GLES1_LIBRARY names; else, with the system's EGL, libGLESv1_CM.so.1; with an
+/// implementation's libEGL ($GLP_EGL_LIBRARY) and no $GLP_GLES1_LIBRARY, none (never the
+/// system's, which would mix two implementations in one context).
 void* libraryProc(const char* name) {
-  static void* lib = dlopen("libGLESv1_CM.so.1", RTLD_NOW | RTLD_LOCAL);
+  static void* lib = [] {
+    const char* gles1 = std::getenv("GLP_GLES1_LIBRARY");
+    const char* egl = std::getenv("GLP_EGL_LIBRARY");
+    if (gles1 && *gles1) return dlopen(gles1, RTLD_NOW | RTLD_LOCAL);
+    if (egl && *egl) return static_cast<void*>(nullptr);
+    return dlopen("libGLESv1_CM.so.1", RTLD_NOW | RTLD_LOCAL);
+  }();
   return lib ? dlsym(lib, name) : nullptr;
 }
 

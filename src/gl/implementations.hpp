@@ -1,16 +1,20 @@
 // Another OpenGL implementation, given by path beside the system's, checked in the same
 // run: `--implementation NAME=KIND:PATH` (docs/implementations.md).
 //
-// KIND osmesa: a libOSMesa; egl: a libEGL; egl-vendor: a glvnd EGL vendor JSON file. The
+// KIND osmesa: a libOSMesa; egl: a libEGL; egl-vendor: a glvnd EGL vendor JSON file;
+// egl-gles1: a libEGL for OpenGL ES 1.1, with the libGLESv1_CM beside it. The
 // implementation adds the evaluators of its kind with the id suffix "@NAME"
-// ("ff-osmesa-llvmpipe@mesa-branch", "glsl-vertex-softpipe@other").
+// ("ff-osmesa-llvmpipe@mesa-branch", "glsl-vertex-softpipe@other", "ff-gles1-fixed@angle"):
+// those pinned to one of Mesa's software drivers, and those without a driver in their id
+// ("ff-egl@nv", "glsl-vertex@nv", "ff-gles1@angle"), which render on whatever renderer the
+// library gives (a GPU vendor's included).
 //
 // The library is never opened in this process: the evaluator's rendering child (a
 // per-render child or a persistent worker, common_isolate.hpp / common_worker.hpp) gets
 // the environment of childEnvironment() and opens it there, and so does the child that
 // probes whether the evaluator can run. OSMesa reads GLP_OSMESA_LIBRARY (osmesa_context.cpp),
 // the EGL entry points read GLP_EGL_LIBRARY (egl_dispatch.hpp), glvnd reads
-// __EGL_VENDOR_LIBRARY_FILENAMES. Every GL entry point then comes from that library's
+// __EGL_VENDOR_LIBRARY_FILENAMES, the GLES 1.1 context GLP_GLES1_LIBRARY (gles1_context.hpp). Every GL entry point then comes from that library's
 // OSMesaGetProcAddress or eglGetProcAddress (gl_api.hpp).
 #pragma once
 #include <memory>
@@ -22,17 +26,22 @@
 namespace glp::gl {
 
 struct Implementation {
-  enum class Kind { Osmesa, Egl, EglVendor };
+  enum class Kind { Osmesa, Egl, EglVendor, EglGles1 };
   std::string name;  // [a-z0-9_-]+: the evaluators' id suffix "@name"
   Kind kind = Kind::Osmesa;
   std::string path;  // as given
-  /// "osmesa", "egl", "egl-vendor".
+  /// "osmesa", "egl", "egl-vendor", "egl-gles1".
   std::string kindName() const;
   /// What its rendering child gets, set after the evaluator's own environment:
-  /// GLP_OSMESA_LIBRARY=path, GLP_EGL_LIBRARY=path or __EGL_VENDOR_LIBRARY_FILENAMES=path.
+  /// GLP_OSMESA_LIBRARY=path, GLP_EGL_LIBRARY=path or __EGL_VENDOR_LIBRARY_FILENAMES=path;
+  /// egl-gles1: GLP_EGL_LIBRARY=path and GLP_GLES1_LIBRARY=gles1Library() ("" unsets it).
   std::vector<std::pair<std::string, std::string>> childEnvironment() const;
   /// For descriptions: "libOSMesa /path (implementation NAME)", ...
   std::string describe() const;
+  /// egl-gles1: the GLES 1.1 library beside the libEGL, the first of libGLESv1_CM.so.1 and
+  /// libGLESv1_CM.so in the directory of `path` (then in that of its real path) that
+  /// exists; "" when there is none (then only the libEGL's eglGetProcAddress is asked).
+  std::string gles1Library() const;
 };
 
 /// One --implementation argument, NAME=KIND:PATH. Throws InputError("--implementation",
@@ -58,11 +67,23 @@ class ImplementationEvaluators {
   /// True for an item of the grammar that names an implementation's evaluator.
   static bool names(const std::string& item);
   /// The evaluators `item` matches (each once over the calls), and marks their
-  /// implementations as named. Throws InputError("--backends", item, ...) when it
-  /// matches none, naming the implementations and their ids.
+  /// implementations as named. An id matches any evaluator of the implementation; a glob
+  /// (an item holding '*', '?' or '[') only those of its renderer (rendererIsMesaSoftware).
+  /// Throws InputError("--backends", item, ...) when it matches none, naming the
+  /// implementations and their ids.
   std::vector<std::unique_ptr<Backend>> take(const std::string& item);
-  /// The float evaluators of each implementation that no take() named.
+  /// The float evaluators of its renderer (rendererIsMesaSoftware) of each implementation
+  /// that no take() named.
   std::vector<std::unique_ptr<Backend>> unnamed();
+  /// Whether implementation `i` renders with one of Mesa's software drivers: a child asks
+  /// its library for a context with GALLIUM_DRIVER=llvmpipe (once, cached) and reads
+  /// GL_RENDERER. True when that names llvmpipe or softpipe, or when no context can be made
+  /// (its driver-pinned evaluators then say why, as skips); false for any other renderer (a
+  /// GPU vendor's): its evaluators are then the driver-free ones. osmesa: always true. The
+  /// answer is kept for the process, by kind and path.
+  bool rendererIsMesaSoftware(size_t i);
+  /// The 8-bit read-back evaluators of each implementation's renderer (for listings).
+  std::vector<std::unique_ptr<Backend>> rgba8Backends();
   /// Every id of every implementation (the 8-bit ones with `rgba8`).
   std::vector<std::string> ids(bool rgba8) const;
 
@@ -72,11 +93,20 @@ class ImplementationEvaluators {
   std::vector<std::string> taken_;  // ids already handed out
 };
 
-/// The evaluators of one implementation: osmesa: ff-osmesa-{llvmpipe,softpipe}@NAME;
-/// egl, egl-vendor: ff-egl-{llvmpipe,softpipe}@NAME and glsl-{vertex,fragment}-{llvmpipe,
-/// softpipe}@NAME; with `rgba8` instead the 8-bit fixed-function ones (…-rgba8@NAME).
-/// Empty where this build lacks the platform (OSMesa or EGL).
-std::vector<std::unique_ptr<Backend>> implementationBackends(const Implementation& impl, bool rgba8);
+/// Which evaluators of an implementation: those pinned to Mesa's llvmpipe or softpipe, those
+/// that take the library's own renderer (no driver in the id), or both.
+enum class RendererSet { MesaSoftware, Own, Both };
+
+/// The evaluators of one implementation. Pinned to a Mesa driver: osmesa:
+/// ff-osmesa-{llvmpipe,softpipe}@NAME; egl, egl-vendor: ff-egl-{llvmpipe,softpipe}@NAME and
+/// glsl-{vertex,fragment}-{llvmpipe,softpipe}@NAME; egl-gles1: ff-gles1-{llvmpipe,softpipe}@NAME
+/// and ff-gles1-fixed-{llvmpipe,softpipe}@NAME. On the library's own renderer: egl,
+/// egl-vendor: ff-egl@NAME, glsl-vertex@NAME, glsl-fragment@NAME; egl-gles1: ff-gles1@NAME,
+/// ff-gles1-fixed@NAME; osmesa: none. With `rgba8` instead the 8-bit desktop fixed-function
+/// ones (…-rgba8@NAME, ff-egl-rgba8@NAME; none for egl-gles1, 8-bit already). Empty where
+/// this build lacks the platform (OSMesa or EGL).
+std::vector<std::unique_ptr<Backend>> implementationBackends(const Implementation& impl, bool rgba8,
+                                                             RendererSet set = RendererSet::Both);
 
 /// Whether preloadOsmesa (common_context.hpp) opens the system libOSMesa in this
 /// process; on by default, off once evaluators of an implementation exist.

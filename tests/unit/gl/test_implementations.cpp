@@ -1,10 +1,12 @@
 // --implementation NAME=KIND:PATH: another libOSMesa / libEGL / glvnd vendor file, given by
-// path, checked beside the system's (gl/implementations.hpp, docs/implementations.md).
+// path, checked beside the system's (gl/implementations.hpp, docs/implementations.md), and
+// a libEGL for OpenGL ES 1.1 with the libGLESv1_CM beside it.
 // Mesa's own libraries loaded again by explicit path must render bit for bit what the
 // system evaluators render; a file that is no such library, or lacks an entry point, is a
 // skip with dlopen's error or the symbol's name.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -96,6 +98,18 @@ TEST_F(Implementations, ArgumentIsNameKindPath) {
   EXPECT_EQ(gl::parseImplementation("v=egl:" + file).childEnvironment()[0].first, "GLP_EGL_LIBRARY");
   EXPECT_EQ(gl::parseImplementation("v=egl-vendor:" + file).childEnvironment()[0].first,
             "__EGL_VENDOR_LIBRARY_FILENAMES");
+  // egl-gles1: the libEGL, and the GLES 1.1 library beside it ("" unsets: none there).
+  std::vector<std::pair<std::string, std::string>> gles1 = gl::parseImplementation("g=egl-gles1:" + file).childEnvironment();
+  ASSERT_EQ(gles1.size(), 2u);
+  EXPECT_EQ(gles1[0], (std::pair<std::string, std::string>{"GLP_EGL_LIBRARY", file}));
+  EXPECT_EQ(gles1[1], (std::pair<std::string, std::string>{"GLP_GLES1_LIBRARY", ""}));
+  const fs::path beside = dir_ / "libGLESv1_CM.so";
+  std::ofstream(beside) << "x";
+  EXPECT_EQ(gl::parseImplementation("g=egl-gles1:" + file).gles1Library(), beside.string());
+  const fs::path versioned = dir_ / "libGLESv1_CM.so.1";
+  std::ofstream(versioned) << "x";
+  EXPECT_EQ(gl::parseImplementation("g=egl-gles1:" + file).childEnvironment()[1].second, versioned.string())
+      << "the soname first";
   // The path may hold ':' and '=' itself: only the first of each separates.
   const fs::path odd = dir_ / "a=b:c.so";
   std::ofstream(odd) << "x";
@@ -111,6 +125,7 @@ TEST_F(Implementations, BadArgumentsAreInputErrorsNamingTheOptionAndTheReason) {
       {"a.b=osmesa:" + file, "holds '.'"},
       {"a=" + file, "no ':'"},
       {"a=glx:" + file, "unknown KIND \"glx\""},
+      {"a=egl-gles2:" + file, "known: osmesa, egl, egl-vendor, egl-gles1"},
       {"a=osmesa:", "PATH after \"osmesa:\" is empty"},
   };
   for (const auto& [arg, reason] : bad) {
@@ -192,14 +207,44 @@ TEST_F(Implementations, SelectionAddsTheirEvaluatorsAsNamedOnes) {
   EXPECT_THROW(selectEvaluators("ff-osmesa-llvmpipe@x"), InputError) << "no --implementation given";
 }
 
+// egl-gles1 adds the four GLES 1.1 evaluators; every EGL kind also has the ones that take
+// the library's own renderer (no driver in the id), taken by their id. A library that
+// makes no context (this file) counts as Mesa's: its unnamed evaluators and globs are the
+// driver-pinned ones, which then report why they cannot run.
+TEST_F(Implementations, EglGles1AndTheDriverFreeEvaluatorsAreSelected) {
+  const std::string file = junkFile();
+  const std::vector<std::string> impl = {"g=egl-gles1:" + file, "v=egl:" + file};
+  EXPECT_EQ(ids(selectEvaluators("reference-float", {}, "all", impl)),
+            (std::vector<std::string>{"reference-float", "ff-gles1-llvmpipe@g", "ff-gles1-softpipe@g",
+                                      "ff-gles1-fixed-llvmpipe@g", "ff-gles1-fixed-softpipe@g", "ff-egl-llvmpipe@v",
+                                      "ff-egl-softpipe@v", "glsl-vertex-llvmpipe@v", "glsl-fragment-llvmpipe@v",
+                                      "glsl-vertex-softpipe@v", "glsl-fragment-softpipe@v"}));
+  EXPECT_EQ(ids(selectEvaluators("ff-gles1-fixed@g,ff-egl@v,glsl-vertex@v,glsl-fragment@v,ff-egl-rgba8@v,ff-gles1@g",
+                                 {}, "all", impl)),
+            (std::vector<std::string>{"ff-gles1-fixed@g", "ff-egl@v", "glsl-vertex@v", "glsl-fragment@v",
+                                      "ff-egl-rgba8@v", "ff-gles1@g"}));
+  EXPECT_EQ(ids(selectEvaluators("*-fixed*@g", {}, "all", impl)),
+            (std::vector<std::string>{"ff-gles1-fixed-llvmpipe@g", "ff-gles1-fixed-softpipe@g", "ff-egl-llvmpipe@v",
+                                      "ff-egl-softpipe@v", "glsl-vertex-llvmpipe@v", "glsl-fragment-llvmpipe@v",
+                                      "glsl-vertex-softpipe@v", "glsl-fragment-softpipe@v"}));
+  // No 8-bit variants of the GLES 1.1 ones (8-bit already), and OSMesa has no driver-free one.
+  EXPECT_THROW(selectEvaluators("ff-gles1-llvmpipe-rgba8@g", {}, "all", impl), InputError);
+  EXPECT_THROW(selectEvaluators("ff-osmesa@x", {}, "all", {"x=osmesa:" + file}), InputError);
+  gl::ImplementationEvaluators junk(impl);
+  EXPECT_TRUE(junk.rendererIsMesaSoftware(0));
+  EXPECT_TRUE(junk.rendererIsMesaSoftware(1));
+  for (auto& b : selectEvaluators("ff-egl@v,glsl-fragment@v,ff-gles1@g", {}, "all", impl).backends)
+    EXPECT_NE(b->description().find("the library's own renderer"), std::string::npos) << b->description();
+}
+
 // ---- loading, probed in a child -----------------------------------------------------------
 
 TEST_F(Implementations, AFileThatIsNoLibraryIsUnavailableWithDlopensError) {
   const std::string file = junkFile();
-  EvaluatorSelection sel =
-      selectEvaluators("ff-osmesa-llvmpipe@o,ff-egl-llvmpipe@e,glsl-vertex-llvmpipe@e", {}, "all",
-                       {"o=osmesa:" + file, "e=egl:" + file});
-  ASSERT_EQ(sel.backends.size(), 3u);
+  EvaluatorSelection sel = selectEvaluators(
+      "ff-osmesa-llvmpipe@o,ff-egl-llvmpipe@e,glsl-vertex-llvmpipe@e,ff-egl@e,ff-gles1-fixed-llvmpipe@g,ff-gles1@g", {},
+      "all", {"o=osmesa:" + file, "e=egl:" + file, "g=egl-gles1:" + file});
+  ASSERT_EQ(sel.backends.size(), 6u);
   for (auto& b : sel.backends) {
     const std::optional<std::string> why = b->unavailableReason();
     ASSERT_TRUE(why.has_value()) << b->id() << " loaded a file that is no library";
@@ -211,10 +256,12 @@ TEST_F(Implementations, AFileThatIsNoLibraryIsUnavailableWithDlopensError) {
 }
 
 TEST_F(Implementations, ALibraryThatLacksAnEntryPointIsUnavailableNamingIt) {
-  EvaluatorSelection sel = selectEvaluators("ff-osmesa-softpipe@p,ff-egl-softpipe@q,glsl-fragment-llvmpipe@q", {}, "all",
-                                            {std::string("p=osmesa:") + GLP_PARTIAL_GL_PATH,
-                                             std::string("q=egl:") + GLP_PARTIAL_GL_PATH});
-  ASSERT_EQ(sel.backends.size(), 3u);
+  EvaluatorSelection sel = selectEvaluators(
+      "ff-osmesa-softpipe@p,ff-egl-softpipe@q,glsl-fragment-llvmpipe@q,glsl-vertex@q,ff-gles1-softpipe@r,ff-gles1-fixed@r",
+      {}, "all",
+      {std::string("p=osmesa:") + GLP_PARTIAL_GL_PATH, std::string("q=egl:") + GLP_PARTIAL_GL_PATH,
+       std::string("r=egl-gles1:") + GLP_PARTIAL_GL_PATH});
+  ASSERT_EQ(sel.backends.size(), 6u);
   for (auto& b : sel.backends) {
     const std::optional<std::string> why = b->unavailableReason();
     ASSERT_TRUE(why.has_value()) << b->id();
@@ -297,6 +344,50 @@ TEST_F(Implementations, SystemLibEGLByPathRendersBitForBitAsTheSystemEvaluators)
                      "again=egl:" + lib);
 }
 
+TEST_F(Implementations, SystemLibEGLAndGLESv1CMByPathRenderTheGles1EvaluatorsBitForBit) {
+  const std::string lib = systemLibrary("libEGL.so.1");
+  if (lib.empty()) GLP_SKIP_WITHOUT_GL("no libEGL.so.1 in the dynamic linker's cache");
+  const gl::Implementation impl = gl::parseImplementation("again=egl-gles1:" + lib);
+  if (impl.gles1Library().empty()) GLP_SKIP_WITHOUT_GL("no libGLESv1_CM beside " << lib);
+  expectAgainMatches({"ff-gles1-llvmpipe", "ff-gles1-softpipe", "ff-gles1-fixed-llvmpipe", "ff-gles1-fixed-softpipe"},
+                     "again=egl-gles1:" + lib);
+}
+
+// The evaluators without a driver in their id render on whatever renderer the library
+// gives; Mesa's libEGL, with no GPU and no GALLIUM_DRIVER, gives llvmpipe, so each must
+// render bit for bit as its llvmpipe counterpart of the system.
+TEST_F(Implementations, TheDriverFreeEvaluatorsOfMesasLibEGLRenderAsItsLlvmpipeOnes) {
+  const std::string lib = systemLibrary("libEGL.so.1");
+  if (lib.empty()) GLP_SKIP_WITHOUT_GL("no libEGL.so.1 in the dynamic linker's cache");
+  if (const char* d = std::getenv("GALLIUM_DRIVER"); d && std::string(d) != "llvmpipe")
+    GTEST_SKIP() << "GALLIUM_DRIVER=" << d << " chooses the library's renderer";
+  EvaluatorSelection sel = selectEvaluators(
+      "ff-egl-llvmpipe,ff-egl@e,glsl-vertex-llvmpipe,glsl-vertex@e,glsl-fragment-llvmpipe,glsl-fragment@e,"
+      "ff-gles1-llvmpipe,ff-gles1@g,ff-gles1-fixed-llvmpipe,ff-gles1-fixed@g",
+      {}, "all", {"e=egl:" + lib, "g=egl-gles1:" + lib});
+  ASSERT_EQ(sel.backends.size(), 10u);
+  for (auto& b : sel.backends)
+    if (auto why = b->unavailableReason()) GLP_SKIP_WITHOUT_GL(b->id() << ": " << *why);
+  for (size_t k = 0; k < sel.backends.size(); k += 2) {
+    Backend& system = *sel.backends[k];
+    Backend& own = *sel.backends[k + 1];
+    ASSERT_EQ(own.id().substr(0, own.id().find('@')) + "-llvmpipe", system.id());
+    EXPECT_GT(expectSameRenders(system, own), size_t(10000)) << own.id();
+    const Scene scene = loadSceneFile(defaultScene())[0];
+    const SampleSet samples =
+        rasterizeSamples(scene.mesh, scene.eyeFromObject, scene.clipFromEye, scene.width, scene.height);
+    EXPECT_NE(own.render(scene, samples, makePasses(scene.state)).renderer.find("llvmpipe"), std::string::npos)
+        << own.id() << " reports the renderer it got";
+  }
+  // Mesa's renderer: the unnamed evaluators and the globs are the driver-pinned ones.
+  gl::ImplementationEvaluators mesa({"e=egl:" + lib, "g=egl-gles1:" + lib});
+  EXPECT_TRUE(mesa.rendererIsMesaSoftware(0));
+  EXPECT_TRUE(mesa.rendererIsMesaSoftware(1));
+  const std::vector<std::string> unnamed = ids(selectEvaluators("reference-float", {}, "all", {"e=egl:" + lib}));
+  EXPECT_TRUE(has(unnamed, "ff-egl-llvmpipe@e"));
+  EXPECT_FALSE(has(unnamed, "ff-egl@e"));
+}
+
 TEST_F(Implementations, MesasGlvndVendorFileRendersBitForBitAsTheSystemEvaluators) {
   const std::string vendor = "/usr/share/glvnd/egl_vendor.d/50_mesa.json";
   if (!fs::exists(vendor)) GLP_SKIP_WITHOUT_GL("no " << vendor);
@@ -349,6 +440,12 @@ TEST_F(Implementations, CommandLineExitCodes) {
   r = glparity("run " + scene + " --backends reference-float --implementation 'b=egl:" + junk + "'");
   EXPECT_EQ(r.code, 3) << r.out;
   EXPECT_NE(r.out.find("glsl-fragment-softpipe@b"), std::string::npos) << r.out;
+  r = glparity("run " + scene + " --backends ff-gles1-fixed@b --implementation 'b=egl-gles1:" + junk + "'");
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("requested evaluator ff-gles1-fixed@b is unavailable"), std::string::npos) << r.out;
+  r = glparity("backends --implementation 'g=egl-gles1:" + junk + "'");
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("ff-gles1-fixed-softpipe@g"), std::string::npos) << r.out;
   r = glparity("backends --implementation 'b=osmesa:" + std::string(GLP_PARTIAL_GL_PATH) + "'");
   EXPECT_EQ(r.code, 3) << r.out;
   EXPECT_NE(r.out.find("OSMesaCreateContextAttribs"), std::string::npos) << r.out;
