@@ -105,18 +105,8 @@ std::shared_ptr<gl::GlContext> makeContext(FixedFunctionBackend::Platform p, con
 
 gl::IsolateOptions isolateOptions(const std::string& id, const std::string& driver, double timeout_s,
                                   bool egl, bool device = false) {
-  gl::IsolateOptions o;
-  o.backend = id;
-  o.timeout_s = timeout_s;
   // On an EGL device the device's own driver runs (a GPU vendor's library included).
-  if (device) return o;
-  o.env = {{"GALLIUM_DRIVER", driver}, {"LIBGL_ALWAYS_SOFTWARE", "1"}};
-  // glvnd would otherwise let a GPU vendor (e.g. NVIDIA's) claim the surfaceless
-  // platform first; the software drivers live in Mesa's vendor library.
-  const char* mesa_vendor = "/usr/share/glvnd/egl_vendor.d/50_mesa.json";
-  if (egl && !std::getenv("__EGL_VENDOR_LIBRARY_FILENAMES") && access(mesa_vendor, R_OK) == 0)
-    o.env.emplace_back("__EGL_VENDOR_LIBRARY_FILENAMES", mesa_vendor);
-  return o;
+  return gl::driverIsolateOptions(id, device ? "" : driver, timeout_s, egl);
 }
 
 }  // namespace
@@ -126,8 +116,8 @@ FixedFunctionBackend::FixedFunctionBackend(Platform platform, std::string driver
 
 std::string FixedFunctionBackend::id() const {
   if (!device_.empty()) return "ff-egl-device:" + device_;
-  return std::string(platform_ == Platform::Osmesa ? "ff-osmesa-" : "ff-egl-") + driver_ + (rgba8_ ? "-rgba8" : "") +
-         (impl_ ? "@" + impl_->name : "");
+  return std::string(platform_ == Platform::Osmesa ? "ff-osmesa" : "ff-egl") + (driver_.empty() ? "" : "-" + driver_) +
+         (rgba8_ ? "-rgba8" : "") + (impl_ ? "@" + impl_->name : "");
 }
 
 gl::IsolateOptions FixedFunctionBackend::isolation(double timeout_s) const {
@@ -138,6 +128,10 @@ gl::IsolateOptions FixedFunctionBackend::isolation(double timeout_s) const {
 }
 
 std::string FixedFunctionBackend::description() const {
+  if (impl_ && driver_.empty())
+    return std::string("legacy GL lighting (glLight/glMaterial) on the library's own renderer through EGL surfaceless, "
+                       "compatibility profile, ") +
+           (rgba8_ ? "RGBA8 FBO read back as GL_UNSIGNED_BYTE" : "RGBA32F FBO") + ", from " + impl_->describe();
   if (impl_) {
     FixedFunctionBackend system(platform_, driver_, device_, rgba8_);
     return system.description() + ", from " + impl_->describe();

@@ -14,6 +14,7 @@
 #include "gl/gles1_calls.hpp"
 #include "gl/gles1_context.hpp"
 #include "gl/gles1_fixed.hpp"
+#include "gl/implementations.hpp"
 
 namespace glp {
 namespace {
@@ -33,15 +34,7 @@ void checkGl(const gl::Gles1Api& g, const std::string& where) {
 }
 
 gl::IsolateOptions isolateOptions(const std::string& id, const std::string& driver, double timeout_s) {
-  gl::IsolateOptions o;
-  o.backend = id;
-  o.timeout_s = timeout_s;
-  o.env = {{"GALLIUM_DRIVER", driver}, {"LIBGL_ALWAYS_SOFTWARE", "1"}};
-  // As for the desktop EGL evaluators (backend_fixed.cpp): Mesa's vendor library first.
-  const char* mesa_vendor = "/usr/share/glvnd/egl_vendor.d/50_mesa.json";
-  if (!std::getenv("__EGL_VENDOR_LIBRARY_FILENAMES") && access(mesa_vendor, R_OK) == 0)
-    o.env.emplace_back("__EGL_VENDOR_LIBRARY_FILENAMES", mesa_vendor);
-  return o;
+  return gl::driverIsolateOptions(id, driver, timeout_s, true);
 }
 
 #ifdef GLP_HAVE_EGL
@@ -112,13 +105,25 @@ void pointAt(const gl::Gles1Api& g, const Arrays& a, bool fixed) {
 
 Gles1Backend::Gles1Backend(std::string driver, bool fixed) : driver_(std::move(driver)), fixed_(fixed) {}
 
-std::string Gles1Backend::id() const { return std::string(fixed_ ? "ff-gles1-fixed-" : "ff-gles1-") + driver_; }
+std::string Gles1Backend::id() const {
+  return std::string(fixed_ ? "ff-gles1-fixed" : "ff-gles1") + (driver_.empty() ? "" : "-" + driver_) +
+         (impl_ ? "@" + impl_->name : "");
+}
+
+gl::IsolateOptions Gles1Backend::isolation(double timeout_s) const {
+  gl::IsolateOptions o = isolateOptions(id(), driver_, timeout_s);
+  if (impl_)
+    for (auto& kv : impl_->childEnvironment()) o.env.push_back(std::move(kv));
+  return o;
+}
 
 std::string Gles1Backend::description() const {
-  return "OpenGL ES 1.1 lighting on Mesa " + driver_ + " through EGL surfaceless, " +
+  return "OpenGL ES 1.1 lighting on " + (driver_.empty() ? "the library's own renderer" : "Mesa " + driver_) +
+         " through EGL surfaceless, " +
          (fixed_ ? "16.16 fixed-point entry points (glLightxv, glMaterialxv, GL_FIXED arrays)"
                  : "float entry points (glLightfv, glMaterialfv, GL_FLOAT arrays)") +
-         ", RGBA8 OES framebuffer object read back as GL_UNSIGNED_BYTE";
+         ", RGBA8 OES framebuffer object read back as GL_UNSIGNED_BYTE" +
+         (impl_ ? ", from " + impl_->describe() : "");
 }
 
 std::optional<std::string> Gles1Backend::notApplicable(const Scene& scene) const {
@@ -159,7 +164,7 @@ std::optional<std::string> Gles1Backend::unavailableReason() {
 #else
   const std::string driver = driver_;
   try {
-    gl::runIsolated(isolateOptions(id(), driver_, 60), 0, [&](gl::ChildOutput& out) {
+    gl::runIsolated(isolation(60), 0, [&](gl::ChildOutput& out) {
       auto ctx = makeContext(driver, 4, 4);
       out.renderer = ctx->renderer();
     });
@@ -246,7 +251,7 @@ RenderOutput Gles1Backend::render(const Scene& scene, const SampleSet& samples, 
         [&](int r) { checkGl(g, "timed frame " + std::to_string(r)); });
   };
   gl::IsolatedResult r = gl::runEvaluatorBody(
-      isolateOptions(id(), driver_, timeout_s_), passes.size() * samples.size() * 4, body, scene, samples, passes,
+      isolation(timeout_s_), passes.size() * samples.size() * 4, body, scene, samples, passes,
       [this](const Scene& s, const SampleSet& ss, const std::vector<Pass>& ps) { return render(s, ss, ps); });
   return gl::sampleOutputFrom(r, passes.size(), samples.size());
 #endif

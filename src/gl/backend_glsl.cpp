@@ -57,8 +57,9 @@ GlslBackend::GlslBackend(const GlslOptions& options, std::string driver)
     : options_(options), driver_(std::move(driver)) {}
 
 std::string GlslBackend::id() const {
-  std::string id = std::string(options_.stage == GlslOptions::Stage::PerVertex ? "glsl-vertex-" : "glsl-fragment-") +
-                   (options_.robust ? "robust-" : "") + (options_.uber ? "uber-" : "") + driver_;
+  std::string id = std::string(options_.stage == GlslOptions::Stage::PerVertex ? "glsl-vertex" : "glsl-fragment") +
+                   (options_.robust ? "-robust" : "") + (options_.uber ? "-uber" : "") +
+                   (driver_.empty() ? "" : "-" + driver_);
   if (options_.bug != GlslBug::None) id += "+bug-" + glslBugName(options_.bug);
   if (impl_) id += "@" + impl_->name;
   return id;
@@ -67,7 +68,8 @@ std::string GlslBackend::id() const {
 std::string GlslBackend::description() const {
   std::string d = std::string("the project's GLSL lighting, ") +
                   (options_.stage == GlslOptions::Stage::PerVertex ? "per vertex" : "per fragment") +
-                  ", on Mesa " + driver_ + " through EGL surfaceless, core 3.3, RGBA32F FBO";
+                  ", on " + (driver_.empty() ? "the library's own renderer" : "Mesa " + driver_) +
+                  " through EGL surfaceless, core 3.3, RGBA32F FBO";
   if (options_.robust) d += " (robust variant: scaled norms, guarded normalize and pow)";
   if (options_.uber) d += " (uber-shader variant: one program, every feature behind a uniform)";
   if (options_.bug != GlslBug::None) d += " (planted bug: " + glslBugName(options_.bug) + ")";
@@ -128,16 +130,7 @@ std::shared_ptr<gl::GlContext> makeContext(const std::string& driver, int w, int
 }
 
 gl::IsolateOptions isolateOptions(const std::string& id, const std::string& driver, double timeout_s) {
-  gl::IsolateOptions o;
-  o.backend = id;
-  o.timeout_s = timeout_s;
-  o.env = {{"GALLIUM_DRIVER", driver}, {"LIBGL_ALWAYS_SOFTWARE", "1"}};
-  // As in backend_fixed.cpp: keep glvnd from handing the surfaceless platform to a GPU
-  // vendor library; the software drivers live in Mesa's.
-  const char* mesa_vendor = "/usr/share/glvnd/egl_vendor.d/50_mesa.json";
-  if (!std::getenv("__EGL_VENDOR_LIBRARY_FILENAMES") && access(mesa_vendor, R_OK) == 0)
-    o.env.emplace_back("__EGL_VENDOR_LIBRARY_FILENAMES", mesa_vendor);
-  return o;
+  return gl::driverIsolateOptions(id, driver, timeout_s, true);
 }
 
 GLuint compileShader(const Api& g, GLenum type, const std::string& src, const std::string& backend,

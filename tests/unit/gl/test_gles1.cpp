@@ -152,14 +152,14 @@ TEST(Gles1NotApplicable, WhatGles11LacksIsNamedWithItsSection) {
   auto lv = reason(R"("light_model": {"local_viewer": true})");
   ASSERT_TRUE(lv);
   EXPECT_NE(lv->find("local viewer"), std::string::npos);
-  EXPECT_NE(lv->find("§2.12.2"), std::string::npos);
+  EXPECT_NE(lv->find("\"Lighting Parameter Specification\""), std::string::npos);
   auto ss = reason(R"("light_model": {"separate_specular": true})");
   ASSERT_TRUE(ss);
   EXPECT_NE(ss->find("GL_SEPARATE_SPECULAR_COLOR"), std::string::npos);
   auto cm = reason(R"("color_material": {"enabled": true, "face": "front", "mode": "ambient_and_diffuse"})");
   ASSERT_TRUE(cm);
   EXPECT_NE(cm->find("glColorMaterial"), std::string::npos);
-  EXPECT_NE(cm->find("§2.12.3"), std::string::npos);
+  EXPECT_NE(cm->find("\"ColorMaterial\""), std::string::npos);
   EXPECT_TRUE(reason(R"("color_material": {"enabled": true, "face": "front_and_back", "mode": "diffuse"})"));
   EXPECT_FALSE(reason(R"("color_material": {"enabled": true, "face": "front_and_back", "mode": "ambient_and_diffuse"})"));
   auto two = reason(R"("light_model": {"two_side": true}, "back_material": {"diffuse": [0.1, 0.2, 0.3]})");
@@ -412,6 +412,32 @@ TEST(Gles1Render, TheFixedEvaluatorDiffersFromTheFloatOneExactlyByTheConversion)
       EXPECT_EQ(quantize(throughFixed(e[c]), 8), k[c] + 1);
     }
   }
+}
+
+// Under strict, the default scene on the fixed-point evaluators: softpipe passes (every
+// non-excluded byte is the nearest one of what GL received), llvmpipe has bytes one step
+// off, and every such failing term is the known deviation llvmpipe-gl-fixed-array-scale
+// (its GL_FIXED arrays read as k / 65535; tests/repro/llvmpipe-gl-fixed-array-scale.c).
+// When Mesa fixes it, llvmpipe passes and this test fails: unpin it here and in
+// docs/deviations.md.
+TEST(Gles1Render, UnderStrictTheFixedLlvmpipeEvaluatorShowsTheNamedGlFixedArrayDeviation) {
+  std::string why;
+  auto llvmpipe = available("ff-gles1-fixed-llvmpipe", why);
+  if (!llvmpipe) GLP_SKIP_WITHOUT_GL(why);
+  auto softpipe = available("ff-gles1-fixed-softpipe", why);
+  if (!softpipe) GLP_SKIP_WITHOUT_GL(why);
+  size_t named = 0;
+  for (const Scene& scene : loadSceneFile(std::string(GLP_SOURCE_DIR) + "/scenes/default.json")) {
+    if (llvmpipe->notApplicable(scene)) continue;
+    const CaseResult cr = checkScene(scene, {llvmpipe.get(), softpipe.get()}, CheckOptions{});
+    for (const TermComparison& r : cr.results) {
+      if (r.status != Outcome::Fail) continue;
+      EXPECT_EQ(r.backend, "ff-gles1-fixed-llvmpipe") << scene.name << " " << r.term.label() << ": " << r.reason;
+      EXPECT_EQ(r.deviation, "llvmpipe-gl-fixed-array-scale") << scene.name << " " << r.term.label() << ": " << r.reason;
+      named += r.deviation == "llvmpipe-gl-fixed-array-scale";
+    }
+  }
+  EXPECT_GT(named, 0u) << "the deviation no longer occurs on the default scene";
 }
 
 }  // namespace
