@@ -108,6 +108,7 @@ struct GeneratedScene {
   std::optional<glm::dvec3> eye, target, up;
   LightSpace light_space = LightSpace::World;
   LightingState state = defaultLightingState();
+  bool sample_at_center = false;           // "sample_at": "center"
 };
 
 /// The value GL receives for `x` (glLightfv and friends take floats), as a double.

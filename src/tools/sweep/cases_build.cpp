@@ -37,6 +37,7 @@ Scene buildScene(const GeneratedScene& g, const std::string& name) {
   s.source_path = name + ".json";
   s.width = s.height = g.image;
   s.mesh = builtMesh(g.mesh, name);
+  s.sample_at_center = g.sample_at_center;
 
   // worldFromObject = T * R * S (no translation here).
   glm::dmat4 worldFromObject(1.0);

@@ -216,7 +216,15 @@ std::vector<Case> randomCases(uint64_t seed, size_t count, int image) {
     char num[32];
     std::snprintf(num, sizeof num, "%0*zu", width, k);
     const std::string name = "random.s" + std::to_string(seed) + "." + num;
-    const GeneratedScene g = randomScene(r, image);
+    GeneratedScene g = randomScene(r, image);
+    // The vertex inputs (docs/vertex-inputs.md) from a stream of their own, so that the
+    // rest of a case stays what the same seed always gave. Signed integer normals are not
+    // drawn: every Mesa evaluator shows mesa-signed-normalized-gl42-rule on them, which
+    // would hide whatever else a case finds (the corpus holds them).
+    Rng inputs(mix.next() ^ 0xA5A5A5A5u);
+    g.state.front_face_cw = inputs.chance(0.3);
+    g.sample_at_center = inputs.chance(0.3);
+    if (inputs.chance(0.2)) g.state.color_type = AttribType::UnsignedByte;
     out.push_back(Case{name, buildScene(g, name), g.mesh, ""});
   }
   return out;
