@@ -17,7 +17,7 @@ struct ExplainArgs {
   std::string backends;
   bool no_evaluators = false;
   bool json = false;
-  std::vector<std::string> user_glsl;
+  std::vector<std::string> user_glsl, user_gles2;
   std::vector<std::string> implementations;
 };
 
@@ -27,7 +27,7 @@ int explainCommand(const ExplainArgs& a) {
   const std::string path = a.scene.empty() ? defaultScenePath() : a.scene;
   std::vector<Scene> scenes = teach::pickVariants(loadScenes({path}), a.variant, path);
   EvaluatorSelection sel;
-  if (!a.no_evaluators) sel = selectEvaluators(a.backends, a.user_glsl, "all", a.implementations);
+  if (!a.no_evaluators) sel = selectEvaluators(a.backends, a.user_glsl, "all", a.implementations, a.user_gles2);
   std::vector<Backend*> backends;
   for (auto& b : sel.backends) backends.push_back(b.get());
   // Refuse a bad pixel before rendering anything.
@@ -69,6 +69,9 @@ GLP_REGISTER_COMMAND("explain", 40, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--user-glsl", a->user_glsl,
                   "Also show your own GLSL lighting shader (FILE or NAME=FILE; repeatable): the evaluator "
                   "user-glsl:NAME; alone, only it (docs/user-glsl.md)");
+  sub->add_option("--user-gles2", a->user_gles2,
+                  "Also show a GLES2-based emulator's GLSL ES 1.00 lighting shader ([NAME=]FILE[,map=MAP.json]; "
+                  "repeatable): the evaluator user-gles2:NAME; alone, only it (docs/user-gles2.md)");
   sub->add_option("--implementation", a->implementations, kImplementationHelp);
   sub->add_flag("--no-evaluators", a->no_evaluators, "The reference only (no GL context is made)");
   sub->add_flag("--json", a->json, "Print JSON instead of text");

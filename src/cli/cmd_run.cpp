@@ -35,7 +35,7 @@ struct RunArgs {
   bool verbose = false;
   std::string color = "auto";
   bool gl_errors = false;
-  std::vector<std::string> user_glsl;
+  std::vector<std::string> user_glsl, user_gles2;
   std::vector<std::string> implementations;
   unsigned jobs = 0;  // 0: one per CPU
   bool no_workers = false;
@@ -50,7 +50,7 @@ int glErrorsCommand(const RunArgs& a) {
     throw InputError("--gl-errors", a.scenes.front(),
                      "--gl-errors sends its own catalogue of refused values and takes no scene file");
   if (a.mode != "samples") throw InputError("--gl-errors", "--mode", "--gl-errors has no mesh mode");
-  EvaluatorSelection sel = selectEvaluators(a.backends, a.user_glsl, "ff-*", a.implementations);
+  EvaluatorSelection sel = selectEvaluators(a.backends, a.user_glsl, "ff-*", a.implementations, a.user_gles2);
   const std::vector<std::pair<std::string, std::string>> missing = requestedUnavailable(sel);
   std::vector<Backend*> backends;
   bool any_ff = false;
@@ -92,9 +92,10 @@ int runCommand(const RunArgs& a) {
   std::vector<std::string> paths = a.scenes;
   if (paths.empty()) paths.push_back(defaultScenePath());
   std::vector<Scene> scenes = loadScenes(paths);
-  EvaluatorSelection sel = doing(a.user_glsl.empty() ? std::string("selecting the evaluators")
-                                                     : std::string("reading the --user-glsl shader(s)"),
-                                 [&] { return selectEvaluators(a.backends, a.user_glsl, "all", a.implementations); });
+  EvaluatorSelection sel = doing(a.user_glsl.empty() && a.user_gles2.empty()
+                                     ? std::string("selecting the evaluators")
+                                     : std::string("reading the user shader(s)"),
+                                 [&] { return selectEvaluators(a.backends, a.user_glsl, "all", a.implementations, a.user_gles2); });
   const std::vector<std::pair<std::string, std::string>> missing = requestedUnavailable(sel);
 
   std::vector<Backend*> backends;
@@ -210,6 +211,9 @@ GLP_REGISTER_COMMAND("run", 10, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--user-glsl", a->user_glsl,
                   "Also check your own GLSL lighting shader (FILE or NAME=FILE; repeatable): the evaluator "
                   "user-glsl:NAME; alone, only it (docs/user-glsl.md)");
+  sub->add_option("--user-gles2", a->user_gles2,
+                  "Also check a GLES2-based emulator's GLSL ES 1.00 lighting shader ([NAME=]FILE[,map=MAP.json]; repeatable): " \
+                  "the evaluator user-gles2:NAME, on an OpenGL ES 2.0 context, 8-bit; alone, only it (docs/user-gles2.md)");
   sub->add_option("--implementation", a->implementations, kImplementationHelp);
   sub->add_option("-j,--jobs", a->jobs, "Evaluators checked side by side (default: one per CPU); the report is the same")
       ->check(CLI::Range(1u, 256u));

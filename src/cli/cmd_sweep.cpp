@@ -28,7 +28,7 @@ namespace glp::cli {
 namespace {
 
 struct SweepArgs {
-  std::vector<std::string> include, exclude, scenes, corpus, user_glsl, implementations;
+  std::vector<std::string> include, exclude, scenes, corpus, user_glsl, user_gles2, implementations;
   std::string case_list, shard, shard_count, backends, out_dir = "glparity-sweep", junit, csv, json, failures, baseline;
   std::string reduce = "each", flakes;
   int retry = 0;
@@ -155,9 +155,10 @@ int sweepCommand(const SweepArgs& a) {
   const bool lp_threads_off = jobs > 1 && !std::getenv("LP_NUM_THREADS");
   if (lp_threads_off) driver_env.emplace_back("LP_NUM_THREADS", "0");
   gl::setDriverEnvironment(driver_env);
-  EvaluatorSelection sel = doing(a.user_glsl.empty() ? std::string("selecting the evaluators")
-                                                     : std::string("reading the --user-glsl shader(s)"),
-                                 [&] { return selectSweepEvaluators(a.backends, a.user_glsl, a.implementations); });
+  EvaluatorSelection sel =
+      doing(a.user_glsl.empty() && a.user_gles2.empty() ? std::string("selecting the evaluators")
+                                                        : std::string("reading the user shader(s)"),
+            [&] { return selectSweepEvaluators(a.backends, a.user_glsl, a.implementations, a.user_gles2); });
   const std::vector<std::pair<std::string, std::string>> missing = requestedUnavailable(sel, a.timeout_s);
   std::vector<Backend*> evaluators;
   for (auto& b : sel.backends) evaluators.push_back(b.get());
@@ -334,8 +335,9 @@ GLP_REGISTER_COMMAND("sweep", 20, [](CLI::App& app) -> std::function<int()> {
                   "The number of shards of a Kubernetes Indexed Job, whose JOB_COMPLETION_INDEX picks the shard "
                   "(default GLP_SHARD_COUNT)");
   sub->add_option("--backends", a->backends,
-                  std::string("Evaluators: ids or globs as for `run`, user-glsl:<name>, ff-egl-device:<name>; default ") +
-                      sweep::kDefaultSweepBackends + " (or only the --user-glsl ones)");
+                  std::string("Evaluators: ids or globs as for `run`, user-glsl:<name>, user-gles2:<name>, "
+                              "ff-egl-device:<name>; default ") +
+                      sweep::kDefaultSweepBackends + " (or only the --user-glsl / --user-gles2 ones)");
   sub->add_flag("--fast-compile", a->fast_compile,
                "Compile Mesa's shaders without LLVM's IR optimization passes (GALLIVM_PERF=nopt in the GL "
                "workers): about twice the states per minute on new states; the renders are bit-identical on "
@@ -343,6 +345,9 @@ GLP_REGISTER_COMMAND("sweep", 20, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--implementation", a->implementations, kImplementationHelp);
   sub->add_option("--user-glsl", a->user_glsl,
                   "A user's GLSL vertex shader ([NAME=]FILE), checked as evaluator user-glsl:<name> (docs/user-glsl.md)");
+  sub->add_option("--user-gles2", a->user_gles2,
+                  "A GLES2-based emulator's GLSL ES 1.00 lighting shader ([NAME=]FILE[,map=MAP.json]), checked as "
+                  "evaluator user-gles2:<name> on an OpenGL ES 2.0 context, 8-bit (docs/user-gles2.md)");
   sub->add_option("--out", a->out_dir, "Directory for reproducers (repro/), images (images/) and failures.txt")
       ->capture_default_str();
   sub->add_option("--junit", a->junit, "Write JUnit XML here (one testcase per case x evaluator)");

@@ -23,7 +23,7 @@ enum class EvaluatorKind {
   Reference,      // the C++ reference in some precision (reference-*)
   FixedFunction,  // GL's legacy lighting (ff-*)
   Glsl,           // the project's GLSL twin of the reference (glsl-*)
-  UserGlsl,       // a user's GLSL vertex shader (user-glsl:*)
+  UserGlsl,       // a user's GLSL vertex shader (user-glsl:*, user-gles2:*)
 };
 
 /// "reference", "fixed-function", "glsl", "user-glsl".

@@ -52,6 +52,10 @@ std::string userGlslDefines(const LightingState& s) {
 }
 
 std::string userGlslSource(const std::string& source, const LightingState& s) {
+  return insertAfterVersionLine(source, userGlslDefines(s));
+}
+
+std::string insertAfterVersionLine(const std::string& source, const std::string& block) {
   // After the #version line (it must stay first), or at the very top.
   size_t line_start = 0;
   int line = 1;
@@ -61,14 +65,14 @@ std::string userGlslSource(const std::string& source, const LightingState& s) {
     const size_t first = text.find_first_not_of(" \t");
     if (first != std::string::npos && text.compare(first, 8, "#version") == 0) {
       const size_t after = end == std::string::npos ? source.size() : end + 1;
-      return source.substr(0, after) + (end == std::string::npos ? "\n" : "") + userGlslDefines(s) + "#line " +
+      return source.substr(0, after) + (end == std::string::npos ? "\n" : "") + block + "#line " +
              std::to_string(line + 1) + "\n" + source.substr(after);
     }
     if (end == std::string::npos) break;
     line_start = end + 1;
     ++line;
   }
-  return userGlslDefines(s) + "#line 1\n" + source;
+  return block + "#line 1\n" + source;
 }
 
 UserGlslBackend::UserGlslBackend(std::string name, std::string path, std::string source, std::string driver)

@@ -75,4 +75,8 @@ std::string userGlslDefines(const LightingState& state);
 /// numbers stay those of the file.
 std::string userGlslSource(const std::string& source, const LightingState& state);
 
+/// `source` with `block` (whole lines) inserted after its #version line, or at the top when
+/// it has none, followed by a #line directive that keeps the file's line numbers.
+std::string insertAfterVersionLine(const std::string& source, const std::string& block);
+
 }  // namespace glp

@@ -45,11 +45,14 @@ std::vector<std::string> plantedBugNames() {
 }
 
 EvaluatorItem parseEvaluatorItem(const std::string& item) {
-  static const std::string kUser = "user-glsl:", kDevice = "ff-egl-device:";
+  static const std::string kUser = "user-glsl:", kUserGles2 = "user-gles2:", kDevice = "ff-egl-device:";
   EvaluatorItem e;
   if (item.compare(0, kUser.size(), kUser) == 0) {
     e.kind = EvaluatorItem::Kind::UserGlsl;
     e.name = item.substr(kUser.size());
+  } else if (item.compare(0, kUserGles2.size(), kUserGles2) == 0) {
+    e.kind = EvaluatorItem::Kind::UserGlsl;
+    e.name = item.substr(kUserGles2.size());
   } else if (item.compare(0, kDevice.size(), kDevice) == 0) {
     e.kind = EvaluatorItem::Kind::EglDevice;
     e.name = item.substr(kDevice.size());

@@ -27,7 +27,7 @@ struct BackendSelection {
 BackendSelection selectBackends(const std::string& spec);
 
 /// One item of a sweep's --backends: an id or glob for selectBackends, a user's GLSL
-/// ("user-glsl:<name>", a --user-glsl file) or the fixed-function evaluator on a named
+/// ("user-glsl:<name>", a --user-glsl file; "user-gles2:<name>", a --user-gles2 one) or the fixed-function evaluator on a named
 /// EGL device ("ff-egl-device:<device>", see `glparity devices`).
 struct EvaluatorItem {
   enum class Kind { Selection, UserGlsl, EglDevice };
@@ -49,7 +49,9 @@ EvaluatorItem parseEvaluatorItem(const std::string& item);
 /// each adds evaluators "<id>@NAME" that render with that library. An item holding '@'
 /// names them ("ff-osmesa-llvmpipe@NAME", "*@NAME"; globs without '@' never match them);
 /// the float evaluators of an implementation that no item names are added after the
-/// others. Either way they count as named by the user.
+/// others. Either way they count as named by the user. `user_gles2` are --user-gles2
+/// arguments, "[NAME=]FILE[,map=MAP]", each the evaluator user-gles2:<name>
+/// (backend_user_gles2.hpp), selected as the --user-glsl ones are.
 struct EvaluatorSelection {
   std::vector<std::unique_ptr<Backend>> backends;
   /// Per backend: named by the user (its absence is exit code 3), or a default.
@@ -57,7 +59,8 @@ struct EvaluatorSelection {
 };
 EvaluatorSelection selectEvaluators(const std::string& spec, const std::vector<std::string>& user_glsl = {},
                                     const std::string& default_spec = "all",
-                                    const std::vector<std::string>& implementations = {});
+                                    const std::vector<std::string>& implementations = {},
+                                    const std::vector<std::string>& user_gles2 = {});
 
 /// The opt-in evaluators, taken by exact id only (never by a glob): the uber-shader and
 /// robust GLSL variants (backend_glsl.hpp).

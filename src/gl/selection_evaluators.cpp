@@ -9,6 +9,7 @@
 
 #include "gl/backend_fixed.hpp"
 #include "gl/backend_user_glsl.hpp"
+#include "gl/backend_user_gles2.hpp"
 #include "gl/implementations.hpp"
 #include "core/errors.hpp"
 #include "core/format.hpp"
@@ -30,7 +31,8 @@ std::vector<std::string> split(const std::string& s) {
 }  // namespace
 
 EvaluatorSelection selectEvaluators(const std::string& spec, const std::vector<std::string>& user_glsl,
-                                    const std::string& default_spec, const std::vector<std::string>& implementations) {
+                                    const std::string& default_spec, const std::vector<std::string>& implementations,
+                                    const std::vector<std::string>& user_gles2) {
   EvaluatorSelection sel;
   gl::ImplementationEvaluators impls(implementations);
   std::map<std::string, std::unique_ptr<Backend>> users;  // by id
@@ -50,6 +52,13 @@ EvaluatorSelection selectEvaluators(const std::string& spec, const std::vector<s
     users.emplace(id, std::move(b));
     user_order.push_back(id);
   }
+  for (const std::string& arg : user_gles2) {
+    std::unique_ptr<Backend> b = makeUserGles2Backend(arg);
+    const std::string id = b->id();
+    if (users.count(id)) throw InputError("--user-gles2", arg, "the name of " + id + " is given twice (use NAME=FILE)");
+    users.emplace(id, std::move(b));
+    user_order.push_back(id);
+  }
   auto push = [&](std::unique_ptr<Backend> b, bool requested) {
     for (const auto& have : sel.backends)
       if (have->id() == b->id()) return;
@@ -66,7 +75,8 @@ EvaluatorSelection selectEvaluators(const std::string& spec, const std::vector<s
     const EvaluatorItem what = parseEvaluatorItem(item);
     if (what.kind == EvaluatorItem::Kind::UserGlsl) {
       auto it = users.find(item);
-      if (it == users.end()) throw InputError("--backends", item, "no --user-glsl file is named \"" + what.name + "\"");
+      if (it == users.end())
+        throw InputError("--backends", item, "no --user-glsl / --user-gles2 file is named \"" + what.name + "\"");
       push(std::move(it->second), true);
       users.erase(it);
       continue;

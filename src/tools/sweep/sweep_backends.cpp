@@ -3,8 +3,9 @@
 namespace glp::sweep {
 
 EvaluatorSelection selectSweepEvaluators(const std::string& spec, const std::vector<std::string>& user_glsl,
-                                         const std::vector<std::string>& implementations) {
-  return selectEvaluators(spec, user_glsl, kDefaultSweepBackends, implementations);
+                                         const std::vector<std::string>& implementations,
+                                         const std::vector<std::string>& user_gles2) {
+  return selectEvaluators(spec, user_glsl, kDefaultSweepBackends, implementations, user_gles2);
 }
 
 }  // namespace glp::sweep

@@ -15,8 +15,10 @@ inline constexpr const char* kDefaultSweepBackends = "ff-osmesa-llvmpipe,ff-osme
 using glp::EvaluatorSelection;
 
 /// selectEvaluators (gl/selection.hpp, the grammar every subcommand shares) with the
-/// sweep's defaults above; `implementations`: --implementation arguments.
+/// sweep's defaults above; `implementations`: --implementation arguments; `user_gles2`:
+/// --user-gles2 arguments.
 EvaluatorSelection selectSweepEvaluators(const std::string& spec, const std::vector<std::string>& user_glsl,
-                                         const std::vector<std::string>& implementations = {});
+                                         const std::vector<std::string>& implementations = {},
+                                         const std::vector<std::string>& user_gles2 = {});
 
 }  // namespace glp::sweep
