@@ -132,7 +132,8 @@ if(GLP_WITH_OSMESA)
 endif()
 if(GLP_WITH_EGL)
   # EGL::EGL, and dlopen for an implementation's libEGL (gl/egl_dispatch.hpp) and the GLES1
-  # evaluators' fallback to libGLESv1_CM.so.1 (gl/gles1_api.hpp), opened, never linked.
+  # and GLES2 evaluators' fallbacks to libGLESv1_CM.so.1 and libGLESv2.so.2
+  # (gl/gles1_api.hpp, gl/gles2_api.hpp), opened, never linked.
   target_link_libraries(glparity_gl PUBLIC EGL::EGL ${CMAKE_DL_LIBS})
 endif()
 

@@ -198,7 +198,7 @@ Program link(const gl::Gles2Api& g, const std::string& source, const std::string
       seen = true;
       for (GLenum f : fits)
         if (f == type) return;
-      fail("attribute '" + n + "' (" + key + ") is declared " + glTypeName(type) + "; the contract has " + want);
+      fail("attribute '" + n + "'" + (n == key ? "" : " (" + std::string(key) + ")") + " is declared " + glTypeName(type) + "; the contract has " + want);
     };
     check("glp_Vertex", p.vertex, {GL_FLOAT_VEC4, GL_FLOAT_VEC3}, "vec4 (or vec3)");
     check("glp_Normal", p.normal, {GL_FLOAT_VEC3, GL_FLOAT_VEC4}, "vec3");
@@ -232,7 +232,7 @@ Program link(const gl::Gles2Api& g, const std::string& source, const std::string
       const std::string n = names.name(slot.key, l);
       const auto it = p.uniforms.find(n);
       if (it == p.uniforms.end() || typeFits(slot.type, it->second.type)) continue;
-      fail("uniform '" + n + "' (" + slot.key + ") is declared " + glTypeName(it->second.type) +
+      fail("uniform '" + n + "'" + (n == slot.key ? "" : " (" + slot.key + ")") + " is declared " + glTypeName(it->second.type) +
            "; the contract has " + glslTypeName(slot.type) +
            (slot.type == Gles2Slot::Type::Flag ? " (or int, float)"
             : slot.type == Gles2Slot::Type::Enum ? " (or float)"
