@@ -51,7 +51,7 @@ EvaluatorItem parseEvaluatorItem(const std::string& item) {
     e.kind = EvaluatorItem::Kind::UserGlsl;
     e.name = item.substr(kUser.size());
   } else if (item.compare(0, kUserGles2.size(), kUserGles2) == 0) {
-    e.kind = EvaluatorItem::Kind::UserGlsl;
+    e.kind = EvaluatorItem::Kind::UserGles2;
     e.name = item.substr(kUserGles2.size());
   } else if (item.compare(0, kDevice.size(), kDevice) == 0) {
     e.kind = EvaluatorItem::Kind::EglDevice;

@@ -30,7 +30,7 @@ BackendSelection selectBackends(const std::string& spec);
 /// ("user-glsl:<name>", a --user-glsl file; "user-gles2:<name>", a --user-gles2 one) or the fixed-function evaluator on a named
 /// EGL device ("ff-egl-device:<device>", see `glparity devices`).
 struct EvaluatorItem {
-  enum class Kind { Selection, UserGlsl, EglDevice };
+  enum class Kind { Selection, UserGlsl, UserGles2, EglDevice };
   Kind kind = Kind::Selection;
   std::string name;  // the user GLSL name or the EGL device; "" for a Selection
 };

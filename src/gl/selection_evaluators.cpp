@@ -73,10 +73,12 @@ EvaluatorSelection selectEvaluators(const std::string& spec, const std::vector<s
       continue;
     }
     const EvaluatorItem what = parseEvaluatorItem(item);
-    if (what.kind == EvaluatorItem::Kind::UserGlsl) {
+    if (what.kind == EvaluatorItem::Kind::UserGlsl || what.kind == EvaluatorItem::Kind::UserGles2) {
       auto it = users.find(item);
       if (it == users.end())
-        throw InputError("--backends", item, "no --user-glsl / --user-gles2 file is named \"" + what.name + "\"");
+        throw InputError("--backends", item,
+                         std::string(what.kind == EvaluatorItem::Kind::UserGlsl ? "no --user-glsl" : "no --user-gles2") +
+                             " file is named \"" + what.name + "\"");
       push(std::move(it->second), true);
       users.erase(it);
       continue;
