@@ -243,8 +243,10 @@ Program link(const gl::Gles2Api& g, const std::string& source, const std::string
 }
 
 void setUniforms(const gl::Gles2Api& g, const Program& p, const UserGles2Names& names, const LightingState& s,
-                 const Scene& scene) {
-  for (const Gles2UniformValue& u : userGles2Uniforms(s, scene.eyeFromObject, scene.clipFromEye)) {
+                 const Scene& scene, const SampleSet& samples) {
+  // The projection the samples are drawn with (gl::sampleDrawProjection: moved for
+  // samples at the pixel centres).
+  for (const Gles2UniformValue& u : userGles2Uniforms(s, scene.eyeFromObject, gl::sampleDrawProjection(scene, samples))) {
     const auto it = p.uniforms.find(names.name(u.slot->key, u.light));
     if (it == p.uniforms.end() || it->second.location < 0) continue;  // not used: fine
     const GLint loc = it->second.location;
@@ -278,9 +280,10 @@ Arrays arrays(const SampleSet& samples, bool zero_color, int width, int height) 
   const float sx = 2.0f / float(width), sy = 2.0f / float(height);
   const float d = kCornerNear - kSampleOffset;  // the corners' window offset from the sample
   for (size_t i = 0; i < samples.size(); ++i) {
-    const bool front = samples.front_facing[i] != 0;
-    // Drawn B, A, C for a front-facing sample, A, B, C otherwise (common_draw.hpp).
-    const int corners[3] = {front ? 1 : 0, front ? 0 : 1, 2};
+    // Drawn B, A, C (counter-clockwise) or A, B, C (clockwise), the front ones turning as
+    // glFrontFace says (common_draw.hpp).
+    const bool ccw = (samples.front_facing[i] != 0) != samples.front_face_cw;
+    const int corners[3] = {ccw ? 1 : 0, ccw ? 0 : 1, 2};
     for (int k = 0; k < 3; ++k) {
       const size_t v = i * 3 + size_t(k);
       for (int c = 0; c < 3; ++c) a.position[v * 3 + size_t(c)] = samples.pos_obj[size_t(c)][i];
@@ -333,6 +336,9 @@ std::string UserGles2Backend::description() const {
 
 std::optional<std::string> UserGles2Backend::notApplicable(const Scene& scene) const {
   const LightingState& s = scene.state;
+  if (s.normal_type != AttribType::Float || s.color_type != AttribType::Float)
+    return "the GLES2 contract's glp_Normal and glp_Color are float attributes; integer and GL_FIXED arrays are "
+           "checked on the fixed-function evaluators";
   if (!hasSpecular(s)) return std::nullopt;
   if (s.specular_model == SpecularModel::Phong) return "the Phong R·V model has no fixed-function counterpart";
   if (!s.clamp_color && s.model.separate_specular)
@@ -365,8 +371,6 @@ RenderOutput UserGles2Backend::render(const Scene& scene, const SampleSet& sampl
   (void)scene, (void)samples, (void)passes;
   throw BackendUnavailable(id(), "built without EGL (GLP_WITH_EGL=OFF)");
 #else
-  if (samples.offset_x != kSampleOffset || samples.offset_y != kSampleOffset)
-    throw BackendUnavailable(id(), "samples mode only: the tiny triangles need the samples at their default offset");
   auto body = [&](gl::ChildOutput& out) {
     const auto t_setup = clock_type::now();
     std::shared_ptr<gl::GlContext> holder = makeContext(scene.width, scene.height);
@@ -382,7 +386,7 @@ RenderOutput UserGles2Backend::render(const Scene& scene, const SampleSet& sampl
     g.Disable(GL_BLEND);
     g.Disable(GL_DEPTH_TEST);
     g.Disable(GL_DITHER);  // on initially; it may move a value by a step of the buffer
-    g.FrontFace(GL_CCW);
+    g.FrontFace(gl::sampleFrontFace(samples));
     g.PixelStorei(GL_PACK_ALIGNMENT, 1);
     g.ClearColor(0, 0, 0, 0);
     checkGl(g, "state setup");
@@ -403,7 +407,7 @@ RenderOutput UserGles2Backend::render(const Scene& scene, const SampleSet& sampl
       }
       const Program& p = it->second;
       g.UseProgram(p.id);
-      setUniforms(g, p, names_, pass.state, scene);
+      setUniforms(g, p, names_, pass.state, scene, samples);
       const Arrays* v = &vertices;
       if (pass.zero_vertex_color) {
         if (!black) black = arrays(samples, true, scene.width, scene.height);
