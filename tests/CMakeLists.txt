@@ -25,7 +25,7 @@ gtest_discover_tests(glparity_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 # context (skipped).
 if(GLP_WITH_OSMESA)
   enable_language(C)
-  foreach(repro mesa-ff-shininess0-lit-exponent)
+  foreach(repro mesa-ff-shininess0-lit-exponent mesa-signed-normalized-gl42-rule)
     string(REPLACE "-" "_" target repro_${repro})
     add_executable(${target} repro/${repro}.c)
     target_link_libraries(${target} PRIVATE OSMesa::OSMesa m)

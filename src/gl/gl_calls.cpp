@@ -272,6 +272,11 @@ GlCallList lightingCalls(const LightingState& s, const dmat4& clipFromEye, const
     w.restore(GlCall::scalar(F::ClampColor, kClampFragmentColor, kFixedOnly, 0));
     w.restore(GlCall::scalar(F::ClampColor, kClampReadColor, kFixedOnly, 0));
   }
+  if (s.normal_type != AttribType::Float || s.color_type != AttribType::Float)
+    w.comment("Draw with vertex arrays: normals as " + std::string(attribTypeGlName(s.normal_type)) +
+              " (glNormalPointer), colours as " + std::string(attribTypeGlName(s.color_type)) +
+              " (glColorPointer, 4 components); GL converts integer components as GL 2.1 Table 2.9 says, "
+              "signed ones to (2c + 1) / (2^b - 1)");
   w.section("The modelview at draw time (eye from object): vertices and normals go through it.");
   w.loadMatrix(eyeFromObject, "eye_from_object");
   if (s.specular_model == SpecularModel::Phong)

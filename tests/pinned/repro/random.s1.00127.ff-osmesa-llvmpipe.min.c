@@ -24,7 +24,7 @@ void glparity_set_state(void) {
   glEnable(GL_LIGHT0);
   static const GLfloat light0_diffuse[4] = {0.0f, 0.0f, 0.0f, 1.0f};
   glLightfv(GL_LIGHT0, GL_DIFFUSE, light0_diffuse);
-  static const GLfloat light0_position[4] = {1.0f, -1.0f, -0.2f, 0.0f};
+  static const GLfloat light0_position[4] = {-0.5f, 0.4f, -0.1f, 0.0f};
   glLightfv(GL_LIGHT0, GL_POSITION, light0_position);
   /* Material (GL 2.1 table 2.10); one call for both faces where they agree */
   static const GLfloat material_ambient[4] = {0.0f, 0.0f, 0.0f, 1.0f};
@@ -38,6 +38,8 @@ void glparity_set_state(void) {
   static const GLfloat scene_ambient[4] = {0.0f, 0.0f, 0.0f, 1.0f};
   glLightModelfv(GL_LIGHT_MODEL_AMBIENT, scene_ambient);
   glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);
+  /* Polygon facing: clockwise polygons face front, which picks the material and the normal's sign under two-sided lighting (GL 2.1 §2.14.1) */
+  glFrontFace(GL_CW);
   /* The modelview at draw time (eye from object): vertices and normals go through it. */
   static const GLfloat eye_from_object[16] = {  /* column-major */
       0.8522083f, -1.3965474f, -0.7563346f, 0.0f,
