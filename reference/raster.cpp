@@ -163,6 +163,76 @@ SampleSet rasterizeSamplesAt(const Mesh& mesh, const glm::dmat4& eyeFromObject,
   return s;
 }
 
+SampleSet rasterizePoints(const Mesh& mesh, const glm::dmat4& eyeFromObject, const glm::dmat4& clipFromEye,
+                          int width, int height, int size) {
+  const glm::dmat4 clipFromObject = clipFromEye * eyeFromObject;
+  const int ps = size < 1 ? 1 : size;
+  constexpr double kMargin = 1e-3;  // px from a rounding boundary
+  // A pixel is a sample when exactly one point may cover it and that point surely does:
+  // the rules GL versions and drivers use for a point's square agree on its inside but
+  // may differ by a pixel on its edge ring (GL 2.1 §3.4 snaps the square's centre, GL 3.x
+  // centres it on the point), and with one point per pixel the draw order never matters.
+  std::vector<int32_t> owner(size_t(width) * size_t(height), -1);
+  std::vector<uint16_t> may(size_t(width) * size_t(height), 0);
+  struct Square { int32_t v; int x0, y0; };
+  std::vector<Square> squares;
+  auto near_boundary = [&](double v) { return std::abs(v - std::nearbyint(v)) < kMargin; };
+  for (size_t v = 0; v < mesh.positions.size(); ++v) {
+    const glm::dvec4 c = clipFromObject * glm::dvec4(glm::dvec3(mesh.positions[v]), 1.0);
+    if (!(c.w > 0)) continue;
+    const glm::dvec3 ndc = glm::dvec3(c) / c.w;
+    if (!(std::abs(ndc.x) < 1 - 1e-6 && std::abs(ndc.y) < 1 - 1e-6 && std::abs(ndc.z) < 1 - 1e-6)) continue;
+    const double xw = (ndc.x + 1.0) * 0.5 * width, yw = (ndc.y + 1.0) * 0.5 * height;
+    // Odd sizes: the square around the pixel holding (xw, yw); even: around the nearest corner.
+    const double bx = ps % 2 ? xw : xw + 0.5, by = ps % 2 ? yw : yw + 0.5;
+    if (near_boundary(bx) || near_boundary(by)) continue;
+    const int x0 = int(std::floor(bx)) - (ps % 2 ? (ps - 1) / 2 : ps / 2);
+    const int y0 = int(std::floor(by)) - (ps % 2 ? (ps - 1) / 2 : ps / 2);
+    squares.push_back({int32_t(v), x0, y0});
+    for (int y = y0 - 1; y <= y0 + ps; ++y)
+      for (int x = x0 - 1; x <= x0 + ps; ++x)
+        if (x >= 0 && y >= 0 && x < width && y < height) {
+          uint16_t& m = may[size_t(y) * size_t(width) + size_t(x)];
+          if (m < 2) ++m;
+        }
+  }
+  const int ring = ps >= 3 ? 1 : 0;
+  for (const Square& q : squares)
+    for (int y = q.y0 + ring; y < q.y0 + ps - ring; ++y)
+      for (int x = q.x0 + ring; x < q.x0 + ps - ring; ++x)
+        if (x >= 0 && y >= 0 && x < width && y < height && may[size_t(y) * size_t(width) + size_t(x)] == 1)
+          owner[size_t(y) * size_t(width) + size_t(x)] = q.v;
+  SampleSet s;
+  s.width = width;
+  s.height = height;
+  s.point_size = ps;
+  size_t n = 0;
+  for (int32_t o : owner) n += o >= 0 ? 1 : 0;
+  s.resize(n);
+  const bool has_normals = mesh.normals.size() == mesh.positions.size();
+  const bool has_colors = mesh.colors.size() == mesh.positions.size();
+  size_t i = 0;
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const int32_t o = owner[size_t(y) * size_t(width) + size_t(x)];
+      if (o < 0) continue;
+      const size_t v = size_t(o);
+      s.px[i] = x;
+      s.py[i] = y;
+      for (int k = 0; k < 3; ++k) {
+        s.pos_obj[k][i] = s.tri_a_obj[k][i] = s.tri_b_obj[k][i] = mesh.positions[v][k];
+        s.nrm_obj[k][i] = has_normals ? mesh.normals[v][k] : (k == 2 ? 1.0f : 0.0f);
+      }
+      for (int k = 0; k < 4; ++k) s.color[k][i] = has_colors ? mesh.colors[v][k] : 1.0f;
+      s.front_facing[i] = 1;
+      s.triangle[i] = uint32_t(v);
+      s.bary[0][i] = 1;
+      s.bary[1][i] = s.bary[2][i] = 0;
+      ++i;
+    }
+  return s;
+}
+
 glm::dmat4 shiftedProjection(const glm::dmat4& clipFromEye, int width, int height, double dx, double dy) {
   if (dx == 0 && dy == 0) return clipFromEye;
   // window x = (ndc_x + 1) * width / 2: dx pixels are 2 dx / width in NDC, i.e. clip.x += that * clip.w.

@@ -46,6 +46,10 @@ struct SampleSet {
   /// glFrontFace(GL_CW) was in force: front_facing[i] is then set for samples whose
   /// triangle turns clockwise in window space, and the tiny triangles keep that turn.
   bool front_face_cw = false;
+  /// > 0: the samples are the pixels that the points of a points mesh cover
+  /// (rasterizePoints): `triangle` then holds the index of each sample's point and the GL
+  /// evaluators draw the points themselves, this size, in index order.
+  int point_size = 0;
   // Where the sample came from (mesh mode: the Gouraud reference and the edge tests):
   std::vector<uint32_t> triangle;              // index into Mesh::triangles
   std::array<std::vector<double>, 3> bary;     // perspective-correct barycentrics of its corners
@@ -75,6 +79,16 @@ SampleSet rasterizeSamples(const Mesh& mesh, const glm::dmat4& eyeFromObject,
 SampleSet rasterizeSamplesAt(const Mesh& mesh, const glm::dmat4& eyeFromObject,
                              const glm::dmat4& clipFromEye, int width, int height,
                              double offset_x, double offset_y, bool front_face_cw = false);
+
+/// The pixels the vertices of `mesh` cover when drawn as non-antialiased GL_POINTS of
+/// `size` pixels in vertex order without depth test (GL 2.1 §3.4: the size's square,
+/// centred on the pixel holding the point for odd sizes, on the nearest pixel corner for
+/// even ones; a later point overwrites an earlier one): one sample per covered pixel, lit
+/// with its point's vertex, always front facing (§2.14.1: points take the front colour).
+/// Points that GL could clip, or place one pixel over, for a float rounding (within 1e-3 px
+/// of a rounding boundary, or near the clip volume's faces) are left out, drawn by nobody.
+SampleSet rasterizePoints(const Mesh& mesh, const glm::dmat4& eyeFromObject, const glm::dmat4& clipFromEye,
+                          int width, int height, int size);
 
 /// `clipFromEye` moved by (dx, dy) pixels in window space for a width x height viewport:
 /// the projection the GL evaluators draw samples with (SampleSet::drawShiftX/Y).

@@ -46,6 +46,17 @@ if(GLP_WITH_EGL AND GLP_GLESV1_CM_LIBRARY AND GLP_GLES1_INCLUDE_DIR)
                        ENVIRONMENT "GALLIUM_DRIVER=llvmpipe;LIBGL_ALWAYS_SOFTWARE=1")
 endif()
 
+# The softpipe core-profile one (plain C against libEGL and libGL), on softpipe.
+find_library(GLP_GL_LIBRARY NAMES GL)
+if(GLP_WITH_EGL AND GLP_GL_LIBRARY)
+  enable_language(C)
+  add_executable(repro_softpipe_glsl_points_back_facing repro/softpipe-glsl-points-back-facing.c)
+  target_link_libraries(repro_softpipe_glsl_points_back_facing PRIVATE EGL::EGL ${GLP_GL_LIBRARY})
+  add_test(NAME Repro.softpipe-glsl-points-back-facing COMMAND repro_softpipe_glsl_points_back_facing)
+  set_tests_properties(Repro.softpipe-glsl-points-back-facing PROPERTIES SKIP_RETURN_CODE 2 TIMEOUT 120
+                       ENVIRONMENT "GALLIUM_DRIVER=softpipe;LIBGL_ALWAYS_SOFTWARE=1")
+endif()
+
 # A library with all of OSMesa's and EGL's entry points glparity opens but one each, for the
 # tests of --implementation (unit/gl/test_implementations.cpp: the missing symbol is named).
 enable_language(C)

@@ -225,8 +225,11 @@ namespace glp {
 
 SampleSet sceneSamples(const Scene& scene) {
   const double offset = scene.sample_at_center ? kPixelCentre : kSampleOffset;
-  SampleSet s = rasterizeSamplesAt(scene.mesh, scene.eyeFromObject, scene.clipFromEye, scene.width, scene.height,
-                                   offset, offset, scene.state.front_face_cw);
+  SampleSet s = scene.mesh.point_size > 0
+                    ? rasterizePoints(scene.mesh, scene.eyeFromObject, scene.clipFromEye, scene.width, scene.height,
+                                      scene.mesh.point_size)
+                    : rasterizeSamplesAt(scene.mesh, scene.eyeFromObject, scene.clipFromEye, scene.width,
+                                         scene.height, offset, offset, scene.state.front_face_cw);
   applyAttribTypes(scene.state.normal_type, scene.state.color_type, s);
   return s;
 }

@@ -95,10 +95,24 @@ Mesh readMesh(const Reader& rd, const json& root, const std::string& scene_dir, 
   const json& j = *jp;
   rd.expectObject(j, "/mesh");
   rd.checkKeys(j, "/mesh", {"type", "level", "path", "normal_length", "colors", "color_scale",
-                            "color_offset", "cut_above_z"});
+                            "color_offset", "cut_above_z", "size", "from"});
   const json* type_v = field(j, "type");
-  if (type_v == nullptr) rd.fail("/mesh", "missing field 'type' (bunny, sphere, plane or file)");
-  const std::string type = rd.choice(*type_v, "/mesh/type", {"bunny", "sphere", "plane", "file"});
+  if (type_v == nullptr) rd.fail("/mesh", "missing field 'type' (bunny, sphere, plane, file or points)");
+  std::string type = rd.choice(*type_v, "/mesh/type", {"bunny", "sphere", "plane", "file", "points"});
+  // "points": the vertices of the mesh "from" names (with its other fields), drawn as
+  // GL_POINTS of "size" pixels.
+  int point_size = 0;
+  if (type == "points") {
+    const json* sv = field(j, "size");
+    if (sv == nullptr) rd.fail("/mesh", "missing field 'size' (the point size in pixels, type 'points')");
+    point_size = int(rd.integer(*sv, "/mesh/size", 1, 64));
+    type = "sphere";
+    if (const json* fv = field(j, "from")) type = rd.choice(*fv, "/mesh/from", {"bunny", "sphere", "plane", "file"});
+    if (field(j, "cut_above_z")) rd.fail("/mesh/cut_above_z", "'cut_above_z' cuts triangles; a points mesh has none");
+  } else {
+    if (field(j, "size")) rd.fail("/mesh/size", "'size' applies to type 'points' only");
+    if (field(j, "from")) rd.fail("/mesh/from", "'from' applies to type 'points' only");
+  }
   const bool builtin = type == "sphere" || type == "plane";
   if (!builtin && field(j, "level")) rd.fail("/mesh/level", "'level' applies to the sphere and plane only");
   if (type != "file" && field(j, "path")) rd.fail("/mesh/path", "'path' applies to type 'file' only");
@@ -166,6 +180,7 @@ Mesh readMesh(const Reader& rd, const json& root, const std::string& scene_dir, 
       if (n == glm::vec3(0)) rd.fail("/mesh/normal_length", "a normal times " + formatFloat(len) + " underflows to zero");
     }
   }
+  m.point_size = point_size;
   if (m.positions.size() > kMaxMeshVertices || m.triangles.size() > kMaxMeshTriangles)
     rd.fail("/mesh", "the mesh has " + std::to_string(m.positions.size()) + " vertices and " +
                          std::to_string(m.triangles.size()) + " triangles, over the limit of " +

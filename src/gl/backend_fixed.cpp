@@ -244,7 +244,7 @@ void FixedFunctionBackend::drawPasses(gl::ChildOutput& out, const Scene& scene, 
   checkGl(g, "context creation");
   gl::PassTarget target(g, scene, samples, id(), colorBits());
   const bool mesh = target.mesh();
-  const gl::SampleShape shape = sampleShape(scene);
+  const gl::SampleShape shape = samples ? sampleShape(scene, *samples) : gl::SampleShape::Triangles;
   const VertexSet vertices = vertexSet(scene, samples, false, shape);
   std::optional<VertexSet> black;  // built only when a pass needs it
   g.Disable(GL_CULL_FACE);
@@ -252,6 +252,7 @@ void FixedFunctionBackend::drawPasses(gl::ChildOutput& out, const Scene& scene, 
   // Samples: every vertex of a tiny triangle carries the sample, the last provokes (a
   // point is its one vertex).
   g.ShadeModel(mesh ? GL_SMOOTH : GL_FLAT);
+  g.PointSize(samples && samples->point_size > 0 ? float(samples->point_size) : 1.0f);
   if (!mesh && g.ProvokingVertex) g.ProvokingVertex(GL_LAST_VERTEX_CONVENTION);
   // glFrontFace itself is in each pass's calls (gl::lightingCalls).
   g.PixelStorei(GL_PACK_ALIGNMENT, 1);

@@ -100,7 +100,9 @@ class FixedFunctionBackend : public Backend {
   /// How the samples are drawn (gl/common_draw.hpp): points where the face does not
   /// matter, triangles where it does. A user's shader always gets triangles (it may
   /// read the facing itself).
-  virtual gl::SampleShape sampleShape(const Scene& scene) const { return gl::sampleShapeFor(scene); }
+  virtual gl::SampleShape sampleShape(const Scene& scene, const SampleSet& samples) const {
+    return gl::sampleShapeFor(scene, samples);
+  }
 
  private:
   /// The one render path of both modes, run in the rendering process: the context, the

@@ -195,7 +195,7 @@ RenderOutput Gles1Backend::render(const Scene& scene, const SampleSet& samples, 
     out.renderer = ctx.renderer();
     out.version = ctx.version();
     checkGl(g, "context creation");
-    const gl::SampleShape shape = gl::sampleShapeFor(scene);
+    const gl::SampleShape shape = gl::sampleShapeFor(scene, samples);
     const GLenum mode = gl::sampleDrawMode(shape);
     const Arrays vertices = arrays(samples, false, shape, fixed);
     std::optional<Arrays> black;
@@ -204,6 +204,7 @@ RenderOutput Gles1Backend::render(const Scene& scene, const SampleSet& samples, 
     g.Disable(GL_DEPTH_TEST);
     g.Disable(GL_DITHER);  // on initially; it may move a value by a step of the buffer
     g.ShadeModel(GL_FLAT);  // GLES 1.1 flat shading takes the last vertex of a triangle
+    g.PointSize(samples.point_size > 0 ? float(samples.point_size) : 1.0f);
     g.PixelStorei(GL_PACK_ALIGNMENT, 1);
     g.ClearColor(0, 0, 0, 0);
     g.EnableClientState(GL_VERTEX_ARRAY);

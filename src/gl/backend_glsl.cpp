@@ -216,7 +216,7 @@ Geometry uploadGeometry(const Api& g, const Scene& scene, const SampleSet* sampl
   gl::MeshArrays mesh;
   Geometry geo;
   if (samples) {
-    const gl::SampleShape shape = gl::sampleShapeFor(scene);
+    const gl::SampleShape shape = gl::sampleShapeFor(scene, *samples);
     v = gl::buildInterleavedSampleTriangles(*samples, zero_vertex_color, shape);
     geo.count = GLsizei(v.size() / gl::kInterleavedStride);
     geo.mode = gl::sampleDrawMode(shape);
@@ -248,7 +248,7 @@ Geometry uploadGeometry(const Api& g, const Scene& scene, const SampleSet* sampl
   if (samples && (samples->normal_type != AttribType::Float || samples->color_type != AttribType::Float)) {
     // Integer normals / colours: normalized attributes of that type (glVertexAttribPointer
     // with normalized = GL_TRUE converts as glNormalPointer / glColorPointer do).
-    const gl::SampleTriangles t = gl::buildSampleTriangles(*samples, zero_vertex_color, gl::sampleShapeFor(scene));
+    const gl::SampleTriangles t = gl::buildSampleTriangles(*samples, zero_vertex_color, gl::sampleShapeFor(scene, *samples));
     std::vector<unsigned char> bytes(t.normal_packed);
     const size_t color_at = (bytes.size() + 15) / 16 * 16;
     bytes.resize(color_at);
@@ -323,6 +323,7 @@ void GlslBackend::drawPasses(gl::ChildOutput& out, const Scene& scene, const Sam
   g.Disable(GL_BLEND);
   if (!mesh && g.ProvokingVertex) g.ProvokingVertex(GL_LAST_VERTEX_CONVENTION);  // the sample is last
   g.FrontFace(scene.state.front_face_cw ? GL_CW : GL_CCW);  // gl_FrontFacing follows it
+  g.PointSize(samples && samples->point_size > 0 ? float(samples->point_size) : 1.0f);
   g.PixelStorei(GL_PACK_ALIGNMENT, 1);
   g.ClearColor(0, 0, 0, 0);
   const Geometry geo = uploadGeometry(g, scene, samples, false);

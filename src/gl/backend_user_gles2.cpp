@@ -336,6 +336,7 @@ std::string UserGles2Backend::description() const {
 
 std::optional<std::string> UserGles2Backend::notApplicable(const Scene& scene) const {
   const LightingState& s = scene.state;
+  if (scene.mesh.point_size > 0) return "the GLES2 contract draws the samples' tiny triangles; a points mesh needs gl_PointSize";
   if (s.normal_type != AttribType::Float || s.color_type != AttribType::Float)
     return "the GLES2 contract's glp_Normal and glp_Color are float attributes; integer and GL_FIXED arrays are "
            "checked on the fixed-function evaluators";

@@ -61,7 +61,14 @@ class UserGlslBackend : public FixedFunctionBackend {
 
  protected:
   void beforeDraw(const gl::Api& g, const Scene& scene, const Pass& pass) const override;
-  gl::SampleShape sampleShape(const Scene&) const override { return gl::SampleShape::Triangles; }
+  gl::SampleShape sampleShape(const Scene&, const SampleSet&) const override { return gl::SampleShape::Triangles; }
+
+ public:
+  /// As fixed function's, and a points mesh: the contract draws the samples' tiny triangles.
+  std::optional<std::string> notApplicable(const Scene& scene) const override {
+    if (scene.mesh.point_size > 0) return std::string("the user-GLSL contract draws the samples' tiny triangles, not a points mesh");
+    return FixedFunctionBackend::notApplicable(scene);
+  }
 
  private:
   std::string name_, path_, source_;

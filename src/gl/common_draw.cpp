@@ -2,6 +2,7 @@
 
 #include <GL/gl.h>
 
+#include <algorithm>
 #include <atomic>
 #include <stdexcept>
 #include <string>
@@ -12,6 +13,23 @@ namespace {
 /// Calls emit(sample, corner) for the 3 vertices of every sample, in draw order.
 /// corner 0 = A, 1 = B, 2 = C (the sample, last); for Points, C alone.
 template <class Emit> void forEachVertex(const SampleSet& s, SampleShape shape, Emit&& emit) {
+  if (shape == SampleShape::MeshPoints) {
+    // One vertex per point, the first sample of each, in the points' order (a later point
+    // covers an earlier one, as rasterizePoints has it).
+    std::vector<size_t> first;
+    std::vector<uint8_t> seen;
+    for (size_t i = 0; i < s.size(); ++i) {
+      const uint32_t p = s.triangle[i];
+      if (p >= seen.size()) seen.resize(size_t(p) + 1, 0);
+      if (!seen[p]) {
+        seen[p] = 1;
+        first.push_back(i);
+      }
+    }
+    std::sort(first.begin(), first.end(), [&](size_t a, size_t b) { return s.triangle[a] < s.triangle[b]; });
+    for (size_t i : first) emit(i, 2);
+    return;
+  }
   for (size_t i = 0; i < s.size(); ++i) {
     if (shape == SampleShape::Points) {
       emit(i, 2);
@@ -24,6 +42,12 @@ template <class Emit> void forEachVertex(const SampleSet& s, SampleShape shape, 
     emit(i, ccw ? 0 : 1);
     emit(i, 2);
   }
+}
+
+size_t vertexCountOf(const SampleSet& s, SampleShape shape) {
+  size_t n = 0;
+  forEachVertex(s, shape, [&](size_t, int) { ++n; });
+  return n;
 }
 
 void corner(const SampleSet& s, size_t i, int c, float* p) {
@@ -44,11 +68,15 @@ SampleShape sampleShapeFor(const Scene& scene) {
   return scene.state.model.two_side ? SampleShape::Triangles : SampleShape::Points;
 }
 
-unsigned sampleDrawMode(SampleShape shape) { return shape == SampleShape::Points ? GL_POINTS : GL_TRIANGLES; }
+SampleShape sampleShapeFor(const Scene& scene, const SampleSet& samples) {
+  return samples.point_size > 0 ? SampleShape::MeshPoints : sampleShapeFor(scene);
+}
+
+unsigned sampleDrawMode(SampleShape shape) { return shape == SampleShape::Triangles ? GL_TRIANGLES : GL_POINTS; }
 
 SampleTriangles buildSampleTriangles(const SampleSet& s, bool zero_vertex_color, SampleShape shape) {
   SampleTriangles t;
-  const size_t n = s.size() * (shape == SampleShape::Points ? 1 : 3);
+  const size_t n = vertexCountOf(s, shape);
   t.position.resize(n * 3);
   t.normal.resize(n * 3);
   t.color.resize(n * 4);
@@ -105,7 +133,7 @@ glm::dmat4 sampleDrawProjection(const Scene& scene, const SampleSet& samples) {
 unsigned sampleFrontFace(const SampleSet& samples) { return samples.front_face_cw ? GL_CW : GL_CCW; }
 
 std::vector<float> buildInterleavedSampleTriangles(const SampleSet& s, bool zero_vertex_color, SampleShape shape) {
-  std::vector<float> out(s.size() * (shape == SampleShape::Points ? 1 : 3) * kInterleavedStride);
+  std::vector<float> out(vertexCountOf(s, shape) * kInterleavedStride);
   float* p = out.data();
   forEachVertex(s, shape, [&](size_t i, int c) {
     corner(s, i, c, p);

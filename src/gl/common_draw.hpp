@@ -25,12 +25,16 @@
 
 namespace glp::gl {
 
-/// How the samples are drawn: a tiny triangle each, or a point each.
-enum class SampleShape { Triangles, Points };
+/// How the samples are drawn: a tiny triangle each, or a point each; or, for a points
+/// mesh (SampleSet::point_size), its points themselves, each once, in index order, of the
+/// mesh's point size.
+enum class SampleShape { Triangles, Points, MeshPoints };
 
 /// Points where the lighting does not depend on the face (two-sided lighting off),
 /// triangles where it does.
 SampleShape sampleShapeFor(const Scene& scene);
+/// Same, MeshPoints for the samples of a points mesh.
+SampleShape sampleShapeFor(const Scene& scene, const SampleSet& samples);
 
 /// Draws the samples as `shape` whatever the scene (nullopt: sampleShapeFor's choice
 /// again). Process-wide, read in the rendering child: set it before the renders (for the

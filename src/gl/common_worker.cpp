@@ -105,6 +105,8 @@ std::vector<char> encodeJob(const Scene& scene, const SampleSet& s, const std::v
   for (const auto& v : s.color) w.putVector(v);
   w.putVector(s.front_facing);
   w.put(s.front_face_cw);
+  w.put(s.point_size);
+  w.putVector(s.triangle);
   w.put(s.normal_type);
   w.put(s.color_type);
   for (const auto& v : s.nrm_int) w.putVector(v);
@@ -135,6 +137,8 @@ WorkerJob decodeJob(const std::vector<char>& bytes, size_t& float_count) {
   for (auto& v : s.color) r.getVector(v);
   r.getVector(s.front_facing);
   s.front_face_cw = r.get<bool>();
+  s.point_size = r.get<int>();
+  r.getVector(s.triangle);
   s.normal_type = r.get<AttribType>();
   s.color_type = r.get<AttribType>();
   for (auto& v : s.nrm_int) r.getVector(v);

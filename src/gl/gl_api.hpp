@@ -40,6 +40,7 @@ namespace glp::gl {
   X(void, ClampColor, (GLenum, GLenum), false)                                        \
   X(void, ProvokingVertex, (GLenum), false)                                           \
   X(void, FrontFace, (GLenum), true)                                                  \
+  X(void, PointSize, (GLfloat), true)                                                 \
   /* legacy (compatibility profile) lighting and matrices */                          \
   X(void, Lightfv, (GLenum, GLenum, const GLfloat*), true)                            \
   X(void, Lightf, (GLenum, GLenum, GLfloat), true)                                    \

@@ -31,6 +31,7 @@ namespace glp::gl {
   X(void, ReadPixels, (GLint, GLint, GLsizei, GLsizei, GLenum, GLenum, void*))  \
   X(void, ShadeModel, (GLenum))                                                 \
   X(void, FrontFace, (GLenum))                                                  \
+  X(void, PointSize, (GLfloat))                                                 \
   X(void, MatrixMode, (GLenum))                                                 \
   X(void, LoadIdentity, (void))                                                 \
   X(void, LoadMatrixf, (const GLfloat*))                                        \

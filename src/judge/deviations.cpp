@@ -28,6 +28,8 @@ struct SampleContext {
   /// The reference lit with the scene's integer normals and colours converted by GL 4.2's
   /// signed rule instead of GL 2.1's (for rules with needs_gl42_inputs; else null).
   const ref::SampleEvaluation<double>* gl42 = nullptr;
+  /// The reference lit with every sample back facing (for rules with needs_back_facing).
+  const ref::SampleEvaluation<double>* back = nullptr;
 };
 
 struct Rule {
@@ -41,6 +43,8 @@ struct Rule {
   bool non_finite = false;
   /// Whether `explains` reads SampleContext::gl42.
   bool needs_gl42_inputs = false;
+  /// Whether `explains` reads SampleContext::back.
+  bool needs_back_facing = false;
 };
 
 double shininessAt(const Scene& s, bool front) {
@@ -170,6 +174,14 @@ bool signedGl42At(const SampleContext& c) {
   return std::isfinite(model) && agreesWithModel(c, model, 0);
 }
 
+/// softpipe's GL core path gives points gl_FrontFacing = false: the value is the sample lit
+/// as a back face (SampleContext::back).
+bool softpipePointBackAt(const SampleContext& c) {
+  if (c.back == nullptr || c.term >= c.back->values.size()) return false;
+  const double model = c.back->values[c.term][4 * c.sample + size_t(c.channel)];
+  return std::isfinite(model) && agreesWithModel(c, model, 0);
+}
+
 bool onMesa(const std::string& b) { return contains(b, "llvmpipe") || contains(b, "softpipe"); }
 
 /// What llvmpipe reads from a GL_FIXED vertex array: its vertex fetch (gallivm,
@@ -269,10 +281,21 @@ const std::vector<Rule>& rules() {
         "127 and -127 are 1 and -1 instead of 1 and -0.992 (measured on Mesa 22.3 llvmpipe and softpipe, "
         "fixed function, GLSL attributes and GLES 1.1)"},
        [](const Scene& s, const std::string& b, EvaluatorKind kind) {
-         return kind != EvaluatorKind::Reference && onMesa(b) &&
+         // A user's GLSL shader renders on Mesa llvmpipe too, and reads Mesa's vertex fetch.
+         return kind != EvaluatorKind::Reference && (onMesa(b) || kind == EvaluatorKind::UserGlsl) &&
                 (isSignedInteger(s.state.normal_type) || isSignedInteger(s.state.color_type));
        },
        signedGl42At, /*non_finite=*/false, /*needs_gl42_inputs=*/true},
+      {{"softpipe-glsl-points-back-facing",
+        "softpipe's core-profile path gives the fragments of points gl_FrontFacing = false, so a GLSL "
+        "shader that picks the face by it lights points as back faces under two-sided lighting; GL "
+        "3.3 section 3.4 and GLSL 3.30 section 7.1 make points front facing (measured on Mesa 22.3 "
+        "softpipe; llvmpipe and softpipe's fixed function are right)"},
+       [](const Scene& s, const std::string& b, EvaluatorKind kind) {
+         return kind == EvaluatorKind::Glsl && contains(b, "softpipe") && s.mesh.point_size > 0 &&
+                s.state.model.two_side;
+       },
+       softpipePointBackAt, /*non_finite=*/false, /*needs_gl42_inputs=*/false, /*needs_back_facing=*/true},
       {{"llvmpipe-gl-fixed-array-scale",
         "llvmpipe reads a GL_FIXED vertex array (glNormalPointer, glColorPointer, glVertexPointer "
         "with GL_FIXED) as k / 65535 instead of the 16.16 value k / 65536: every fixed-point "
@@ -321,12 +344,19 @@ std::string explainDeviation(const Scene& scene, const SampleSet& samples, const
                              EvaluatorKind kind) {
   if (failing.empty() || term >= ev.terms.size()) return "";
   std::vector<const Rule*> applicable;
-  bool need_gl42 = false;
+  bool need_gl42 = false, need_back = false;
   for (const Rule& rule : rules())
     if (rule.applies(scene, backend_id, kind)) {
       applicable.push_back(&rule);
       need_gl42 = need_gl42 || rule.needs_gl42_inputs;
+      need_back = need_back || rule.needs_back_facing;
     }
+  std::optional<ref::SampleEvaluation<double>> back;
+  if (need_back) {
+    SampleSet turned = samples;
+    for (auto& f : turned.front_facing) f = 0;
+    back = ref::evaluateSamples<double>(scene.state, scene.eyeFromObject, turned);
+  }
   std::optional<ref::SampleEvaluation<double>> gl42;
   if (need_gl42) {
     SampleSet converted = samples;
@@ -342,7 +372,7 @@ std::string explainDeviation(const Scene& scene, const SampleSet& samples, const
       explained[k][f] = (std::isfinite(v.value) || applicable[k]->non_finite) &&
                         applicable[k]->explains(SampleContext{scene, samples, ev, term, v.sample, v.channel,
                                                               v.value, v.reference, v.tolerance, v.half_step,
-                                                              gl42 ? &*gl42 : nullptr});
+                                                              gl42 ? &*gl42 : nullptr, back ? &*back : nullptr});
       all = all && explained[k][f];
     }
     if (all) return applicable[k]->info.name;  // one deviation explains everything

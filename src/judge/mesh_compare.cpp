@@ -241,10 +241,11 @@ MeshCaseResult checkSceneMesh(const Scene& scene, const std::vector<Backend*>& b
   // samples mode's (docs/vertex-inputs.md).
   const bool typed = scene.state.normal_type != AttribType::Float || scene.state.color_type != AttribType::Float;
   for (Backend* b : backends) {
-    if (typed) {
+    if (typed || scene.mesh.point_size > 0) {
       cr.evaluators.push_back(notCompared(b, Outcome::NotApplicable,
-                                          "mesh mode draws float normals and colours; the scene's normal_type / "
-                                          "color_type are checked in samples mode (glparity run without --mesh)"));
+                                          typed ? "mesh mode draws float normals and colours; the scene's normal_type / "
+                                                  "color_type are checked in samples mode (glparity run without --mesh)"
+                                                : "mesh mode draws triangles; a points mesh is checked in samples mode"));
       continue;
     }
     Attempt<MeshRenderOutput> at =

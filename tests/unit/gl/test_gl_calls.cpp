@@ -87,6 +87,7 @@ void GLAPIENTRY rMatrixMode(GLenum m) { record(F::MatrixMode, m, 0, 0, nullptr, 
 void GLAPIENTRY rLoadIdentity() { record(F::LoadIdentity, 0, 0, 0, nullptr, 0); }
 void GLAPIENTRY rLoadMatrixf(const GLfloat* m) { record(F::LoadMatrixf, 0, 0, 0, m, 16); }
 void GLAPIENTRY rClampColor(GLenum t, GLenum c) { record(F::ClampColor, t, c, 0, nullptr, 0); }
+void GLAPIENTRY rFrontFace(GLenum mode) { record(F::FrontFace, mode, 0, 0, nullptr, 0); }
 
 bool same(const GlCall& x, const GlCall& y) {
   return x.fn == y.fn && x.a == y.a && x.b == y.b && x.value == y.value && x.values == y.values;
@@ -107,6 +108,7 @@ TEST(GlCallList, MakeCallsMakesEveryCallAndRestoreInOrderWithItsArguments) {
   g.LoadIdentity = rLoadIdentity;
   g.LoadMatrixf = rLoadMatrixf;
   g.ClampColor = rClampColor;
+  g.FrontFace = rFrontFace;
   for (const Scene& scene : corpusScenes()) {
     const GlCallList list = lightingCalls(scene);
     std::vector<GlCall> made;

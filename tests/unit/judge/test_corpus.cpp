@@ -79,7 +79,9 @@ TEST_P(Corpus, EveryEvaluatorPassesOrShowsAPinnedDeviation) {
         const bool fixed_arrays = scene.state.normal_type == AttribType::Fixed || scene.state.color_type == AttribType::Fixed;
         EXPECT_TRUE(cr.model == "phong" || fixed_arrays)
             << "n/a is only expected for the Phong model and GL_FIXED arrays: " << r.reason;
-        if (!fixed_arrays) EXPECT_EQ(r.backend.rfind("ff-", 0), 0u) << r.reason;
+        if (!fixed_arrays) {
+          EXPECT_EQ(r.backend.rfind("ff-", 0), 0u) << r.reason;
+        }
         continue;
       }
       ASSERT_EQ(r.status, Outcome::Fail) << "unexpected status for an available evaluator: " << r.reason;

@@ -116,6 +116,7 @@ struct Verdict {
   std::vector<std::string> caught;  // "case: term" for failures of the expected kind, no deviation
   std::map<std::string, std::string> not_passing;  // case -> outcome: reason (any outcome but pass)
   size_t cases = 0, phong_not_applicable = 0;       // n/a on a Phong-model case: no GL counterpart
+  size_t vertex_input_exempt = 0;  // n/a for GL_FIXED arrays, or Mesa's signed-normalized rule alone
 };
 
 struct DefaultSweep {
@@ -147,9 +148,25 @@ void record(const std::vector<cases::Case>& cases, const sweep::SweepResult& res
       ++v.cases;
       // The Phong R.V model has no fixed-function counterpart: the GL evaluators (a
       // user's shader among them) are n/a there, as in the corpus test.
-      if (r.outcome == Outcome::NotApplicable &&
-          cases::materialize(cases[k]).state.specular_model == SpecularModel::Phong) {
+      const LightingState st = cases::materialize(cases[k]).state;
+      if (r.outcome == Outcome::NotApplicable && st.specular_model == SpecularModel::Phong) {
         ++v.phong_not_applicable;
+        continue;
+      }
+      // GL_FIXED arrays exist in OpenGL ES only; signed integer arrays reach every shader
+      // through Mesa's vertex fetch, which converts them by GL 4.2's rule (the named
+      // deviation; tests/known_deviations.json pins it on the corpus scene).
+      if (r.outcome == Outcome::NotApplicable &&
+          (st.normal_type == AttribType::Fixed || st.color_type == AttribType::Fixed)) {
+        ++v.vertex_input_exempt;
+        continue;
+      }
+      if (r.outcome == Outcome::Deviation && (isSignedInteger(st.normal_type) || isSignedInteger(st.color_type)) &&
+          !r.failures.empty() &&
+          std::all_of(r.failures.begin(), r.failures.end(), [](const sweep::TermFailure& t) {
+            return t.deviation == "mesa-signed-normalized-gl42-rule";
+          })) {
+        ++v.vertex_input_exempt;
         continue;
       }
       if (r.outcome != Outcome::Pass)
