@@ -52,13 +52,17 @@ Loaded load(const std::string& path) {
 
 }  // namespace
 
-const EglEntryPoints& eglEntryPoints() {
+const EglEntryPoints& linkedEglEntryPoints() {
   static const EglEntryPoints linked{&::eglGetError,    &::eglQueryString, &::eglGetProcAddress,
                                      &::eglGetPlatformDisplay, &::eglInitialize, &::eglTerminate,
                                      &::eglBindAPI,     &::eglChooseConfig, &::eglCreateContext,
                                      &::eglDestroyContext, &::eglMakeCurrent};
+  return linked;
+}
+
+const EglEntryPoints& eglEntryPoints() {
   const char* env = std::getenv("GLP_EGL_LIBRARY");
-  if (!env || !*env) return linked;
+  if (!env || !*env) return linkedEglEntryPoints();
   // The last library is found without a lock: a child forked while another thread held
   // it would wait forever.
   static std::atomic<const Loaded*> last{nullptr};

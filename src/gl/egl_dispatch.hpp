@@ -2,11 +2,12 @@
 // $GLP_EGL_LIBRARY names (an implementation's rendering child gets it,
 // gl/implementations.hpp), opened with dlopen(RTLD_NOW | RTLD_LOCAL) on first use.
 //
-// Included by the EGL context code (egl_context.cpp): the functions below, in namespace
-// glp::gl, hide the global eglGetError, eglInitialize, ... there, so that every EGL call
-// of that code, and with eglGetProcAddress every GL entry point (gl_api.hpp), goes to
-// the library of the process. Another EGL context of this layer (GLES, say) gets the
-// same routing by including this header.
+// The EGL set-up every context shares (egl_common.hpp) makes its calls through the table a
+// context names (EglRequest::entries): eglEntryPoints() for the desktop GL and GLES 1.1
+// contexts, so that every EGL call of theirs, and with eglGetProcAddress every GL entry
+// point (gl_api.hpp, gles1_api.hpp), goes to the library of the process. The functions
+// below, in namespace glp::gl, hide the global eglGetError, eglGetProcAddress, ... in the
+// code that includes this header, with the same routing.
 #pragma once
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
@@ -31,6 +32,10 @@ struct EglEntryPoints {
 /// the linked libEGL when it is unset or empty. Throws BackendUnavailable ("egl") with
 /// dlopen's error, or naming the entry point the library lacks.
 const EglEntryPoints& eglEntryPoints();
+
+/// The entry points of the linked libEGL, whatever $GLP_EGL_LIBRARY says (the GLES 2.0
+/// context of egl_gles2_context.cpp calls these).
+const EglEntryPoints& linkedEglEntryPoints();
 
 inline EGLint eglGetError() { return eglEntryPoints().GetError(); }
 inline const char* eglQueryString(EGLDisplay d, EGLint name) { return eglEntryPoints().QueryString(d, name); }

@@ -1,4 +1,5 @@
-// The GLES 1.1 context of gles1_context.hpp: EGL surfaceless, an RGBA8 OES framebuffer object.
+// The GLES 1.1 context of gles1_context.hpp: EGL surfaceless (egl_common.hpp), an RGBA8 OES
+// framebuffer object.
 #include "gl/gles1_context.hpp"
 
 #include <EGL/egl.h>
@@ -6,10 +7,10 @@
 #include <dlfcn.h>
 
 #include <cstdlib>
-#include <cstring>
 
 #include "core/errors.hpp"
-#include "gl/egl_dispatch.hpp"  // every egl* call below: the process's EGL library
+#include "gl/egl_common.hpp"
+#include "gl/egl_dispatch.hpp"  // eglGetProcAddress below: the process's EGL library
 
 namespace glp::gl {
 
@@ -28,20 +29,6 @@ bool Gles1Api::load(Gles1GetProc primary, Gles1GetProc fallback, std::vector<std
 }
 
 namespace {
-
-[[noreturn]] void fail(const std::string& call) {
-  char hex[16];
-  std::snprintf(hex, sizeof hex, "0x%04X", unsigned(eglGetError()));
-  throw BackendUnavailable("egl-gles1", call + " failed: EGL error " + hex);
-}
-
-bool hasExtension(const char* list, const char* name) {
-  if (!list) return false;
-  const size_t n = std::strlen(name);
-  for (const char* p = list; (p = std::strstr(p, name)); p += n)
-    if ((p == list || p[-1] == ' ') && (p[n] == ' ' || p[n] == '\0')) return true;
-  return false;
-}
 
 void* eglProc(const char* name) { return reinterpret_cast<void*>(eglGetProcAddress(name)); }
 
@@ -77,37 +64,22 @@ class EglGles1Context final : public Gles1Context {
 
  private:
   void init(int w, int h) {
-    if (w <= 0 || h <= 0)
-      throw BackendUnavailable("egl-gles1", "bad framebuffer size " + std::to_string(w) + "x" + std::to_string(h));
+    requireFramebufferSize("egl-gles1", w, h);
     width_ = w;
     height_ = h;
-    const char* client = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
-    if (!hasExtension(client, "EGL_MESA_platform_surfaceless"))
-      throw BackendUnavailable("egl-gles1", "EGL_MESA_platform_surfaceless is not offered");
-    dpy_ = eglGetPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
-    if (dpy_ == EGL_NO_DISPLAY) fail("eglGetPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA)");
-    if (!eglInitialize(dpy_, nullptr, nullptr)) fail("eglInitialize");
-    initialized_ = true;
-    if (!eglBindAPI(EGL_OPENGL_ES_API)) fail("eglBindAPI(EGL_OPENGL_ES_API)");
-    const char* ext = eglQueryString(dpy_, EGL_EXTENSIONS);
-    if (!hasExtension(ext, "EGL_KHR_surfaceless_context"))
-      throw BackendUnavailable("egl-gles1", "display lacks EGL_KHR_surfaceless_context");
-    EGLConfig config = EGL_NO_CONFIG_KHR;
-    if (!hasExtension(ext, "EGL_KHR_no_config_context")) {
-      const EGLint want[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_ES_BIT, EGL_NONE};
-      EGLint n = 0;
-      if (!eglChooseConfig(dpy_, want, &config, 1, &n) || n < 1) fail("eglChooseConfig(EGL_OPENGL_ES_BIT)");
-    }
-    const EGLint attribs[] = {EGL_CONTEXT_CLIENT_VERSION, 1, EGL_NONE};
-    ctx_ = eglCreateContext(dpy_, config, EGL_NO_CONTEXT, attribs);
-    if (ctx_ == EGL_NO_CONTEXT) fail("eglCreateContext(EGL_CONTEXT_CLIENT_VERSION 1)");
-    if (!eglMakeCurrent(dpy_, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx_)) fail("eglMakeCurrent(no surface)");
+    EglRequest r;
+    r.who = "egl-gles1";
+    r.entries = &eglEntryPoints;
+    r.api = EGL_OPENGL_ES_API;
+    r.api_name = "EGL_OPENGL_ES_API";
+    r.renderable = EGL_OPENGL_ES_BIT;
+    r.renderable_name = "EGL_OPENGL_ES_BIT";
+    r.context_attribs = {EGL_CONTEXT_CLIENT_VERSION, 1, EGL_NONE};
+    r.context_name = "EGL_CONTEXT_CLIENT_VERSION 1";
+    egl_.open(r);
     std::vector<std::string> missing;
-    if (!es_.load(&eglProc, &libraryProc, &missing)) {
-      std::string list;
-      for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
-      throw BackendUnavailable("egl-gles1", "missing GLES 1.1 entry points: " + list);
-    }
+    if (!es_.load(&eglProc, &libraryProc, &missing))
+      throw BackendUnavailable("egl-gles1", "missing GLES 1.1 entry points: " + joinNames(missing));
     api_.GetString = es_.GetString;
     api_.GetError = es_.GetError;
     const std::string v = version();
@@ -139,21 +111,15 @@ class EglGles1Context final : public Gles1Context {
   }
 
   void release() {
-    if (ctx_ != EGL_NO_CONTEXT) {
+    if (egl_.hasContext()) {
       if (fbo_ && es_.DeleteFramebuffersOES) es_.DeleteFramebuffersOES(1, &fbo_);
       if (rbo_ && es_.DeleteRenderbuffersOES) es_.DeleteRenderbuffersOES(1, &rbo_);
-      eglMakeCurrent(dpy_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-      eglDestroyContext(dpy_, ctx_);
-      ctx_ = EGL_NO_CONTEXT;
     }
-    if (initialized_) eglTerminate(dpy_);
-    initialized_ = false;
+    egl_.release();
   }
 
   Gles1Api es_;
-  EGLDisplay dpy_ = EGL_NO_DISPLAY;
-  EGLContext ctx_ = EGL_NO_CONTEXT;
-  bool initialized_ = false;
+  EglDisplayContext egl_;
   GLuint fbo_ = 0, rbo_ = 0;
 };
 

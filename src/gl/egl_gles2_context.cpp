@@ -1,14 +1,14 @@
-// The GLES 2.0 context of gles2_context.hpp: EGL surfaceless, an RGBA8 framebuffer object.
+// The GLES 2.0 context of gles2_context.hpp: EGL surfaceless (egl_common.hpp), an RGBA8
+// framebuffer object. Its EGL calls go to the linked libEGL, never to $GLP_EGL_LIBRARY
+// (egl_dispatch.hpp): no --implementation kind names this evaluator.
 #include "gl/gles2_context.hpp"
 
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
 #include <dlfcn.h>
 
-#include <cstdio>
-#include <cstring>
-
 #include "core/errors.hpp"
+#include "gl/egl_common.hpp"
 
 #ifndef EGL_OPENGL_ES2_BIT
 #define EGL_OPENGL_ES2_BIT 0x0004
@@ -34,21 +34,8 @@ namespace {
 
 constexpr const char* kWho = "egl-gles2";
 
-[[noreturn]] void fail(const std::string& call) {
-  char hex[16];
-  std::snprintf(hex, sizeof hex, "0x%04X", unsigned(eglGetError()));
-  throw BackendUnavailable(kWho, call + " failed: EGL error " + hex);
-}
-
-bool hasExtension(const char* list, const char* name) {
-  if (!list) return false;
-  const size_t n = std::strlen(name);
-  for (const char* p = list; (p = std::strstr(p, name)); p += n)
-    if ((p == list || p[-1] == ' ') && (p[n] == ' ' || p[n] == '\0')) return true;
-  return false;
-}
-
-void* eglProc(const char* name) { return reinterpret_cast<void*>(eglGetProcAddress(name)); }
+// The linked libEGL's, as every EGL call of this context (EglRequest::entries below).
+void* eglProc(const char* name) { return reinterpret_cast<void*>(linkedEglEntryPoints().GetProcAddress(name)); }
 
 /// libGLESv2.so.2, opened on first need with RTLD_LOCAL (its gl* names stay out of the
 /// process's global scope), for an EGL whose eglGetProcAddress gives no core functions.
@@ -73,37 +60,22 @@ class EglGles2Context final : public Gles2Context {
 
  private:
   void init(int w, int h) {
-    if (w <= 0 || h <= 0)
-      throw BackendUnavailable(kWho, "bad framebuffer size " + std::to_string(w) + "x" + std::to_string(h));
+    requireFramebufferSize(kWho, w, h);
     width_ = w;
     height_ = h;
-    const char* client = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
-    if (!hasExtension(client, "EGL_MESA_platform_surfaceless"))
-      throw BackendUnavailable(kWho, "EGL_MESA_platform_surfaceless is not offered");
-    dpy_ = eglGetPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
-    if (dpy_ == EGL_NO_DISPLAY) fail("eglGetPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA)");
-    if (!eglInitialize(dpy_, nullptr, nullptr)) fail("eglInitialize");
-    initialized_ = true;
-    if (!eglBindAPI(EGL_OPENGL_ES_API)) fail("eglBindAPI(EGL_OPENGL_ES_API)");
-    const char* ext = eglQueryString(dpy_, EGL_EXTENSIONS);
-    if (!hasExtension(ext, "EGL_KHR_surfaceless_context"))
-      throw BackendUnavailable(kWho, "display lacks EGL_KHR_surfaceless_context");
-    EGLConfig config = EGL_NO_CONFIG_KHR;
-    if (!hasExtension(ext, "EGL_KHR_no_config_context")) {
-      const EGLint want[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_ES2_BIT, EGL_NONE};
-      EGLint n = 0;
-      if (!eglChooseConfig(dpy_, want, &config, 1, &n) || n < 1) fail("eglChooseConfig(EGL_OPENGL_ES2_BIT)");
-    }
-    const EGLint attribs[] = {EGL_CONTEXT_CLIENT_VERSION, 2, EGL_NONE};
-    ctx_ = eglCreateContext(dpy_, config, EGL_NO_CONTEXT, attribs);
-    if (ctx_ == EGL_NO_CONTEXT) fail("eglCreateContext(EGL_CONTEXT_CLIENT_VERSION 2)");
-    if (!eglMakeCurrent(dpy_, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx_)) fail("eglMakeCurrent(no surface)");
+    EglRequest r;
+    r.who = kWho;
+    r.entries = &linkedEglEntryPoints;
+    r.api = EGL_OPENGL_ES_API;
+    r.api_name = "EGL_OPENGL_ES_API";
+    r.renderable = EGL_OPENGL_ES2_BIT;
+    r.renderable_name = "EGL_OPENGL_ES2_BIT";
+    r.context_attribs = {EGL_CONTEXT_CLIENT_VERSION, 2, EGL_NONE};
+    r.context_name = "EGL_CONTEXT_CLIENT_VERSION 2";
+    egl_.open(r);
     std::vector<std::string> missing;
-    if (!es_.load(&eglProc, &libraryProc, &missing)) {
-      std::string list;
-      for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
-      throw BackendUnavailable(kWho, "missing GLES 2.0 entry points: " + list);
-    }
+    if (!es_.load(&eglProc, &libraryProc, &missing))
+      throw BackendUnavailable(kWho, "missing GLES 2.0 entry points: " + joinNames(missing));
     api_.GetString = es_.GetString;
     api_.GetError = es_.GetError;
     // "OpenGL ES 2.0 ..." or a later, backwards-compatible version ("OpenGL ES 3.2 Mesa ...").
@@ -134,21 +106,15 @@ class EglGles2Context final : public Gles2Context {
   }
 
   void release() {
-    if (ctx_ != EGL_NO_CONTEXT) {
+    if (egl_.hasContext()) {
       if (fbo_ && es_.DeleteFramebuffers) es_.DeleteFramebuffers(1, &fbo_);
       if (rbo_ && es_.DeleteRenderbuffers) es_.DeleteRenderbuffers(1, &rbo_);
-      eglMakeCurrent(dpy_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-      eglDestroyContext(dpy_, ctx_);
-      ctx_ = EGL_NO_CONTEXT;
     }
-    if (initialized_) eglTerminate(dpy_);
-    initialized_ = false;
+    egl_.release();
   }
 
   Gles2Api es_;
-  EGLDisplay dpy_ = EGL_NO_DISPLAY;
-  EGLContext ctx_ = EGL_NO_CONTEXT;
-  bool initialized_ = false;
+  EglDisplayContext egl_;
   GLuint fbo_ = 0, rbo_ = 0;
 };
 
