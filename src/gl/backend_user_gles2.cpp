@@ -1,9 +1,6 @@
 #include "gl/backend_user_gles2.hpp"
 
-#include <unistd.h>
-
 #include <chrono>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -47,15 +44,7 @@ void checkGl(const gl::Gles2Api& g, const std::string& where) {
 }
 
 gl::IsolateOptions isolateOptions(const std::string& id, double timeout_s) {
-  gl::IsolateOptions o;
-  o.backend = id;
-  o.timeout_s = timeout_s;
-  o.env = {{"GALLIUM_DRIVER", "llvmpipe"}, {"LIBGL_ALWAYS_SOFTWARE", "1"}};
-  // As for the other EGL evaluators: Mesa's vendor library first.
-  const char* mesa_vendor = "/usr/share/glvnd/egl_vendor.d/50_mesa.json";
-  if (!std::getenv("__EGL_VENDOR_LIBRARY_FILENAMES") && access(mesa_vendor, R_OK) == 0)
-    o.env.emplace_back("__EGL_VENDOR_LIBRARY_FILENAMES", mesa_vendor);
-  return o;
+  return gl::driverIsolateOptions(id, "llvmpipe", timeout_s, true);
 }
 
 #ifdef GLP_HAVE_EGL
