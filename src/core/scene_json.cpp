@@ -66,6 +66,8 @@ std::string stripPrefix(const std::string& what) {
   return s;
 }
 
+}  // namespace
+
 size_t editDistance(std::string_view a, std::string_view b) {
   std::vector<size_t> row(b.size() + 1);
   for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
@@ -80,6 +82,8 @@ size_t editDistance(std::string_view a, std::string_view b) {
   }
   return row[b.size()];
 }
+
+namespace {
 
 /// Thrown by the parser callback; parseJsonText() turns them into InputError.
 struct TooDeep {};

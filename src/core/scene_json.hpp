@@ -58,6 +58,10 @@ inline size_t meshBytes(const Mesh& m) {
 std::string child(const std::string& ptr, std::string_view key);
 std::string child(const std::string& ptr, size_t index);
 
+/// The Levenshtein distance of `a` and `b`: the fewest one-character insertions, deletions
+/// and substitutions that turn one into the other.
+size_t editDistance(std::string_view a, std::string_view b);
+
 /// The known name nearest to `name` (edit distance), or "" when none is close.
 std::string nearestName(std::string_view name, const std::vector<std::string_view>& known);
 

@@ -6,6 +6,7 @@
 
 #include "core/errors.hpp"
 #include "core/format.hpp"
+#include "core/scene_json.hpp"
 
 namespace glp {
 
@@ -15,21 +16,6 @@ constexpr ToleranceProfile kAll[] = {ToleranceProfile::Strict, ToleranceProfile:
                                      ToleranceProfile::Piglit};
 
 std::string sig3(double v) { return fmt::formatted(v, "%.3g"); }
-
-size_t editDistance(const std::string& a, const std::string& b) {
-  std::vector<size_t> row(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (size_t i = 1; i <= a.size(); ++i) {
-    size_t diag = row[0];
-    row[0] = i;
-    for (size_t j = 1; j <= b.size(); ++j) {
-      const size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
 
 }  // namespace
 
@@ -56,7 +42,7 @@ ToleranceProfile parseToleranceProfile(const std::string& text, const std::strin
   std::string near;
   size_t best = SIZE_MAX;
   for (const std::string& n : toleranceProfileNames())
-    if (const size_t d = editDistance(text, n); d < best) {
+    if (const size_t d = scene_detail::editDistance(text, n); d < best) {
       best = d;
       near = n;
     }

@@ -378,6 +378,11 @@ TEST(SceneParse, JsonHelpers) {
   EXPECT_EQ(child("", size_t(3)), "/3");
   EXPECT_EQ(nearestName("shinyness", {"shininess", "specular"}), "shininess");
   EXPECT_EQ(nearestName("qqqqqqqq", {"shininess", "specular"}), "");
+  // kitten -> sitten -> sittin -> sitting; every character of the other inserted; none.
+  EXPECT_EQ(editDistance("kitten", "sitting"), 3u);
+  EXPECT_EQ(editDistance("", "spec"), 4u);
+  EXPECT_EQ(editDistance("spec", ""), 4u);
+  EXPECT_EQ(editDistance("piglit", "piglit"), 0u);
   EXPECT_EQ(printable("ok \xc3\xa9\x01\xff"), "ok \xc3\xa9\\x01\\xFF");
   EXPECT_EQ(printable(std::string(10, 'a'), 4), "aaaa...");
   EXPECT_EQ(toFloat(0.1), double(0.1f));
