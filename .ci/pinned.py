@@ -26,6 +26,9 @@ import sys
 import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "tests"))
+import gl_probe  # noqa: E402  (tests/gl_probe.py)
+
 PINNED = os.path.join(ROOT, "tests", "pinned")
 CSV_TIMING = {"prepare_ms", "reference_ms", "case_wall_ms", "setup_ms", "render_ms",
               "readback_ms"}
@@ -138,16 +141,9 @@ def main():
         return 2
     build = os.path.abspath(sys.argv[2])
     # The pinned outputs come from the GL evaluators; without a context they cannot match.
-    probe = subprocess.run([os.path.join(build, "glparity"), "run", "scenes/default.json",
-                            "--backends", "ff-osmesa-llvmpipe,glsl-vertex-llvmpipe",
-                            "--no-images", "-q"], cwd=ROOT, stdout=subprocess.PIPE,
-                           stderr=subprocess.STDOUT, text=True)
-    if probe.returncode == 3:
-        if os.environ.get("GLP_REQUIRE_GL") == "1":
-            print("pinned: GLP_REQUIRE_GL=1 but no GL context:\n" + probe.stdout)
-            return 1
-        print("pinned: skipped: no GL context can be made here:\n" + probe.stdout)
-        return 77
+    status = gl_probe.without_gl(build, "pinned", "ff-osmesa-llvmpipe,glsl-vertex-llvmpipe")
+    if status is not None:
+        return status
     with tempfile.TemporaryDirectory(prefix="glp-pinned-") as tmp:
         now = produce(build, tmp)
     if sys.argv[1] == "update":

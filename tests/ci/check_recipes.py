@@ -29,6 +29,8 @@ import tempfile
 import yaml
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(ROOT, "tests"))
+import gl_probe  # noqa: E402  (tests/gl_probe.py)
 RECIPES = os.path.join(ROOT, "docs", "ci")
 SMALL = "--random 8 --no-corpus --include lighting.spot.*,random.*"
 failures = []
@@ -79,14 +81,9 @@ def check_merged(name, work, merged, baseline_text):
 def main():
     build = os.path.abspath(sys.argv[1])
     exe = os.path.join(build, "glparity")
-    probe = subprocess.run([exe, "run", "scenes/default.json", "--backends", "ff-osmesa-llvmpipe", "--no-images", "-q"],
-                           cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    if probe.returncode == 3:
-        if os.environ.get("GLP_REQUIRE_GL") == "1":
-            print("ci recipes: GLP_REQUIRE_GL=1 but no GL context:\n" + probe.stdout)
-            return 1
-        print("ci recipes: skipped: no GL context can be made here:\n" + probe.stdout)
-        return 77
+    status = gl_probe.without_gl(build, "ci recipes")
+    if status is not None:
+        return status
 
     with open(os.path.join(RECIPES, "gitlab-ci.yml")) as f:
         gitlab = yaml.safe_load(f)

@@ -28,6 +28,8 @@ import jsonschema
 from lxml import etree
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(ROOT, "tests"))
+import gl_probe  # noqa: E402  (tests/gl_probe.py)
 SCHEMAS = os.path.join(ROOT, "docs", "schemas")
 failures = []
 
@@ -89,14 +91,9 @@ def read_json(path):
 def main():
     build = os.path.abspath(sys.argv[1])
     exe = os.path.join(build, "glparity")
-    probe = subprocess.run([exe, "run", "scenes/default.json", "--backends", "ff-osmesa-llvmpipe", "--no-images", "-q"],
-                           cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    if probe.returncode == 3:
-        if os.environ.get("GLP_REQUIRE_GL") == "1":
-            print("schemas: GLP_REQUIRE_GL=1 but no GL context:\n" + probe.stdout)
-            return 1
-        print("schemas: skipped: no GL context can be made here:\n" + probe.stdout)
-        return 77
+    status = gl_probe.without_gl(build, "schemas")
+    if status is not None:
+        return status
 
     run_schema = load_schema("run.schema.json")
     sweep_schema = load_schema("sweep.schema.json")
