@@ -179,7 +179,12 @@ bool signedGl42At(const SampleContext& c) {
 bool softpipePointBackAt(const SampleContext& c) {
   if (c.back == nullptr || c.term >= c.back->values.size()) return false;
   const double model = c.back->values[c.term][4 * c.sample + size_t(c.channel)];
-  return std::isfinite(model) && agreesWithModel(c, model, 0);
+  // The tolerance is the front face's, which may be 0 where the front is unlit; the back
+  // face's own float error is that of a lit value: pow's relative error (2^-18 on
+  // llvmpipe's model, kPowPolyRel) times a few, and some ULPs. The deviation moves the
+  // values by far more (the whole back-face lighting).
+  const double slack = 8 * tolerance_constants::kPowPolyRel * std::abs(model) + 64 * 0x1p-24;
+  return std::isfinite(model) && agreesWithModel(c, model, slack);
 }
 
 bool onMesa(const std::string& b) { return contains(b, "llvmpipe") || contains(b, "softpipe"); }

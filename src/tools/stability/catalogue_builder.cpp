@@ -120,6 +120,8 @@ Case Builder::finish() {
     c_.notes[i].undefined_reason = p.why;
     c_.notes[i].reference_limited = p.reference_limited;
   }
+  // Integer or 16.16 normals and colours: what GL receives (docs/vertex-inputs.md).
+  applyAttribTypes(c_.scene.state.normal_type, c_.scene.state.color_type, s);
   // Axis values the reference knows best (computed from the float inputs, in double).
   if (from_ != AxisFrom::Given) {
     const auto ev = ref::evaluateSamples<double>(sc.state, sc.eyeFromObject, s, 1);

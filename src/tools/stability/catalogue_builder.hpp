@@ -162,4 +162,8 @@ Case colors(int which);
 Case nanInputs();
 Case infLight();
 
+// catalogue_transform_colour.cpp: the conversions of integer and 16.16 vertex arrays.
+Case byteNormalExtremes();
+Case fixedNormalOverflow();
+
 }  // namespace glp::stability::hazards

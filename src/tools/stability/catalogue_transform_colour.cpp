@@ -229,4 +229,56 @@ Case infLight() {
   return c;
 }
 
+// ---- integer and 16.16 vertex arrays ------------------------------------------------------------
+
+Case byteNormalExtremes() {
+  Builder b("byte-normal-extremes", "conversion",
+            "GL_BYTE normals at the ends of the range and at 0, lit by a light along +x: n.VP is the converted x "
+            "component itself (GL 2.1 Table 2.9: (2c + 1) / 255; GL 4.2: max(c / 127, -1); a naive c / 127 "
+            "gives -1.008 at -128)",
+            8, 2, 1e-3, 1e-3);
+  LightingState& st = b.state();
+  st.lights[0].position = {1, 0, 0, 0};
+  st.normal_type = AttribType::Byte;
+  b.axis("byte", AxisFrom::Given, false);
+  b.focus(TermKind::Diffuse, 0);
+  // The x components that store as these bytes; y and z as small as a byte gets (0 -> 1/255).
+  for (int c : {-128, -127, -64, -1, 0, 1, 63, 64, 126, 127}) {
+    Placed p = b.at(-1.0);
+    p.normal_eye = {convertComponent(AttribType::Byte, c), convertComponent(AttribType::Byte, 0),
+                    convertComponent(AttribType::Byte, 0)};
+    p.axis = c;
+    p.label = "byte " + std::to_string(c);
+    b.add(p);
+  }
+  Case c = b.finish();
+  c.notes_text.push_back("GL 2.1 reaches -1 at -128 and has no 0: a normal (0, 0, 127) is (1/255, 1/255, 1); Mesa's "
+                         "GL 4.2 rule is the known deviation mesa-signed-normalized-gl42-rule");
+  return c;
+}
+
+Case fixedNormalOverflow() {
+  Builder b("fixed-normal-overflow", "conversion",
+            "GL_FIXED (16.16) normals near the format's end at +-32768, with GL_NORMALIZE: a component beyond "
+            "[-32768, 32768) does not fit; the nearest GLfixed is the end of the range, which turns the normal",
+            8, 2, 1e-3, 1e-3);
+  LightingState& st = b.state();
+  st.lights[0].position = {1, 0, 1, 0};
+  st.normalize = true;
+  st.normal_type = AttribType::Fixed;
+  b.axis("|n.x|", AxisFrom::Given, true);
+  b.focus(TermKind::Diffuse, 0);
+  for (double x : {1000.0, 16384.0, 32767.0, 32767.99, 32768.0, 40000.0, 65536.0, 1e6}) {
+    Placed p = b.at(-1.0);
+    p.normal_eye = {x, 0, 32000};
+    p.axis = x;
+    p.label = "n.x " + sci(x);
+    b.add(p);
+  }
+  Case c = b.finish();
+  c.notes_text.push_back("OpenGL ES 1.1's GL_FIXED only: the desktop evaluators are n/a; the reference lights the "
+                         "clamped 16.16 value, as a program storing the float in a GLfixed would send");
+  return c;
+}
+
 }  // namespace glp::stability::hazards

@@ -50,6 +50,8 @@ std::vector<Case> catalogue() {
   v.push_back(colors(2));
   v.push_back(nanInputs());
   v.push_back(infLight());
+  v.push_back(byteNormalExtremes());
+  v.push_back(fixedNormalOverflow());
   return v;
 }
 

@@ -116,7 +116,7 @@ struct Verdict {
   std::vector<std::string> caught;  // "case: term" for failures of the expected kind, no deviation
   std::map<std::string, std::string> not_passing;  // case -> outcome: reason (any outcome but pass)
   size_t cases = 0, phong_not_applicable = 0;       // n/a on a Phong-model case: no GL counterpart
-  size_t vertex_input_exempt = 0;  // n/a for GL_FIXED arrays, or Mesa's signed-normalized rule alone
+  size_t vertex_input_exempt = 0;  // n/a for GL_FIXED arrays or a user shader on points, or Mesa's signed rule
 };
 
 struct DefaultSweep {
@@ -148,16 +148,19 @@ void record(const std::vector<cases::Case>& cases, const sweep::SweepResult& res
       ++v.cases;
       // The Phong R.V model has no fixed-function counterpart: the GL evaluators (a
       // user's shader among them) are n/a there, as in the corpus test.
-      const LightingState st = cases::materialize(cases[k]).state;
+      const Scene scene = cases::materialize(cases[k]);
+      const LightingState& st = scene.state;
       if (r.outcome == Outcome::NotApplicable && st.specular_model == SpecularModel::Phong) {
         ++v.phong_not_applicable;
         continue;
       }
-      // GL_FIXED arrays exist in OpenGL ES only; signed integer arrays reach every shader
-      // through Mesa's vertex fetch, which converts them by GL 4.2's rule (the named
-      // deviation; tests/known_deviations.json pins it on the corpus scene).
+      // GL_FIXED arrays exist in OpenGL ES only, and a user's shader contract draws tiny
+      // triangles, not a points mesh; signed integer arrays reach every shader through
+      // Mesa's vertex fetch, which converts them by GL 4.2's rule (the named deviation;
+      // tests/known_deviations.json pins it on the corpus scene).
       if (r.outcome == Outcome::NotApplicable &&
-          (st.normal_type == AttribType::Fixed || st.color_type == AttribType::Fixed)) {
+          (st.normal_type == AttribType::Fixed || st.color_type == AttribType::Fixed ||
+           (scene.mesh.point_size > 0 && r.evaluator.rfind("user-", 0) == 0))) {
         ++v.vertex_input_exempt;
         continue;
       }
