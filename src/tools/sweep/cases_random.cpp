@@ -217,7 +217,7 @@ std::vector<Case> randomCases(uint64_t seed, size_t count, int image) {
     std::snprintf(num, sizeof num, "%0*zu", width, k);
     const std::string name = "random.s" + std::to_string(seed) + "." + num;
     GeneratedScene g = randomScene(r, image);
-    // The vertex inputs (docs/vertex-inputs.md) from a stream of their own, so that the
+    // The vertex inputs and points meshes (docs/vertex-inputs.md) from a stream of their own, so that the
     // rest of a case stays what the same seed always gave. Signed integer normals are not
     // drawn: every Mesa evaluator shows mesa-signed-normalized-gl42-rule on them, which
     // would hide whatever else a case finds (the corpus holds them).
@@ -225,6 +225,14 @@ std::vector<Case> randomCases(uint64_t seed, size_t count, int image) {
     g.state.front_face_cw = inputs.chance(0.3);
     g.sample_at_center = inputs.chance(0.3);
     if (inputs.chance(0.2)) g.state.color_type = AttribType::UnsignedByte;
+    // A tenth of the cases draw the mesh's vertices as points of 3 or 4 pixels.
+    if (inputs.chance(0.1) && !g.mesh.contains("cut_above_z")) {
+      nlohmann::json points = g.mesh;
+      points["from"] = g.mesh.value("type", "sphere");
+      points["type"] = "points";
+      points["size"] = inputs.chance(0.5) ? 3 : 4;
+      g.mesh = points;
+    }
     out.push_back(Case{name, buildScene(g, name), g.mesh, ""});
   }
   return out;

@@ -113,10 +113,15 @@ TEST(SweepCases, EveryGeneratedCaseIsAValidScene) {
   for (Case& c : catalogue(400, 1))
     if (c.origin.empty()) all.push_back(std::move(c));
   size_t lights_total = 0, two_side = 0, cm = 0, spots = 0, w_other = 0, s0 = 0;
+  size_t cw = 0, centre = 0, ubyte = 0, points = 0;
   for (const Case& c : all) {
     Scene s;
     ASSERT_NO_THROW(s = materialize(c)) << c.name;
     EXPECT_EQ(s.name, c.name);
+    cw += s.state.front_face_cw;
+    centre += s.sample_at_center;
+    ubyte += s.state.color_type == AttribType::UnsignedByte;
+    points += s.mesh.point_size > 0;
     for (const Light& l : s.state.lights) {
       lights_total += l.enabled;
       spots += l.enabled && l.spot_cutoff != 180;
@@ -133,6 +138,12 @@ TEST(SweepCases, EveryGeneratedCaseIsAValidScene) {
   EXPECT_GT(spots, all.size() / 4);
   EXPECT_GT(w_other, 20u);
   EXPECT_GT(s0, 20u);
+  // The vertex inputs (docs/vertex-inputs.md): of the 400 random states about 30 % draw
+  // glFrontFace(GL_CW), 30 % centre samples, 20 % ubyte colours and 10 % points.
+  EXPECT_GT(cw, 60u);
+  EXPECT_GT(centre, 60u);
+  EXPECT_GT(ubyte, 40u);
+  EXPECT_GT(points, 15u);
 }
 
 TEST(SweepCases, GeneratedScenesReadBackThroughTheOneWriterAndReader) {
