@@ -105,6 +105,10 @@ std::pair<std::string, std::string> sceneFiles(const Case& c, const std::string&
   j["rescale_normal"] = s.rescale_normal;
   j["clamp_color"] = s.clamp_color;
   j["specular_model"] = s.specular_model == SpecularModel::Phong ? "phong" : "blinn";
+  // The array types the samples were converted with (the mesh holds their converted floats,
+  // which convert back to the same integers).
+  if (s.normal_type != AttribType::Float) j["normal_type"] = std::string(attribTypeName(s.normal_type));
+  if (s.color_type != AttribType::Float) j["color_type"] = std::string(attribTypeName(s.color_type));
 
   // The mesh: per sample a triangle around its window point, all corners at its depth.
   const dmat4& M = c.scene.eyeFromObject;
