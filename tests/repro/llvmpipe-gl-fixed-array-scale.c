@@ -157,9 +157,8 @@ int main(void) {
     printf("; against GL_FLOAT fl(k * fl(1/65535)): %d differ\n", off_model);
     reproduced = reproduced && off_spec > 0 && off_model == 0;
   }
-  eglMakeCurrent(dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-  eglDestroyContext(dpy, ctx);
-  eglTerminate(dpy);
+  /* The context and display stay until exit: eglTerminate would unload Mesa's driver, and
+     a leak checker could then no longer tell the driver's allocations from the program's. */
   if (reproduced) {
     printf("reproduced: GL_FIXED vertex arrays are read as k / 65535 instead of k / 65536 (x 1.0000153)\n");
     return 0;

@@ -103,9 +103,8 @@ int main(void) {
       putchar('\n');
     }
   }
-  eglMakeCurrent(dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-  eglDestroyContext(dpy, ctx);
-  eglTerminate(dpy);
+  /* The context and display stay until exit: eglTerminate would unload Mesa's driver, and
+     a leak checker could then no longer tell the driver's allocations from the program's. */
   if (back > 0) {
     printf("reproduced: %d point fragments are back facing (gl_FrontFacing false), %d front facing\n", back, front);
     return 0;
