@@ -30,7 +30,6 @@ unsigned attribTypeGlEnum(AttribType t);
 inline bool isSignedInteger(AttribType t) {
   return t == AttribType::Byte || t == AttribType::Short || t == AttribType::Int;
 }
-inline bool isInteger(AttribType t) { return t != AttribType::Float; }
 
 /// The smallest and largest integer of the type (fixed: the int32 range).
 int64_t attribMin(AttribType t);

@@ -55,11 +55,9 @@ struct SampleTriangles {
   AttribType normal_type = AttribType::Float, color_type = AttribType::Float;
   std::vector<unsigned char> normal_packed, color_packed;
   size_t vertexCount() const { return position.size() / 3; }
-  /// The type and pointer to give glNormalPointer / glColorPointer (or glVertexAttribPointer).
+  /// The type to give glNormalPointer / glColorPointer (or glVertexAttribPointer).
   unsigned normalGlType() const { return attribTypeGlEnum(normal_type); }
   unsigned colorGlType() const { return attribTypeGlEnum(color_type); }
-  const void* normalData() const { return normal_type == AttribType::Float ? (const void*)normal.data() : normal_packed.data(); }
-  const void* colorData() const { return color_type == AttribType::Float ? (const void*)color.data() : color_packed.data(); }
 };
 
 /// `values` (integers of type t) packed as GL reads an array of t: 1, 2 or 4 bytes each,

@@ -133,28 +133,12 @@ double mesaLitExponentModel(const SampleContext& c, double* slack) {
   return cl(cl(primary) + cl(secondary));
 }
 
-bool mesaLitExponentAt(const SampleContext& c) {
-  const bool front = c.samples.front_facing[c.sample] != 0;
-  if (shininessAt(c.scene, front) != 0 || c.scene.state.front.shininess != 0) return false;
-  double slack = 0;
-  double model = mesaLitExponentModel(c, &slack);
-  double reference = c.reference;
-  if (c.half_step > 0) {  // a fixed-point read-back holds the clamped value, rounded
-    model = std::clamp(model, 0.0, 1.0);
-    reference = std::clamp(reference, 0.0, 1.0);
-  }
-  // The value agrees with the model, and the deviation is what moved it: the model is
-  // further from the reference than the value is from the model. (Not "the model alone
-  // exceeds the tolerance": where the deviation moves a value by just under the
-  // tolerance, the float error of a correct implementation may carry it over; seen in
-  // the Sum of sweep cases random.s20261213.05542 and .04783.)
-  // A fixed-point read-back rounds the model's value by up to half a step.
-  const double moved = std::abs(model - reference), left = std::abs(c.value - model);
-  return left <= c.tolerance + slack && moved + c.half_step > left;
-}
-
-/// The value agrees with the model's and the model is what moved it (as for the LIT
-/// exponent), a fixed-point read-back holding the clamped model rounded.
+/// The value agrees with the model, and the deviation is what moved it: the model is
+/// further from the reference than the value is from the model. (Not "the model alone
+/// exceeds the tolerance": where the deviation moves a value by just under the tolerance,
+/// the float error of a correct implementation may carry it over; seen in the Sum of sweep
+/// cases random.s20261213.05542 and .04783.) A fixed-point read-back holds the clamped
+/// value, rounded by up to half a step. `slack`: the model's own error.
 bool agreesWithModel(const SampleContext& c, double model, double slack) {
   double reference = c.reference;
   if (c.half_step > 0) {
@@ -163,6 +147,14 @@ bool agreesWithModel(const SampleContext& c, double model, double slack) {
   }
   const double moved = std::abs(model - reference), left = std::abs(c.value - model);
   return left <= c.tolerance + slack && moved + c.half_step > left;
+}
+
+bool mesaLitExponentAt(const SampleContext& c) {
+  const bool front = c.samples.front_facing[c.sample] != 0;
+  if (shininessAt(c.scene, front) != 0 || c.scene.state.front.shininess != 0) return false;
+  double slack = 0;
+  const double model = mesaLitExponentModel(c, &slack);
+  return agreesWithModel(c, model, slack);
 }
 
 /// Mesa converts signed normalized normals and colours by GL 4.2's rule: the value is the
@@ -226,17 +218,9 @@ double llvmpipeFixedArrayModel(const SampleContext& c) {
 }
 
 bool llvmpipeFixedArrayAt(const SampleContext& c) {
-  double model = llvmpipeFixedArrayModel(c);
-  double reference = c.reference;
-  if (c.half_step > 0) {  // an 8-bit read-back holds the clamped value, rounded
-    model = std::clamp(model, 0.0, 1.0);
-    reference = std::clamp(reference, 0.0, 1.0);
-  }
-  // As for mesaLitExponentAt: the value agrees with the model, and the model is what
-  // moved it away from the reference (by a few 1e-6: only a value that lands next to a
-  // rounding boundary of the 8-bit buffer shows it).
-  const double moved = std::abs(model - reference), left = std::abs(c.value - model);
-  return left <= c.tolerance && moved + c.half_step > left;
+  // The model moves a value by a few 1e-6: only one next to a rounding boundary of the
+  // 8-bit buffer shows it.
+  return agreesWithModel(c, llvmpipeFixedArrayModel(c), 0);
 }
 
 const std::vector<Rule>& rules() {
