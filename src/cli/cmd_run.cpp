@@ -103,12 +103,12 @@ int runCommand(const RunArgs& a) {
   for (auto& b : sel.backends) backends.push_back(b.get());
   CheckOptions opt;
   opt.profile = profile;
-  // Side by side, bounded by the CPUs; one at a time where forked children could inherit
-  // a held allocator lock (sanitized builds, gl::forkSafeThreads).
+  // Side by side, bounded by the CPUs; parallelFor runs them one at a time where forked
+  // children could inherit a held allocator lock (sanitized builds, kForkUnsafeAllocator).
   // Each GL evaluator keeps one context (and its compiled programs) across the run's
   // cases, in a persistent worker process (gl/common_worker.hpp), unless --no-workers.
   gl::setPersistentWorkers(!a.no_workers);
-  opt.jobs = gl::forkSafeThreads(a.jobs ? a.jobs : std::max(1u, std::thread::hardware_concurrency()));
+  opt.jobs = a.jobs ? a.jobs : std::max(1u, std::thread::hardware_concurrency());
   const std::string images_dir = a.no_images ? std::string() : a.out_dir;  // "" without --out
   ImageWriter image_writer(images_dir);
   if (!images_dir.empty()) opt.observer = &image_writer;
@@ -261,7 +261,7 @@ GLP_REGISTER_COMMAND("backends", 90, [](CLI::App& app) -> std::function<int()> {
       }
     // Each probe makes a context in a child process of its own: side by side.
     std::vector<std::optional<std::string>> reasons(sel.backends.size());
-    parallelFor(sel.backends.size(), gl::forkSafeThreads(std::max(1u, std::thread::hardware_concurrency())),
+    parallelFor(sel.backends.size(), std::max(1u, std::thread::hardware_concurrency()),
                 [&](size_t i) { reasons[i] = sel.backends[i]->unavailableReason(); });
     int missing = 0, width = 28;
     for (auto& b : sel.backends) width = std::max(width, int(b->id().size()));

@@ -10,7 +10,7 @@
 namespace glp {
 
 void parallelFor(size_t n, unsigned jobs, const std::function<void(size_t)>& f) {
-  const size_t threads = std::min<size_t>(n, jobs == 0 ? 1 : jobs);
+  const size_t threads = std::min<size_t>(n, forkSafeThreads(jobs == 0 ? 1 : jobs));
   if (threads <= 1) {
     for (size_t i = 0; i < n; ++i) f(i);
     return;

@@ -15,28 +15,14 @@
 #include <utility>
 #include <vector>
 #include "core/backend.hpp"
+#include "core/parallel.hpp"
 
 namespace glp::gl {
 
-/// True in builds whose allocator is not fork-safe: GCC 12's (and clang 14's)
-/// AddressSanitizer and ThreadSanitizer runtimes do not lock their allocator across
-/// fork(), so a child forked while another thread of the parent allocates can start with
-/// a lock held forever and hang (seen as render timeouts under .ci/sanitize).
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-inline constexpr bool kForkUnsafeAllocator = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
-inline constexpr bool kForkUnsafeAllocator = true;
-#else
-inline constexpr bool kForkUnsafeAllocator = false;
-#endif
-#else
-inline constexpr bool kForkUnsafeAllocator = false;
-#endif
-
-/// How many threads may run side by side while GL children are forked: `requested`,
-/// or 1 where kForkUnsafeAllocator (the sweep's and the stability run's case threads).
-inline unsigned forkSafeThreads(unsigned requested) { return kForkUnsafeAllocator ? 1u : requested; }
+/// The fork-safety rule lives beside the one parallel loop (core/parallel.hpp), which
+/// applies it; these names are kept for the GL layer's callers.
+using glp::forkSafeThreads;
+using glp::kForkUnsafeAllocator;
 
 struct IsolateOptions {
   std::string backend;     // the id errors name, e.g. "ff-osmesa-llvmpipe"

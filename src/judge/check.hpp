@@ -31,6 +31,8 @@ struct CheckOptions {
   CheckObserver* observer = nullptr;
   /// Evaluators checked side by side (each GL one renders in its own child process);
   /// 1: one after the other. The result is the same either way, in the evaluators' order.
+  /// Bounded by the loop that runs them: one at a time in sanitized builds, whatever is
+  /// asked (core/parallel.hpp, forkSafeThreads).
   unsigned jobs = 1;
   /// How the values are judged (judge/tolerance_profile.hpp); strict by default.
   ToleranceProfile profile = ToleranceProfile::Strict;

@@ -19,9 +19,10 @@ using namespace detail;
 
 namespace {
 
-/// Runs f(0..count-1) on `jobs` threads; 1 in sanitized builds (kForkUnsafeAllocator).
+/// Runs f(0..count-1) on `jobs` threads; 1 in sanitized builds (parallelFor applies
+/// kForkUnsafeAllocator).
 template <class F> void parallelJobs(size_t count, unsigned jobs, F&& f) {
-  parallelFor(count, gl::forkSafeThreads(jobs), f);
+  parallelFor(count, jobs, f);
 }
 
 CaseResult summarize(const Case& c, const CaseAnalysis& a) {

@@ -123,7 +123,7 @@ struct SweepResult {
 /// The case threads a sweep runs: `requested`, or for 0 one more than the hardware
 /// threads (a case thread's own work and its waits on a GL worker then overlap with the
 /// other workers' compiles: +8 % states/min on 2 cores, docs/measurements.md); 1 in
-/// sanitized builds (common_isolate.hpp: kForkUnsafeAllocator).
+/// sanitized builds (core/parallel.hpp: kForkUnsafeAllocator).
 unsigned sweepJobs(unsigned requested);
 
 /// Tunes glibc's allocator of this process, and so of the GL workers it forks later,

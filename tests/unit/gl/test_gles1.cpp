@@ -25,6 +25,7 @@
 #include "judge/check.hpp"
 #include "judge/tolerance_profile.hpp"
 #include "reference/evaluate_samples.hpp"
+#include "check_text.hpp"
 #include "gl_skip.hpp"
 
 namespace glp {
@@ -328,8 +329,7 @@ TEST(Gles1Render, TheCorpusUnderConformPassesIsNotApplicableOrShowsAPinnedDeviat
         bool pinned = false;
         for (const Pin& p : pins)
           pinned = pinned || (p.scene == stem && p.deviation == r.deviation && fnmatch(p.backends.c_str(), r.backend.c_str(), 0) == 0);
-        EXPECT_TRUE(pinned) << scene.name << " " << r.backend << " " << r.term.label() << " fails"
-                            << (r.deviation.empty() ? " with no known deviation" : " with the unpinned deviation " + r.deviation);
+        EXPECT_TRUE(pinned) << scene.name << " " << r.backend << " " << r.term.label() << ": " << termFailureText(cr, r);
         seen.insert(stem + "|" + r.backend + "|" + r.deviation);
       }
     }

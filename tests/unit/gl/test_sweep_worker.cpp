@@ -16,6 +16,8 @@
 #include "core/errors.hpp"
 #include "reference/evaluate_samples.hpp"
 #include "tools/sweep/sweep.hpp"
+#include "judge/check.hpp"
+#include "check_text.hpp"
 
 namespace glp {
 namespace {
@@ -134,6 +136,27 @@ TEST(WorkersOff, TheBodyRunsInAFreshChildPerRender) {
   FakeEvaluator e;
   const std::string a = renderCase(e, 10), b = renderCase(e, 10);
   EXPECT_NE(a, b) << "one child per render";
+}
+
+TEST(CheckTimeout, ReadsAsATimeoutOfThatEvaluatorInATestsMessage) {
+  FakeEvaluator e;
+  e.timeout_s = 1;
+  Scene s = parseScene(R"({"mesh": {"type": "sphere", "level": 2},
+      "image": {"width": 8, "height": 8}, "lights": [{}], "material": {"specular": [1, 1, 1], "shininess": 1}})",
+                       "t.json").at(0);
+  std::vector<Backend*> ev{&e};
+  CheckOptions opt;
+  opt.jobs = 2;  // bounded by parallelFor where forking from two threads is unsafe
+  const CaseResult cr = checkScene(s, ev, opt);
+  ASSERT_EQ(cr.backends.size(), 1u);
+  EXPECT_EQ(cr.backends[0].status, Outcome::Timeout);
+  ASSERT_FALSE(cr.results.empty());
+  for (const TermComparison& r : cr.results) {
+    EXPECT_EQ(r.status, Outcome::Fail) << "the terms of a render that hung are failures";
+    const std::string text = termFailureText(cr, r);
+    EXPECT_EQ(text.rfind("fake-float did not render: timeout (", 0), 0u) << text;
+    EXPECT_EQ(text.find("no known deviation"), std::string::npos) << text;
+  }
 }
 
 TEST(SweepCrash, IsRecordedForThatCaseAndTheSweepGoesOn) {

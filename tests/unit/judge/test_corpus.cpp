@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "judge/check.hpp"
+#include "check_text.hpp"
 #include "gl_skip.hpp"
 #include "core/scene.hpp"
 
@@ -85,6 +86,11 @@ TEST_P(Corpus, EveryEvaluatorPassesOrShowsAPinnedDeviation) {
         continue;
       }
       ASSERT_EQ(r.status, Outcome::Fail) << "unexpected status for an available evaluator: " << r.reason;
+      {
+        const std::string render = renderFailureText(cr, r);
+        EXPECT_TRUE(render.empty()) << scene.name << " " << r.term.label() << ": " << render;
+        if (!render.empty()) continue;
+      }
       ++compared;
       bool pinned = false;
       for (const Pin& p : all_pins)
