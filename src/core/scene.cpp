@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 #include "core/errors.hpp"
+#include "core/scene_fields.hpp"
 #include "core/scene_parts.hpp"
 
 namespace glp {
@@ -22,32 +23,15 @@ using scene_detail::json;
 using scene_detail::kMaxImageSide;
 using scene_detail::Reader;
 
-const std::vector<std::string_view> kTopLevelKeys = {
-    "description", "mesh", "transform", "camera", "image", "lights", "light_space", "light_modelview",
-    "material", "front_material", "back_material", "light_model", "color_material", "normalize",
-    "rescale_normal", "specular_model", "clamp_color", "colors_8bit", "front_face", "normal_type", "color_type",
-    "sample_at", "variants"};
-
-AttribType readAttribType(const Reader& rd, const json& root, const char* key, bool color) {
-  const json* v = field(root, key);
-  if (v == nullptr) return AttribType::Float;
-  std::vector<std::string_view> choices = {"float", "byte", "short", "int", "fixed"};
-  if (color) choices.insert(choices.begin() + 2, "ubyte");
-  const std::string name = rd.choice(*v, child("", key), choices);
-  for (AttribType t : {AttribType::Float, AttribType::Byte, AttribType::UnsignedByte, AttribType::Short,
-                       AttribType::Int, AttribType::Fixed})
-    if (attribTypeName(t) == name) return t;
-  return AttribType::Float;
-}
-
-/// "front_face", "normal_type", "color_type", "sample_at" (docs/vertex-inputs.md).
-void readVertexInputs(const Reader& rd, const json& root, Scene& s) {
-  if (const json* v = field(root, "front_face")) s.state.front_face_cw = rd.choice(*v, "/front_face", {"ccw", "cw"}) == "cw";
-  s.state.normal_type = readAttribType(rd, root, "normal_type", false);
-  s.state.color_type = readAttribType(rd, root, "color_type", true);
-  if (const json* v = field(root, "sample_at"))
-    s.sample_at_center = rd.choice(*v, "/sample_at", {"offset", "center"}) == "center";
-}
+/// The scene object's keys: its structured parts, then the table's top-level fields
+/// (core/scene_fields.hpp).
+const std::vector<std::string_view> kTopLevelKeys = [] {
+  std::vector<std::string_view> keys = {"description", "mesh", "transform", "camera", "image", "lights",
+                                        "light_space", "light_modelview", "material", "front_material",
+                                        "back_material", "light_model", "color_material", "colors_8bit", "variants"};
+  for (const SceneField* f : fieldsOf(FieldGroup::TopLevel)) keys.push_back(f->key);
+  return keys;
+}();
 
 /// Image width or height: 1 to kMaxImageSide, a memory cap (every evaluator keeps
 /// several RGBA float images, and the reference one sample per pixel).
@@ -126,8 +110,7 @@ Scene buildScene(const Reader& rd, const json& root, const std::string& scene_di
   s.eyeFromObject = scene_detail::toFloat(cam.eyeFromWorld * worldFromObject);
   s.clipFromEye = cam.clipFromEye;
   checkMatrices(rd, root, s.eyeFromObject, s.clipFromEye);
-  s.state = scene_detail::readLighting(rd, root, eight_bit, scene_detail::toFloat(cam.eyeFromWorld), worldFromObject);
-  readVertexInputs(rd, root, s);
+  scene_detail::readLighting(rd, root, eight_bit, scene_detail::toFloat(cam.eyeFromWorld), worldFromObject, s);
   return s;
 }
 

@@ -1,6 +1,7 @@
 // Scene file: the GL lighting state (GL 2.1 §2.14.2 validation rules).
 #include <cmath>
 #include <optional>
+#include "core/scene_fields.hpp"
 #include "core/scene_parts.hpp"
 
 namespace glp::scene_detail {
@@ -12,41 +13,49 @@ namespace {
 // so a scene holding one describes no GL state.
 constexpr const char* kSpec = " (GL 2.1 §2.14.2: other values raise GL_INVALID_VALUE)";
 
-double readExponent(const Reader& rd, const json& v, const std::string& ptr, const char* gl_name) {
-  return rd.numberIn(v, ptr, 0, 128, std::string(gl_name) + " must be in [0,128]" + kSpec);
+/// One field of the table (core/scene_fields.hpp), read and validated at `ptr`.
+FieldValue readField(const Reader& rd, const SceneField& f, const json& v, const std::string& ptr, bool eight_bit) {
+  switch (f.type) {
+    case FieldType::Boolean: return rd.boolean(v, ptr);
+    case FieldType::Color: return rd.color(v, ptr, eight_bit);
+    case FieldType::Vec3: return rd.vec3(v, ptr);
+    case FieldType::Vec4: return rd.vec4(v, ptr);
+    case FieldType::Choice: return rd.choice(v, ptr, f.choices);
+    case FieldType::Number: {
+      const double x = rd.number(v, ptr);
+      if (f.valid && !f.valid(x)) rd.fail(ptr, std::string(f.rule) + kSpec + " (got " + formatFloat(x) + ")");
+      return x;
+    }
+  }
+  rd.fail(ptr, "unknown field type");
+}
+
+/// The keys of a group's object, for checkKeys (and its nearest-name suggestions).
+std::vector<std::string_view> keysOf(FieldGroup g, std::initializer_list<std::string_view> more = {}) {
+  std::vector<std::string_view> keys(more);
+  for (const SceneField* f : fieldsOf(g)) keys.push_back(f->key);
+  return keys;
+}
+
+/// The fields of group `g` that object `obj` (at `ptr`) gives, in table order, set in
+/// `scene` for `index` (the light, or the material face).
+void readGroup(const Reader& rd, const json& obj, const std::string& ptr, FieldGroup g, bool eight_bit, Scene& scene,
+               int index) {
+  for (const SceneField* f : fieldsOf(g))
+    if (const json* v = field(obj, std::string(f->key).c_str()))
+      f->set(scene, index, readField(rd, *f, *v, child(ptr, f->key), eight_bit));
 }
 
 Light readLight(const Reader& rd, const json& j, const std::string& ptr, int index, bool eight_bit) {
-  Light l = defaultLightingState().lights[size_t(index)];
-  l.enabled = true;  // a listed light is on unless it says otherwise
+  Scene scratch;  // the light's fields are set in a scene model, then taken out
+  scratch.state.lights[size_t(index)] = defaultLightingState().lights[size_t(index)];
+  scratch.state.lights[size_t(index)].enabled = true;  // a listed light is on unless it says otherwise
+  // In the object's key order (the first mistake in it is the one reported).
   for (auto it = j.begin(); it != j.end(); ++it) {
-    const std::string& k = it.key();
-    const std::string p = child(ptr, k);
-    const json& v = it.value();
-    if (k == "index") continue;
-    if (k == "enabled") l.enabled = rd.boolean(v, p);
-    else if (k == "ambient") l.ambient = rd.color(v, p, eight_bit);
-    else if (k == "diffuse") l.diffuse = rd.color(v, p, eight_bit);
-    else if (k == "specular") l.specular = rd.color(v, p, eight_bit);
-    else if (k == "position") l.position = rd.vec4(v, p);
-    else if (k == "spot_direction") l.spot_direction = rd.vec3(v, p);
-    else if (k == "spot_exponent") l.spot_exponent = readExponent(rd, v, p, "GL_SPOT_EXPONENT");
-    else if (k == "spot_cutoff") {
-      l.spot_cutoff = rd.number(v, p);
-      if (!((l.spot_cutoff >= 0 && l.spot_cutoff <= 90) || l.spot_cutoff == 180))
-        rd.fail(p, "GL_SPOT_CUTOFF must be in [0,90] or be 180" + std::string(kSpec) + " (got " +
-                       formatFloat(l.spot_cutoff) + ")");
-    } else {
-      double* att = k == "constant_attenuation"    ? &l.constant_attenuation
-                    : k == "linear_attenuation"    ? &l.linear_attenuation
-                    : k == "quadratic_attenuation" ? &l.quadratic_attenuation
-                                                   : nullptr;
-      if (att == nullptr) continue;  // refused by checkKeys
-      std::string gl = "GL_" + k;
-      for (char& c : gl) c = char(std::toupper(static_cast<unsigned char>(c)));
-      *att = rd.numberIn(v, p, 0, HUGE_VAL, gl + " must be >= 0" + kSpec);
-    }
+    const SceneField* f = findField(FieldGroup::Light, it.key());
+    if (f != nullptr) f->set(scratch, index, readField(rd, *f, it.value(), child(ptr, it.key()), eight_bit));
   }
+  const Light& l = scratch.state.lights[size_t(index)];
   // GL accepts these, but its result is undefined (a division by zero, §2.1.1), so
   // no two evaluators could be compared on them.
   if (!l.enabled) return l;
@@ -63,14 +72,12 @@ Light readLight(const Reader& rd, const json& j, const std::string& ptr, int ind
   return l;
 }
 
-void readMaterial(const Reader& rd, const json& j, const std::string& ptr, bool eight_bit, Material& m) {
+/// A material object: both faces (face -1, "material") or one (0 front, 1 back).
+void readMaterial(const Reader& rd, const json& j, const std::string& ptr, bool eight_bit, Scene& scene, int face) {
   rd.expectObject(j, ptr);
-  rd.checkKeys(j, ptr, {"ambient", "diffuse", "specular", "emission", "shininess"});
-  if (const json* v = field(j, "ambient")) m.ambient = rd.color(*v, child(ptr, "ambient"), eight_bit);
-  if (const json* v = field(j, "diffuse")) m.diffuse = rd.color(*v, child(ptr, "diffuse"), eight_bit);
-  if (const json* v = field(j, "specular")) m.specular = rd.color(*v, child(ptr, "specular"), eight_bit);
-  if (const json* v = field(j, "emission")) m.emission = rd.color(*v, child(ptr, "emission"), eight_bit);
-  if (const json* v = field(j, "shininess")) m.shininess = readExponent(rd, *v, child(ptr, "shininess"), "GL_SHININESS");
+  rd.checkKeys(j, ptr, keysOf(FieldGroup::Material));
+  readGroup(rd, j, ptr, FieldGroup::Material, eight_bit, scene, face < 0 ? 0 : face);
+  if (face < 0) scene.state.back = scene.state.front;
 }
 
 void readLights(const Reader& rd, const json& root, bool eight_bit, LightingState& s) {
@@ -85,9 +92,7 @@ void readLights(const Reader& rd, const json& root, bool eight_bit, LightingStat
     const json& j = (*lights)[i];
     const std::string p = child("/lights", i);
     rd.expectObject(j, p);
-    rd.checkKeys(j, p, {"index", "enabled", "ambient", "diffuse", "specular", "position", "spot_direction",
-                        "spot_exponent", "spot_cutoff", "constant_attenuation", "linear_attenuation",
-                        "quadratic_attenuation"});
+    rd.checkKeys(j, p, keysOf(FieldGroup::Light, {"index"}));
     int index = int(i);
     if (const json* v = field(j, "index")) {
       if (!v->is_number_integer()) rd.fail(child(p, "index"), "expected an integer light index, got " + typeName(*v));
@@ -106,9 +111,10 @@ void readLights(const Reader& rd, const json& root, bool eight_bit, LightingStat
 
 }  // namespace
 
-LightingState readLighting(const Reader& rd, const json& root, bool eight_bit,
-                           const glm::dmat4& eyeFromWorld, const glm::dmat4& worldFromObject) {
-  LightingState s = defaultLightingState();
+void readLighting(const Reader& rd, const json& root, bool eight_bit, const glm::dmat4& eyeFromWorld,
+                  const glm::dmat4& worldFromObject, Scene& scene) {
+  LightingState& s = scene.state;
+  s = defaultLightingState();
   readLights(rd, root, eight_bit, s);
 
   // Which modelview was current when glLight(GL_POSITION / GL_SPOT_DIRECTION) ran.
@@ -125,50 +131,23 @@ LightingState readLighting(const Reader& rd, const json& root, bool eight_bit,
   if (lmv != nullptr) s.eyeFromLight = rd.mat4(*lmv, "/light_modelview");
   s.eyeFromLight = toFloat(s.eyeFromLight);
 
-  if (const json* v = field(root, "material")) {
-    readMaterial(rd, *v, "/material", eight_bit, s.front);
-    s.back = s.front;
-  }
-  if (const json* v = field(root, "front_material")) readMaterial(rd, *v, "/front_material", eight_bit, s.front);
-  if (const json* v = field(root, "back_material")) readMaterial(rd, *v, "/back_material", eight_bit, s.back);
+  if (const json* v = field(root, "material")) readMaterial(rd, *v, "/material", eight_bit, scene, -1);
+  if (const json* v = field(root, "front_material")) readMaterial(rd, *v, "/front_material", eight_bit, scene, 0);
+  if (const json* v = field(root, "back_material")) readMaterial(rd, *v, "/back_material", eight_bit, scene, 1);
 
   if (const json* lm = field(root, "light_model")) {
     rd.expectObject(*lm, "/light_model");
-    rd.checkKeys(*lm, "/light_model", {"ambient", "local_viewer", "two_side", "separate_specular"});
-    if (const json* v = field(*lm, "ambient")) s.model.ambient = rd.color(*v, "/light_model/ambient", eight_bit);
-    if (const json* v = field(*lm, "local_viewer")) s.model.local_viewer = rd.boolean(*v, "/light_model/local_viewer");
-    if (const json* v = field(*lm, "two_side")) s.model.two_side = rd.boolean(*v, "/light_model/two_side");
-    if (const json* v = field(*lm, "separate_specular"))
-      s.model.separate_specular = rd.boolean(*v, "/light_model/separate_specular");
+    rd.checkKeys(*lm, "/light_model", keysOf(FieldGroup::LightModel));
+    readGroup(rd, *lm, "/light_model", FieldGroup::LightModel, eight_bit, scene, 0);
   }
-
   if (const json* cm = field(root, "color_material")) {
     rd.expectObject(*cm, "/color_material");
-    rd.checkKeys(*cm, "/color_material", {"enabled", "face", "mode"});
+    rd.checkKeys(*cm, "/color_material", keysOf(FieldGroup::ColorMaterial));
     s.color_material.enabled = true;  // giving the object turns it on unless it says otherwise
-    if (const json* v = field(*cm, "enabled")) s.color_material.enabled = rd.boolean(*v, "/color_material/enabled");
-    if (const json* v = field(*cm, "face")) {
-      const std::string f = rd.choice(*v, "/color_material/face", {"front", "back", "front_and_back"});
-      s.color_material.face = f == "front" ? Face::Front : f == "back" ? Face::Back : Face::FrontAndBack;
-    }
-    if (const json* v = field(*cm, "mode")) {
-      const std::string m = rd.choice(*v, "/color_material/mode",
-                                      {"ambient", "diffuse", "specular", "emission", "ambient_and_diffuse"});
-      s.color_material.mode = m == "ambient"    ? ColorMaterialMode::Ambient
-                              : m == "diffuse"  ? ColorMaterialMode::Diffuse
-                              : m == "specular" ? ColorMaterialMode::Specular
-                              : m == "emission" ? ColorMaterialMode::Emission
-                                                : ColorMaterialMode::AmbientAndDiffuse;
-    }
+    readGroup(rd, *cm, "/color_material", FieldGroup::ColorMaterial, eight_bit, scene, 0);
   }
-
-  if (const json* v = field(root, "normalize")) s.normalize = rd.boolean(*v, "/normalize");
-  if (const json* v = field(root, "rescale_normal")) s.rescale_normal = rd.boolean(*v, "/rescale_normal");
-  if (const json* v = field(root, "clamp_color")) s.clamp_color = rd.boolean(*v, "/clamp_color");
-  if (const json* v = field(root, "specular_model"))
-    s.specular_model = rd.choice(*v, "/specular_model", {"blinn", "phong"}) == "phong" ? SpecularModel::Phong
-                                                                                       : SpecularModel::Blinn;
-  return s;
+  // The scene object's own switches (normalize, ..., front_face, normal_type, sample_at).
+  readGroup(rd, root, "", FieldGroup::TopLevel, eight_bit, scene, 0);
 }
 
 }  // namespace glp::scene_detail

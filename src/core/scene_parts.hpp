@@ -5,6 +5,7 @@
 #include <string>
 #include "reference/gl_state.hpp"
 #include "reference/mesh.hpp"
+#include "core/scene.hpp"
 #include "core/scene_json.hpp"
 
 namespace glp::scene_detail {
@@ -27,10 +28,11 @@ struct Camera {
 Camera readCamera(const Reader& rd, const json& root, const Mesh& mesh,
                   const glm::dmat4& worldFromObject, int width, int height);
 
-/// Everything in LightingState: lights, light space, materials, light model,
-/// colour material and the enable flags. Starts from defaultLightingState().
-LightingState readLighting(const Reader& rd, const json& root, bool eight_bit,
-                           const glm::dmat4& eyeFromWorld, const glm::dmat4& worldFromObject);
+/// Everything in LightingState (lights, light space, materials, light model, colour
+/// material, the enable flags) and the scene object's other table fields (sample_at),
+/// into `scene`. Starts from defaultLightingState(). The table: core/scene_fields.hpp.
+void readLighting(const Reader& rd, const json& root, bool eight_bit, const glm::dmat4& eyeFromWorld,
+                  const glm::dmat4& worldFromObject, Scene& scene);
 
 /// root[key] or nullptr.
 inline const json* field(const json& obj, const char* key) {

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "core/errors.hpp"
+#include "core/scene_fields.hpp"
 #include "core/scene_json.hpp"
 
 namespace glp {
@@ -12,8 +13,6 @@ namespace {
 
 using nlohmann::json;
 
-json arr(const glm::dvec4& v) { return json::array({v.x, v.y, v.z, v.w}); }
-json arr(const glm::dvec3& v) { return json::array({v.x, v.y, v.z}); }
 json arr(const glm::dmat4& m) {
   json a = json::array();
   for (int c = 0; c < 4; ++c)
@@ -33,74 +32,30 @@ bool same(const glm::dmat4& a, const glm::dmat4& b) {
   return true;
 }
 
-/// j[key] = value unless it is the default. GL's defaults are kept in double (0.2,
-/// 0.8), while every number read from a file is rounded to float: a default written
-/// out would not read back as itself, so it is left to the reader's default.
-template <class V> void putUnlessDefault(json& j, const char* key, const V& v, const V& dflt) {
-  if (!same(v, dflt)) j[key] = arr(v);
-}
-void putUnlessDefault(json& j, const char* key, double v, double dflt) {
-  if (!same(v, dflt)) j[key] = v;
-}
-
-json lightJson(const Light& l, const Light& d, int index) {
-  json j = {{"index", index}, {"enabled", l.enabled}};
-  putUnlessDefault(j, "ambient", l.ambient, d.ambient);
-  putUnlessDefault(j, "diffuse", l.diffuse, d.diffuse);
-  putUnlessDefault(j, "specular", l.specular, d.specular);
-  putUnlessDefault(j, "position", l.position, d.position);
-  putUnlessDefault(j, "spot_direction", l.spot_direction, d.spot_direction);
-  putUnlessDefault(j, "spot_exponent", l.spot_exponent, d.spot_exponent);
-  putUnlessDefault(j, "spot_cutoff", l.spot_cutoff, d.spot_cutoff);
-  putUnlessDefault(j, "constant_attenuation", l.constant_attenuation, d.constant_attenuation);
-  putUnlessDefault(j, "linear_attenuation", l.linear_attenuation, d.linear_attenuation);
-  putUnlessDefault(j, "quadratic_attenuation", l.quadratic_attenuation, d.quadratic_attenuation);
-  return j;
-}
-
-json materialJson(const Material& m, const Material& d) {
-  json j = json::object();
-  putUnlessDefault(j, "ambient", m.ambient, d.ambient);
-  putUnlessDefault(j, "diffuse", m.diffuse, d.diffuse);
-  putUnlessDefault(j, "specular", m.specular, d.specular);
-  putUnlessDefault(j, "emission", m.emission, d.emission);
-  putUnlessDefault(j, "shininess", m.shininess, d.shininess);
-  return j;
-}
-
-const char* faceName(Face f) {
-  return f == Face::Front ? "front" : f == Face::Back ? "back" : "front_and_back";
-}
-
-const char* modeName(ColorMaterialMode m) {
-  switch (m) {
-    case ColorMaterialMode::Emission: return "emission";
-    case ColorMaterialMode::Ambient: return "ambient";
-    case ColorMaterialMode::Diffuse: return "diffuse";
-    case ColorMaterialMode::Specular: return "specular";
-    case ColorMaterialMode::AmbientAndDiffuse: return "ambient_and_diffuse";
+/// The fields of group `g` for `index`, as the table writes them: those written always,
+/// and the others where they differ from GL's initial value.
+json groupJson(FieldGroup g, const Scene& scene, int index, json j = json::object()) {
+  const Scene& defaults = defaultFieldScene();
+  for (const SceneField* f : fieldsOf(g)) {
+    const FieldValue v = f->get(scene, index);
+    if (f->write == FieldWrite::Always || !sameFieldValue(v, f->get(defaults, index)))
+      j[std::string(f->key)] = fieldJson(*f, v);
   }
-  return "ambient_and_diffuse";
+  return j;
 }
 
-bool sameLight(const Light& a, const Light& b) {
-  return a.enabled == b.enabled && same(a.ambient, b.ambient) && same(a.diffuse, b.diffuse) &&
-         same(a.specular, b.specular) && same(a.position, b.position) && same(a.spot_direction, b.spot_direction) &&
-         same(a.spot_exponent, b.spot_exponent) && same(a.spot_cutoff, b.spot_cutoff) &&
-         same(a.constant_attenuation, b.constant_attenuation) && same(a.linear_attenuation, b.linear_attenuation) &&
-         same(a.quadratic_attenuation, b.quadratic_attenuation);
-}
-
-bool sameMaterial(const Material& a, const Material& b) {
-  return same(a.ambient, b.ambient) && same(a.diffuse, b.diffuse) && same(a.specular, b.specular) &&
-         same(a.emission, b.emission) && same(a.shininess, b.shininess);
+/// The first field of group `g` on which `a` and `b` differ for `index`, or nullptr.
+const SceneField* differingField(FieldGroup g, const Scene& a, const Scene& b, int index) {
+  for (const SceneField* f : fieldsOf(g))
+    if (!sameFieldValue(f->get(a, index), f->get(b, index))) return f;
+  return nullptr;
 }
 
 }  // namespace
 
 json sceneToJson(const Scene& scene, const json& mesh, const std::string& description) {
   const LightingState& s = scene.state;
-  const LightingState defaults = defaultLightingState();
+  const Scene& defaults = defaultFieldScene();
   json j = json::object();
   if (!description.empty()) j["description"] = description;
   j["mesh"] = mesh;
@@ -109,26 +64,14 @@ json sceneToJson(const Scene& scene, const json& mesh, const std::string& descri
   j["light_modelview"] = arr(s.eyeFromLight);
   json lights = json::array();
   for (int i = 0; i < kMaxLights; ++i)
-    if (s.lights[size_t(i)].enabled || !sameLight(s.lights[size_t(i)], defaults.lights[size_t(i)]))
-      lights.push_back(lightJson(s.lights[size_t(i)], defaults.lights[size_t(i)], i));
+    if (s.lights[size_t(i)].enabled || differingField(FieldGroup::Light, scene, defaults, i))
+      lights.push_back(groupJson(FieldGroup::Light, scene, i, json{{"index", i}}));
   j["lights"] = lights;
-  j["front_material"] = materialJson(s.front, defaults.front);
-  j["back_material"] = materialJson(s.back, defaults.back);
-  j["light_model"] = {{"local_viewer", s.model.local_viewer},
-                      {"two_side", s.model.two_side},
-                      {"separate_specular", s.model.separate_specular}};
-  putUnlessDefault(j["light_model"], "ambient", s.model.ambient, defaults.model.ambient);
-  j["color_material"] = {{"enabled", s.color_material.enabled},
-                         {"face", faceName(s.color_material.face)},
-                         {"mode", modeName(s.color_material.mode)}};
-  j["normalize"] = s.normalize;
-  j["rescale_normal"] = s.rescale_normal;
-  j["clamp_color"] = s.clamp_color;
-  j["specular_model"] = s.specular_model == SpecularModel::Phong ? "phong" : "blinn";
-  if (s.front_face_cw) j["front_face"] = "cw";
-  if (s.normal_type != AttribType::Float) j["normal_type"] = std::string(attribTypeName(s.normal_type));
-  if (s.color_type != AttribType::Float) j["color_type"] = std::string(attribTypeName(s.color_type));
-  if (scene.sample_at_center) j["sample_at"] = "center";
+  j["front_material"] = groupJson(FieldGroup::Material, scene, 0);
+  j["back_material"] = groupJson(FieldGroup::Material, scene, 1);
+  j["light_model"] = groupJson(FieldGroup::LightModel, scene, 0);
+  j["color_material"] = groupJson(FieldGroup::ColorMaterial, scene, 0);
+  j.update(groupJson(FieldGroup::TopLevel, scene, 0));
   return j;
 }
 
@@ -185,21 +128,14 @@ std::string sceneDifference(const Scene& a, const Scene& b) {
   if (a.width != b.width || a.height != b.height) return "image size";
   if (!same(a.eyeFromObject, b.eyeFromObject)) return "modelview (eyeFromObject)";
   if (!same(a.clipFromEye, b.clipFromEye)) return "projection (clipFromEye)";
-  const LightingState &s = a.state, &t = b.state;
   for (int i = 0; i < kMaxLights; ++i)
-    if (!sameLight(s.lights[size_t(i)], t.lights[size_t(i)])) return "light " + std::to_string(i);
-  if (!sameMaterial(s.front, t.front)) return "front material";
-  if (!sameMaterial(s.back, t.back)) return "back material";
-  if (!same(s.model.ambient, t.model.ambient) || s.model.local_viewer != t.model.local_viewer ||
-      s.model.two_side != t.model.two_side || s.model.separate_specular != t.model.separate_specular)
-    return "light model";
-  if (s.color_material.enabled != t.color_material.enabled || s.color_material.face != t.color_material.face ||
-      s.color_material.mode != t.color_material.mode)
-    return "colour material";
-  if (s.normalize != t.normalize || s.rescale_normal != t.rescale_normal) return "normalize / rescale_normal";
-  if (s.specular_model != t.specular_model) return "specular model";
-  if (!same(s.eyeFromLight, t.eyeFromLight)) return "light modelview (eyeFromLight)";
-  if (s.clamp_color != t.clamp_color) return "clamp_color";
+    if (differingField(FieldGroup::Light, a, b, i)) return "light " + std::to_string(i);
+  if (differingField(FieldGroup::Material, a, b, 0)) return "front material";
+  if (differingField(FieldGroup::Material, a, b, 1)) return "back material";
+  if (differingField(FieldGroup::LightModel, a, b, 0)) return "light model";
+  if (differingField(FieldGroup::ColorMaterial, a, b, 0)) return "colour material";
+  if (const SceneField* f = differingField(FieldGroup::TopLevel, a, b, 0)) return std::string(f->key);
+  if (!same(a.state.eyeFromLight, b.state.eyeFromLight)) return "light modelview (eyeFromLight)";
   const Mesh &m = a.mesh, &n = b.mesh;
   if (m.positions.size() != n.positions.size() || m.normals.size() != n.normals.size() ||
       m.colors.size() != n.colors.size() || m.triangles.size() != n.triangles.size())

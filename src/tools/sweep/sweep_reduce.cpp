@@ -16,6 +16,7 @@
 
 #include "judge/check.hpp"
 #include "core/errors.hpp"
+#include "core/scene_fields.hpp"
 #include "tools/sweep/sweep.hpp"
 #include "tools/sweep/sweep_output.hpp"
 
@@ -98,13 +99,17 @@ std::vector<Candidate> candidates(const State& st) {
     }
     add(s, st.light);
   };
-  setField("light_model", "two_side", false);
-  setField("light_model", "local_viewer", false);
-  setField("light_model", "separate_specular", false);
-  setField("color_material", "enabled", false);
-  setField(nullptr, "normalize", false);
-  setField(nullptr, "rescale_normal", false);
-  setField(nullptr, "clamp_color", true);
+  // Every field of the scene-field table that has simpler values (the switches), in the
+  // table's order (core/scene_fields.hpp).
+  for (const SceneField& f : sceneFields()) {
+    if (f.simplest.is_null()) continue;
+    const char* obj = f.group == FieldGroup::LightModel      ? "light_model"
+                      : f.group == FieldGroup::ColorMaterial ? "color_material"
+                                                             : nullptr;
+    if (obj == nullptr && f.group != FieldGroup::TopLevel) continue;  // lights and materials: below
+    const std::string key(f.key);
+    for (const json& v : f.simplest) setField(obj, key.c_str(), v);
+  }
   if (s0.contains("front_material")) setField(nullptr, "back_material", s0["front_material"]);
   // Each light's features.
   if (lightsHave(s0)) {
