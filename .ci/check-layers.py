@@ -12,6 +12,8 @@ line breaks:
   layer-edge           an include that points up or sideways (the table ALLOWED below)
   evaluator-cast       dynamic_cast to a concrete evaluator outside src/gl/
   id-prefix            an evaluator's kind read from its id ("ff-", "glsl-", ...) outside src/gl/
+  driver-in-id         a driver or family name ("llvmpipe", "softpipe", "gles1-fixed") searched for
+                       in a string outside src/gl/ (an evaluator's traits say it: Backend::traits)
   status-from-text     a status (crash, timeout) searched for in a message
   status-as-string     an outcome compared as a string outside the files that read and write
                        JSON, JUnit and CSV (core/outcome.cpp spells them)
@@ -57,6 +59,10 @@ CAST = re.compile(r"dynamic_cast\s*<\s*(?:const\s+)?([\w:]*)")
 ID_PREFIX = re.compile(
     r'(rfind|find|starts_with|compare|substr|rfind)\s*\([^;]*"(ff|glsl|reference|user-glsl)(-[a-z0-9-]*)?:?"'
     r'|"(ff|glsl|reference|user-glsl)(-[a-z0-9-]*)?:?"\s*[^;]*\.(rfind|starts_with)\s*\(')
+# A driver or family read from an id or a renderer string: find / rfind / starts_with /
+# ends_with / contains with one of these names quoted.
+DRIVER_IN_ID = re.compile(
+    r'(find|rfind|starts_with|ends_with|contains)\s*\([^;]*"[^"]*(llvmpipe|softpipe|gles1-fixed|gles1|gles2|osmesa|egl)[^"]*"')
 STATUS_FROM_TEXT = re.compile(r'find\s*\(\s*"[^"]*(crash|signal|timed out|timeout|hung)[^"]*"', re.I)
 STATUS_AS_STRING = re.compile(r'[=!]=\s*"(pass|fail|skip|n/a|deviation|crash|timeout)"'
                               r'|"(pass|fail|skip|n/a|deviation|crash|timeout)"\s*[=!]=')
@@ -126,6 +132,8 @@ def check(root):
                             problems.append("%s:%d: evaluator-cast: %s" % (rel, n, line.strip()))
                     if ID_PREFIX.search(code):
                         problems.append("%s:%d: id-prefix: %s" % (rel, n, line.strip()))
+                    if DRIVER_IN_ID.search(code):
+                        problems.append("%s:%d: driver-in-id: %s" % (rel, n, line.strip()))
                 if STATUS_FROM_TEXT.search(code):
                     problems.append("%s:%d: status-from-text: %s" % (rel, n, line.strip()))
                 if rel not in OUTCOME_SPELLERS and STATUS_AS_STRING.search(code):
@@ -168,6 +176,10 @@ PLANTS = [
      'static bool isUser(const std::string& id) { return id.rfind("user-glsl:", 0) == 0; }'),
     ("id-prefix", "src/tools/stability/stability_catalogue.cpp",
      'static bool onDevice(const std::string& id) { return id.starts_with("ff-egl-device:"); }'),
+    ("driver-in-id", "src/judge/deviations.cpp",
+     'static bool onLlvmpipe(const std::string& id) { return id.find("llvmpipe") != std::string::npos; }'),
+    ("driver-in-id", "src/tools/timing/timing_run.cpp",
+     'static bool fixedPoint(const std::string& v) { return v.find("-gles1-fixed-") != std::string::npos; }'),
     ("status-from-text", "src/tools/sweep/sweep.cpp",
      'static bool crashed(const std::string& m) { return m.find("crashed with signal") != std::string::npos; }'),
     ("status-as-string", "src/tools/sweep/sweep_output.cpp",

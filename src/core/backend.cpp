@@ -14,6 +14,15 @@ std::string kindName(EvaluatorKind k) {
   return "reference";
 }
 
+std::string galliumDriverName(GalliumDriver d) {
+  switch (d) {
+    case GalliumDriver::Llvmpipe: return "llvmpipe";
+    case GalliumDriver::Softpipe: return "softpipe";
+    case GalliumDriver::None: break;
+  }
+  return "";
+}
+
 std::string Backend::replayCommand(const std::string& scene_file) const {
   return "glparity run " + shellWord(scene_file) + " --backends " + shellWord(id());
 }

@@ -29,6 +29,33 @@ enum class EvaluatorKind {
 /// "reference", "fixed-function", "glsl", "user-glsl".
 std::string kindName(EvaluatorKind k);
 
+/// The Mesa Gallium driver an evaluator renders on, where it asks for one.
+enum class GalliumDriver {
+  None,      // the reference, an EGL device, or whatever renderer an implementation's library gives
+  Llvmpipe,
+  Softpipe,
+};
+
+/// The GL client API an evaluator draws through.
+enum class ClientApi { None, DesktopGl, Gles1, Gles2 };
+
+/// What an evaluator declares about itself beyond its kind. The judge's known deviations,
+/// timing, stability and the report read these; nobody above src/gl/ reads them from the
+/// id (.ci/check-layers.py refuses a driver or family name searched for in a string there).
+struct EvaluatorTraits {
+  EvaluatorKind kind = EvaluatorKind::Reference;
+  GalliumDriver driver = GalliumDriver::None;
+  ClientApi api = ClientApi::None;
+  /// GLES 1.1's fixed-point entry points and GL_FIXED arrays (glLightxv, glNormalPointer
+  /// with GL_FIXED, ...): the ff-gles1-fixed family.
+  bool fixed_point = false;
+  /// Whether Mesa's software drivers render it (so Mesa's known deviations can apply).
+  bool onMesaDriver() const { return driver != GalliumDriver::None; }
+};
+
+/// "llvmpipe", "softpipe", "" for None.
+std::string galliumDriverName(GalliumDriver d);
+
 /// What every render reports besides its pixels, in samples and mesh mode alike.
 struct RenderStats {
   std::string renderer;      // GL_RENDERER (or "reference double" ...)
@@ -75,6 +102,8 @@ class Backend {
   virtual std::string description() const = 0;
   /// What the evaluator is.
   virtual EvaluatorKind kind() const = 0;
+  /// Its traits (driver, client API, fixed-point inputs); by default its kind alone.
+  virtual EvaluatorTraits traits() const { return EvaluatorTraits{kind()}; }
   /// The group `glparity timing` reports the evaluator in: kindName(kind()), or a finer
   /// one ("glsl-uber" for the uber-shader variants).
   virtual std::string timingGroup() const { return kindName(kind()); }

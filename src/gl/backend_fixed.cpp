@@ -111,6 +111,10 @@ gl::IsolateOptions isolateOptions(const std::string& id, const std::string& driv
 
 }  // namespace
 
+EvaluatorTraits FixedFunctionBackend::traits() const {
+  return EvaluatorTraits{kind(), device_.empty() ? gl::galliumDriverNamed(driver_) : GalliumDriver::None, ClientApi::DesktopGl};
+}
+
 FixedFunctionBackend::FixedFunctionBackend(Platform platform, std::string driver, std::string device, bool rgba8)
     : platform_(platform), driver_(std::move(driver)), device_(std::move(device)), rgba8_(rgba8) {}
 

@@ -58,6 +58,8 @@ class FixedFunctionBackend : public Backend {
   std::string id() const override;
   std::string description() const override;
   EvaluatorKind kind() const override { return EvaluatorKind::FixedFunction; }
+  /// Desktop GL on its Gallium driver (none on an EGL device, whatever its driver).
+  EvaluatorTraits traits() const override;
   /// 8 with an RGBA8 buffer, else 0 (float).
   int colorBits() const override { return rgba8_ ? 8 : 0; }
   /// The article's Phong R·V specular has no fixed-function counterpart: n/a when the

@@ -105,6 +105,10 @@ void pointAt(const gl::Gles1Api& g, const Arrays& a, bool fixed) {
 
 Gles1Backend::Gles1Backend(std::string driver, bool fixed) : driver_(std::move(driver)), fixed_(fixed) {}
 
+EvaluatorTraits Gles1Backend::traits() const {
+  return EvaluatorTraits{kind(), gl::galliumDriverNamed(driver_), ClientApi::Gles1, fixed_};
+}
+
 std::string Gles1Backend::id() const {
   return std::string(fixed_ ? "ff-gles1-fixed" : "ff-gles1") + (driver_.empty() ? "" : "-" + driver_) +
          (impl_ ? "@" + impl_->name : "");

@@ -37,6 +37,7 @@ class Gles1Backend : public Backend {
   std::string id() const override;
   std::string description() const override;
   EvaluatorKind kind() const override { return EvaluatorKind::FixedFunction; }
+  EvaluatorTraits traits() const override;
   int colorBits() const override { return 8; }
   /// What GLES 1.1 cannot express (gles1_calls.hpp gles1NotApplicable); for the fixed-point
   /// evaluators also a value outside the 16.16 range (gles1_fixed.hpp fixedRangeProblem,

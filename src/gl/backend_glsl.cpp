@@ -50,6 +50,10 @@ LightingState glslProgramState(const LightingState& pass_state, const LightingSt
   return s;
 }
 
+EvaluatorTraits GlslBackend::traits() const {
+  return EvaluatorTraits{kind(), gl::galliumDriverNamed(driver_), ClientApi::DesktopGl};
+}
+
 GlslBackend::GlslBackend(GlslOptions::Stage stage, std::string driver, GlslBug bug)
     : options_{stage, bug}, driver_(std::move(driver)) {}
 

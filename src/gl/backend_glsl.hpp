@@ -34,6 +34,7 @@ class GlslBackend : public Backend {
   std::string id() const override;
   std::string description() const override;
   EvaluatorKind kind() const override { return EvaluatorKind::Glsl; }
+  EvaluatorTraits traits() const override;
   std::string timingGroup() const override { return options_.uber ? "glsl-uber" : "glsl"; }
   /// Probes once, in an isolated child, whether a core 3.3 EGL context can be made
   /// with the requested driver; the answer is cached.

@@ -37,6 +37,10 @@ class UserGles2Backend : public Backend {
   std::string id() const override;
   std::string description() const override;
   EvaluatorKind kind() const override { return EvaluatorKind::UserGlsl; }
+  /// GLES 2.0 on llvmpipe.
+  EvaluatorTraits traits() const override {
+    return EvaluatorTraits{kind(), GalliumDriver::Llvmpipe, ClientApi::Gles2};
+  }
   int colorBits() const override { return 8; }
   /// The Phong R·V model (with a specular term); an unclamped scene under separate specular
   /// with a specular term (GLES 2.0 has no glClampColor, and the contract's colours are the

@@ -24,6 +24,11 @@ namespace glp::gl {
 using glp::forkSafeThreads;
 using glp::kForkUnsafeAllocator;
 
+/// The traits' name of a Gallium driver ("llvmpipe", "softpipe"; anything else: None).
+inline GalliumDriver galliumDriverNamed(const std::string& name) {
+  return name == "llvmpipe" ? GalliumDriver::Llvmpipe : name == "softpipe" ? GalliumDriver::Softpipe : GalliumDriver::None;
+}
+
 struct IsolateOptions {
   std::string backend;     // the id errors name, e.g. "ff-osmesa-llvmpipe"
   double timeout_s = 300;  // wall clock; then the child is killed (SIGKILL)

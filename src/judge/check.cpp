@@ -83,7 +83,7 @@ CaseResult checkScene(const Scene& scene, const std::vector<Backend*>& backends,
       bs.readback_ms = out.readback_ms;
       const CaseTolerance judged = judgedTolerance(base, options.profile, b->colorBits());
       o.results = compareEvaluator(sc, ss, ev, judged, out, bs.id);
-      classifyDeviations(sc, ss, ev, judged, out, bs.id, bs.kind, o.results);
+      classifyDeviations(sc, ss, ev, judged, out, bs.id, b->traits(), o.results);
       if (options.observer) options.observer->evaluator(sc, ss, ev, judged, out, bs.id);
       bs.status = overallStatus(o.results, bs.id);
       o.out = std::move(out);

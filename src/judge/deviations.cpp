@@ -12,7 +12,6 @@ namespace glp {
 
 namespace {
 
-bool contains(const std::string& s, const char* what) { return s.find(what) != std::string::npos; }
 
 /// Why one over-tolerance sample is explained (or not) by a deviation.
 struct SampleContext {
@@ -35,7 +34,7 @@ struct SampleContext {
 struct Rule {
   KnownDeviation info;
   /// Whether the deviation can apply to this evaluator and state at all.
-  std::function<bool(const Scene&, const std::string& backend, EvaluatorKind kind)> applies;
+  std::function<bool(const Scene&, const EvaluatorTraits& evaluator)> applies;
   /// Whether it explains this failing sample.
   std::function<bool(const SampleContext&)> explains;
   /// Whether its wrong values may be NaN or ±Inf. Only such a rule explains a non-finite
@@ -179,7 +178,6 @@ bool softpipePointBackAt(const SampleContext& c) {
   return std::isfinite(model) && agreesWithModel(c, model, slack);
 }
 
-bool onMesa(const std::string& b) { return contains(b, "llvmpipe") || contains(b, "softpipe"); }
 
 /// What llvmpipe reads from a GL_FIXED vertex array: its vertex fetch (gallivm,
 /// lp_build_extract_soa_chan) scales a 32-bit fixed-point channel by 1/(2^16 - 1) instead
@@ -230,9 +228,8 @@ const std::vector<Rule>& rules() {
         "tracks GL_BACK alone (two-sided lighting): measured on Mesa 22.3 softpipe as a doubled "
         "scene and light ambient, on llvmpipe as unrelated values that change from run to run "
         "(at times NaN or 1e26: data never written); GL_FRONT and GL_FRONT_AND_BACK are right"},
-       [](const Scene& s, const std::string& b, EvaluatorKind kind) {
-         (void)b;
-         return kind == EvaluatorKind::FixedFunction && s.state.color_material.enabled &&
+       [](const Scene& s, const EvaluatorTraits& e) {
+         return e.kind == EvaluatorKind::FixedFunction && s.state.color_material.enabled &&
                 s.state.color_material.face == Face::Back && s.state.model.two_side;
        },
        [](const SampleContext& c) { return c.samples.front_facing[c.sample] == 0; },
@@ -241,9 +238,11 @@ const std::vector<Rule>& rules() {
         "llvmpipe computes pow(0, 0) as exp2(0 * log2 0) = 0, so with shininess 0 the specular "
         "term vanishes where n.h <= 0 < n.VP; GL 2.1 section 2.1.1 says 0^0 = 1 (GLSL leaves "
         "pow(0, 0) undefined, so a GLSL lighting shader must not rely on it)"},
-       [](const Scene& s, const std::string& b, EvaluatorKind kind) {
-         (void)kind;
-         return contains(b, "llvmpipe") && (s.state.front.shininess == 0 || s.state.back.shininess == 0);
+       [](const Scene& s, const EvaluatorTraits& e) {
+         // Mesa's own lighting (fixed function, the project's GLSL); a user's shader that
+         // relies on pow(0, 0) is the shader's mistake, not the driver's.
+         return e.driver == GalliumDriver::Llvmpipe && e.kind != EvaluatorKind::UserGlsl &&
+                (s.state.front.shininess == 0 || s.state.back.shininess == 0);
        },
        [](const SampleContext& c) {
          // The produced value lacks the 0^0 = 1 contribution: it is below the reference.
@@ -255,9 +254,8 @@ const std::vector<Rule>& rules() {
         "specular factor is (n.VP)^(n.VP) (0.69 at n.VP = 1/e) instead of x^0 = 1; directional "
         "and unattenuated lights take a special-cased path and are right (measured on Mesa 22.3 "
         "llvmpipe and softpipe)"},
-       [](const Scene& s, const std::string& b, EvaluatorKind kind) {
-         (void)b;
-         if (kind != EvaluatorKind::FixedFunction || s.state.front.shininess != 0) return false;
+       [](const Scene& s, const EvaluatorTraits& e) {
+         if (e.kind != EvaluatorKind::FixedFunction || s.state.front.shininess != 0) return false;
          for (const Light& L : s.state.lights)
            if (L.enabled && mesaAttenuated(L)) return true;
          return false;
@@ -269,9 +267,9 @@ const std::vector<Rule>& rules() {
         "Table 2.9 (the rule of GL up to 4.1, GLES 1.1 and GLES 2.0): a byte 0 is 0 instead of 1/255, and "
         "127 and -127 are 1 and -1 instead of 1 and -0.992 (measured on Mesa 22.3 llvmpipe and softpipe, "
         "fixed function, GLSL attributes and GLES 1.1)"},
-       [](const Scene& s, const std::string& b, EvaluatorKind kind) {
+       [](const Scene& s, const EvaluatorTraits& e) {
          // A user's GLSL shader renders on Mesa llvmpipe too, and reads Mesa's vertex fetch.
-         return kind != EvaluatorKind::Reference && (onMesa(b) || kind == EvaluatorKind::UserGlsl) &&
+         return e.kind != EvaluatorKind::Reference && (e.onMesaDriver() || e.kind == EvaluatorKind::UserGlsl) &&
                 (isSignedInteger(s.state.normal_type) || isSignedInteger(s.state.color_type));
        },
        signedGl42At, /*non_finite=*/false, /*needs_gl42_inputs=*/true},
@@ -280,8 +278,8 @@ const std::vector<Rule>& rules() {
         "shader that picks the face by it lights points as back faces under two-sided lighting; GL "
         "3.3 section 3.4 and GLSL 3.30 section 7.1 make points front facing (measured on Mesa 22.3 "
         "softpipe; llvmpipe and softpipe's fixed function are right)"},
-       [](const Scene& s, const std::string& b, EvaluatorKind kind) {
-         return kind == EvaluatorKind::Glsl && contains(b, "softpipe") && s.mesh.point_size > 0 &&
+       [](const Scene& s, const EvaluatorTraits& e) {
+         return e.kind == EvaluatorKind::Glsl && e.driver == GalliumDriver::Softpipe && s.mesh.point_size > 0 &&
                 s.state.model.two_side;
        },
        softpipePointBackAt, /*non_finite=*/false, /*needs_gl42_inputs=*/false, /*needs_back_facing=*/true},
@@ -291,9 +289,9 @@ const std::vector<Rule>& rules() {
         "normal, colour and position is 1.0000153 times too large, which moves a lit value by a "
         "few 1e-6 and so a byte next to a rounding boundary by one step (measured on Mesa 22.3 "
         "llvmpipe; softpipe reads k / 65536)"},
-       [](const Scene& s, const std::string& b, EvaluatorKind kind) {
+       [](const Scene& s, const EvaluatorTraits& e) {
          (void)s;
-         return kind == EvaluatorKind::FixedFunction && contains(b, "gles1-fixed") && contains(b, "llvmpipe");
+         return e.kind == EvaluatorKind::FixedFunction && e.fixed_point && e.driver == GalliumDriver::Llvmpipe;
        },
        llvmpipeFixedArrayAt},
   };
@@ -329,13 +327,13 @@ std::string deviationDescription(const std::string& name) {
 }
 
 std::string explainDeviation(const Scene& scene, const SampleSet& samples, const ref::SampleEvaluation<double>& ev,
-                             size_t term, const std::vector<FailingValue>& failing, const std::string& backend_id,
-                             EvaluatorKind kind) {
+                             size_t term, const std::vector<FailingValue>& failing,
+                             const EvaluatorTraits& evaluator) {
   if (failing.empty() || term >= ev.terms.size()) return "";
   std::vector<const Rule*> applicable;
   bool need_gl42 = false, need_back = false;
   for (const Rule& rule : rules())
-    if (rule.applies(scene, backend_id, kind)) {
+    if (rule.applies(scene, evaluator)) {
       applicable.push_back(&rule);
       need_gl42 = need_gl42 || rule.needs_gl42_inputs;
       need_back = need_back || rule.needs_back_facing;
@@ -388,7 +386,7 @@ std::string explainDeviation(const Scene& scene, const SampleSet& samples, const
 void classifyDeviations(const Scene& scene, const SampleSet& samples,
                         const ref::SampleEvaluation<double>& ev, const CaseTolerance& tol,
                         const RenderOutput& out, const std::string& backend_id,
-                        EvaluatorKind kind, std::vector<TermComparison>& results) {
+                        const EvaluatorTraits& evaluator, std::vector<TermComparison>& results) {
   if (out.passes.size() != ev.terms.size()) return;
   const size_t n = samples.size();
   for (TermComparison& r : results) {
@@ -410,7 +408,7 @@ void classifyDeviations(const Scene& scene, const SampleSet& samples,
         failing.push_back({s_, ch, val, ref, r.channels[ch].tolerance, half_step});
       }
     }
-    const std::string name = explainDeviation(scene, samples, ev, t, failing, backend_id, kind);
+    const std::string name = explainDeviation(scene, samples, ev, t, failing, evaluator);
     if (!name.empty()) {
       r.deviation = name;
       const std::string non_finite = r.nan_count || r.inf_count

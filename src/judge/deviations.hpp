@@ -31,14 +31,14 @@ struct FailingValue {
 };
 
 /// The name of the known deviation whose rule explains EVERY value in `failing` (all of
-/// term `term`, an index into ev.terms, produced by `backend_id`); failing that, the
+/// term `term`, an index into ev.terms, produced by an evaluator with these traits: the
+/// rules apply by kind, driver and client API, never by id); failing that, the
 /// names joined by '+' (rule order) of the deviations that together explain every value,
 /// each at least one; or "" when no such set exists or `failing` is empty. Used by the
 /// core check and by `glparity stability`.
 std::string explainDeviation(const Scene& scene, const SampleSet& samples,
                              const ref::SampleEvaluation<double>& ev, size_t term,
-                             const std::vector<FailingValue>& failing, const std::string& backend_id,
-                             EvaluatorKind kind);
+                             const std::vector<FailingValue>& failing, const EvaluatorTraits& evaluator);
 
 /// The description of a known deviation by name, or of each part of an "a+b" name
 /// ("" if any part is unknown).
@@ -49,6 +49,6 @@ std::string deviationDescription(const std::string& name);
 void classifyDeviations(const Scene& scene, const SampleSet& samples,
                         const ref::SampleEvaluation<double>& ev, const CaseTolerance& tol,
                         const RenderOutput& out, const std::string& backend_id,
-                        EvaluatorKind kind, std::vector<TermComparison>& results);
+                        const EvaluatorTraits& evaluator, std::vector<TermComparison>& results);
 
 }  // namespace glp

@@ -233,10 +233,10 @@ struct CaseAnalysis {
 std::shared_ptr<CaseAnalysis> analyze(const Case& c, int trials = constants::kTrials);
 ReferenceCheck referenceCheck(const CaseAnalysis& a);
 
-/// Judges one evaluator's output (passes in makePasses order) against the analysis; `kind`
-/// selects the known deviations that can apply (judge/deviations.hpp).
+/// Judges one evaluator's output (passes in makePasses order) against the analysis; its
+/// traits select the known deviations that can apply (judge/deviations.hpp).
 EvaluatorResult judge(const Case& c, const CaseAnalysis& a, const RenderOutput& out, const std::string& id,
-                      EvaluatorKind kind);
+                      const EvaluatorTraits& evaluator);
 
 /// Runs every case through every backend (the backends' unavailableReason is asked
 /// once each). Unavailable → skip, notApplicable → n/a, BackendError → error.

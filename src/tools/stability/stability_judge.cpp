@@ -33,7 +33,7 @@ Verdict worse(Verdict a, Verdict b) { return rank(b) > rank(a) ? b : a; }
 // ---- judging one evaluator ---------------------------------------------------------------------
 
 EvaluatorResult judge(const Case& c, const CaseAnalysis& a, const RenderOutput& out, const std::string& id,
-                      EvaluatorKind kind) {
+                      const EvaluatorTraits& evaluator) {
   EvaluatorResult r;
   r.id = id;
   r.renderer = out.renderer;
@@ -168,7 +168,7 @@ EvaluatorResult judge(const Case& c, const CaseAnalysis& a, const RenderOutput& 
           if (!val.defined || !(val.v == Verdict::Deviation || val.v == Verdict::Unstable)) continue;
           failing.push_back({i, k, double(out.passes[t][j]), a.d.values[t][j], std::max(a.bound[t][j], a.bound_wc[t][j])});
         }
-      const std::string name = explainDeviation(c.scene, c.samples, a.d, t, failing, id, kind);
+      const std::string name = explainDeviation(c.scene, c.samples, a.d, t, failing, evaluator);
       if (!name.empty()) {
         for (size_t i = 0; i < n; ++i)
           for (int k = 0; k < channelsOf(tid); ++k) {

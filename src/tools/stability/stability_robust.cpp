@@ -96,7 +96,7 @@ void measureRobustCost(std::vector<RobustPair>& pairs, const std::vector<Backend
       p.cost_note = "not measured: an evaluator of the pair is unavailable";
       continue;
     }
-    const bool slow = p.plain.find("softpipe") != std::string::npos;  // ~0.2 s per frame
+    const bool slow = pb->traits().driver == GalliumDriver::Softpipe;  // ~0.2 s per frame
     const int n_frames = slow ? std::max(3, frames / 4) : frames;
     auto median = [&](Backend* be) {
       be->setTiming(2, n_frames);

@@ -163,7 +163,7 @@ std::vector<CaseResult> runCatalogue(const std::vector<Case>& cases, const std::
         er.verdict = Verdict::NotApplicable;
         er.reason = *why;
       } else if (outputs[slot]) {
-        er = judge(cases[c], *analyses[c], *outputs[slot], er.id, backends[b]->kind());
+        er = judge(cases[c], *analyses[c], *outputs[slot], er.id, backends[b]->traits());
         er.description = backends[b]->description();
       } else {
         er.verdict = skipped[slot] ? Verdict::Skip : Verdict::Error;

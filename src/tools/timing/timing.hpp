@@ -41,6 +41,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/backend.hpp"
 #include "core/scene.hpp"
 
 namespace glp::timing {
@@ -79,6 +80,7 @@ struct VariantResult {
   std::string variant;   // "reference-double", "ff-osmesa-llvmpipe", ...
   std::string evaluator; // the evaluator (variant without the section's suffix)
   std::string group;     // "reference", "fixed-function", "glsl", "glsl-uber"
+  GalliumDriver driver = GalliumDriver::None;  // the evaluator's traits (Backend::traits)
   std::string status;    // "ok", "skip" (cannot run here), "n/a" (cannot express the scene), "error"
   std::string reason;    // why skip / n/a / error
   std::string parity;    // "pass"/"fail" against the derived tolerance ("" where not judged)

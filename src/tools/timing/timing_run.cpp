@@ -182,6 +182,7 @@ VariantResult glVariant(Backend& b, const CaseRef& r, const TimingOptions& o) {
   VariantResult v;
   v.variant = v.evaluator = b.id();
   v.group = b.timingGroup();
+  v.driver = b.traits().driver;
   v.width = r.scene.width;
   v.height = r.scene.height;
   v.samples = r.samples.size();
@@ -207,6 +208,7 @@ VariantResult meshVariant(Backend& b, const Scene& scene, const MeshReference& m
   v.evaluator = b.id();
   v.variant = b.id() + "/sphere-" + std::to_string(level);
   v.group = b.timingGroup();
+  v.driver = b.traits().driver;
   v.width = scene.width;
   v.height = scene.height;
   v.samples = mref.pixels.size();
@@ -380,7 +382,7 @@ Headline headline(const CaseTiming& c) {
     if (v.variant == "glsl-fragment-llvmpipe") spec_f = &v;
     if (v.variant == "glsl-vertex-uber-llvmpipe") uber_v = &v;
     if (v.variant == "glsl-fragment-uber-llvmpipe") uber_f = &v;
-    if (v.group == "fixed-function" && v.variant.find("llvmpipe") != std::string::npos &&
+    if (v.group == "fixed-function" && v.driver == GalliumDriver::Llvmpipe &&
         (!ff || v.frame_ms < ff->frame_ms))
       ff = &v;
   }

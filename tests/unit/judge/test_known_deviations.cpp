@@ -227,8 +227,11 @@ TEST(KnownDeviations, MesaLitExponentNeedsAnAttenuatedOrSpotLight) {
 /// rounds each value to a byte: llvmpipe's k / 65535 or another scale.
 class FixedFetchBackend : public Backend {
  public:
-  FixedFetchBackend(std::string id, double scale) : id_(std::move(id)), scale_(scale) {}
+  /// `driver` and `fixed_point`: the traits of the evaluator it stands in for.
+  FixedFetchBackend(std::string id, GalliumDriver driver, bool fixed_point, double scale)
+      : id_(std::move(id)), traits_{EvaluatorKind::FixedFunction, driver, ClientApi::Gles1, fixed_point}, scale_(scale) {}
   std::string id() const override { return id_; }
+  EvaluatorTraits traits() const override { return traits_; }
   std::string description() const override { return "model of a GL_FIXED vertex fetch"; }
   EvaluatorKind kind() const override { return EvaluatorKind::FixedFunction; }
   int colorBits() const override { return 8; }
@@ -262,6 +265,7 @@ class FixedFetchBackend : public Backend {
 
  private:
   std::string id_;
+  EvaluatorTraits traits_;
   double scale_;
 };
 
@@ -282,18 +286,18 @@ TEST(KnownDeviations, LlvmpipeFixedArrayScaleIsListed) {
 // the same kind of failure stays a plain one.
 TEST(KnownDeviations, LlvmpipeFixedArrayScaleNamesTheBytesItMoves) {
   const Scene scene = fixedPointDefaultScene();
-  FixedFetchBackend right("ff-gles1-fixed-llvmpipe", 1.0 / 65536.0);
+  FixedFetchBackend right("ff-gles1-fixed-llvmpipe", GalliumDriver::Llvmpipe, true, 1.0 / 65536.0);
   EXPECT_TRUE(failures(scene, right).empty()) << "k / 65536, rounded to bytes, passes strict";
-  FixedFetchBackend llvmpipe("ff-gles1-fixed-llvmpipe", 1.0 / 65535.0);
+  FixedFetchBackend llvmpipe("ff-gles1-fixed-llvmpipe", GalliumDriver::Llvmpipe, true, 1.0 / 65535.0);
   const std::vector<TermComparison> f = failures(scene, llvmpipe);
   ASSERT_FALSE(f.empty()) << "some byte of the default scene lies next to a rounding boundary";
   for (const TermComparison& r : f) EXPECT_EQ(r.deviation, "llvmpipe-gl-fixed-array-scale") << r.term.label() << ": " << r.reason;
-  FixedFetchBackend softpipe("ff-gles1-fixed-softpipe", 1.0 / 65535.0);
+  FixedFetchBackend softpipe("ff-gles1-fixed-softpipe", GalliumDriver::Softpipe, true, 1.0 / 65535.0);
   for (const TermComparison& r : failures(scene, softpipe)) EXPECT_EQ(r.deviation, "") << r.term.label();
-  FixedFetchBackend floats("ff-gles1-llvmpipe", 1.0 / 65535.0);
+  FixedFetchBackend floats("ff-gles1-llvmpipe", GalliumDriver::Llvmpipe, false, 1.0 / 65535.0);
   for (const TermComparison& r : failures(scene, floats)) EXPECT_EQ(r.deviation, "") << r.term.label();
   // Ten times the error (k / 65526.2): bytes move that the rule's scale does not move.
-  FixedFetchBackend worse("ff-gles1-fixed-llvmpipe", (1.0 + 10.0 / 65535.0) / 65536.0);
+  FixedFetchBackend worse("ff-gles1-fixed-llvmpipe", GalliumDriver::Llvmpipe, true, (1.0 + 10.0 / 65535.0) / 65536.0);
   const std::vector<TermComparison> w = failures(scene, worse);
   ASSERT_FALSE(w.empty());
   for (const TermComparison& r : w) EXPECT_EQ(r.deviation, "") << r.term.label();

@@ -15,7 +15,7 @@ using namespace test_util;
 
 TEST(StabilityJudge, ThePerfectFloatEvaluatorIsNeverUnstable) {
   for (const Case& c : cat()) {
-    const EvaluatorResult r = judge(c, analysisOf(c.name), perfect(c), "perfect", EvaluatorKind::Glsl);
+    const EvaluatorResult r = judge(c, analysisOf(c.name), perfect(c), "perfect", EvaluatorTraits{EvaluatorKind::Glsl});
     EXPECT_EQ(r.counts[size_t(Verdict::Unstable)], 0u) << c.name;
     EXPECT_EQ(r.counts[size_t(Verdict::Deviation)], 0u) << c.name;
     EXPECT_EQ(r.counts[size_t(Verdict::IllConditioned)], 0u) << c.name;
@@ -28,7 +28,7 @@ TEST(StabilityJudge, NaNWhereTheReferenceIsFiniteIsNonFinite) {
   const Case& c = byName("shininess-64");
   RenderOutput o = perfect(c);
   o.passes[0][0] = NAN;
-  const EvaluatorResult r = judge(c, analysisOf(c.name), o, "nan", EvaluatorKind::Glsl);
+  const EvaluatorResult r = judge(c, analysisOf(c.name), o, "nan", EvaluatorTraits{EvaluatorKind::Glsl});
   EXPECT_EQ(r.verdict, Verdict::NonFinite);
   EXPECT_EQ(r.nan, 1u);
 }
@@ -47,7 +47,7 @@ TEST(StabilityJudge, PowZeroZeroIsADeviation) {
         o.passes[tsum][4 * i + k] =
             std::min(1.0f, float(a.d.values[ta][4 * i + k] + a.d.values[td][4 * i + k]));
       }
-  const EvaluatorResult r = judge(c, a, o, "pow00", EvaluatorKind::Glsl);
+  const EvaluatorResult r = judge(c, a, o, "pow00", EvaluatorTraits{EvaluatorKind::Glsl});
   EXPECT_EQ(r.verdict, Verdict::Deviation);
   ASSERT_EQ(r.deviations.size(), 1u);
   EXPECT_NE(r.deviations[0].find("0^0 = 1"), std::string::npos);
@@ -66,7 +66,7 @@ TEST(StabilityJudge, NormalizationOverflowIsUnstable) {
       if (std::abs(c.notes[i].axis / 1e20 - 1) < 1e-6) big = i;
     }
   ASSERT_LT(big, c.samples.size());
-  const EvaluatorResult r = judge(c, a, o, "overflow", EvaluatorKind::Glsl);
+  const EvaluatorResult r = judge(c, a, o, "overflow", EvaluatorTraits{EvaluatorKind::Glsl});
   EXPECT_EQ(r.verdict, Verdict::Unstable);
   EXPECT_EQ(r.sample_verdict[big], Verdict::Unstable);
 }
@@ -93,7 +93,7 @@ TEST(StabilityJudge, ColoursClampedBeforeLightingIsADeviation) {
     std::vector<float> f(v.begin(), v.end());
     o.passes.push_back(f);
   }
-  const EvaluatorResult r = judge(c, analysisOf(c.name), o, "clamp-first", EvaluatorKind::Glsl);
+  const EvaluatorResult r = judge(c, analysisOf(c.name), o, "clamp-first", EvaluatorTraits{EvaluatorKind::Glsl});
   EXPECT_EQ(r.verdict, Verdict::Deviation);
   ASSERT_FALSE(r.deviations.empty());
   EXPECT_NE(r.deviations[0].find("clamped"), std::string::npos);
@@ -104,7 +104,7 @@ TEST(StabilityJudge, UnspecifiedValuesAreReportedNotJudged) {
   RenderOutput o = perfect(c);
   for (auto& p : o.passes)
     for (float& v : p) v = 12345.0f;  // anything goes
-  const EvaluatorResult r = judge(c, analysisOf(c.name), o, "anything", EvaluatorKind::Glsl);
+  const EvaluatorResult r = judge(c, analysisOf(c.name), o, "anything", EvaluatorTraits{EvaluatorKind::Glsl});
   EXPECT_EQ(r.verdict, Verdict::Undefined);
   EXPECT_GT(r.undefined_finite, 0u);
   EXPECT_EQ(r.counts[size_t(Verdict::Unstable)], 0u);
@@ -118,7 +118,7 @@ TEST(StabilityJudge, TheFloatReferenceIsOkOnWellConditionedCases) {
                            "colors-negative", "colors-above-one", "attenuation-tiny", "normal-zero"}) {
     const Case& c = byName(name);
     const RenderOutput o = rf->render(c.scene, c.samples, analysisOf(name).passes);
-    const EvaluatorResult r = judge(c, analysisOf(name), o, rf->id(), rf->kind());
+    const EvaluatorResult r = judge(c, analysisOf(name), o, rf->id(), rf->traits());
     EXPECT_EQ(r.verdict, Verdict::Ok) << name << " err/B " << r.max_error_over_bound;
   }
 }
