@@ -177,11 +177,31 @@ template <class T> struct Lit {
                       // or the unclamped sum when the plan does not clamp
 };
 
+/// Sides of the equation's decisions that evaluate() can be told to take whatever its
+/// inputs say: the alternative values of observable decision coverage
+/// (docs/coverage.md). -1 leaves a decision to the inputs. The decisions a state
+/// expresses (light type, viewer, colour material, normals, ...) are forced by lighting a
+/// changed state instead; these are the ones inside the equation.
+struct Forced {
+  int light = -1;             // the light index the per-light fields apply to
+  int attenuation = -1;       // 0: att = 1; 1: 1/(k0 + k1 d + k2 d²), d = |P.xyz − V| for a directional light
+  int spot = -1;              // 0: spot = 1; 1: the cone's factor, cos cutoff = −1 for a cutoff-180 light
+  int cone = -1;              // 0: inside (spot = max(−VP·ŝ, 0)^e); 1: outside (spot = 0)
+  int diffuse = -1;           // 0: n·VP as it is (not clamped); 1: 0
+  int f = -1;                 // the specular switch f_i: 0 or 1
+  int base = -1;              // 0: n·ĥ (or R·VP_e) not clamped; 1: 0
+  int zero_power = -1;        // where f_i = 1 and the clamped base is 0: 0^s taken as this
+  int flip_face = -1;         // 1: the other face is lit (its material and normal)
+  /// The clamps' branches, every channel: 0 the upper value 1, 1 the lower 0, 2 the value
+  /// unclamped (clamp_sum: 0 the upper value, 1 unclamped). Only with clamping on.
+  int clamp_primary = -1, clamp_secondary = -1, clamp_sum = -1, clamp_alpha = -1;
+};
+
 /// Lights one vertex: object-space position, normal and colour (glColor), and the
-/// facing its triangle has in window space.
+/// facing its triangle has in window space; `force` overrides decisions (default: none).
 template <class T>
 Lit<T> evaluate(const Plan<T>& plan, const vec3<T>& pos_obj, const vec3<T>& nrm_obj,
-                const vec4<T>& color, bool front_facing);
+                const vec4<T>& color, bool front_facing, const Forced& force = Forced{});
 
 }  // namespace glp::ref
 

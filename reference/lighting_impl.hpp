@@ -89,15 +89,23 @@ template <class T> Plan<T> makePlan(const LightingState& s, const dmat4& eyeFrom
   return p;
 }
 
+namespace detail {
+/// The value of a clamp to [0, 1] on the branch `side` forces (Forced's clamp fields).
+template <class T> T clampBranch(T v, int side) {
+  return side == 0 ? T(1) : side == 1 ? T(0) : side == 2 ? v : std::clamp(v, T(0), T(1));
+}
+}  // namespace detail
+
 template <class T>
 Lit<T> evaluate(const Plan<T>& plan, const vec3<T>& pos_obj, const vec3<T>& nrm_obj,
-                const vec4<T>& color, bool front_facing) {
+                const vec4<T>& color, bool front_facing, const Forced& force) {
   Lit<T> r;
   const vec4<T> v = plan.eyeFromObject * vec4<T>(pos_obj, T(1));
   r.position_eye = vec3<T>(v) / v.w;
   vec3<T> n = eyeNormal(plan.eyeFromObjectInv, nrm_obj, plan.rescale, plan.normalize);
   // Two-sided lighting: back faces use the back material and −n (§2.14.1).
   r.back = plan.two_side && !front_facing;
+  if (force.flip_face == 1) r.back = !r.back;
   if (r.back) n = -n;
   r.normal_eye = n;
   const FaceMaterial<T>& m = r.back ? plan.back : plan.front;
@@ -113,9 +121,23 @@ Lit<T> evaluate(const Plan<T>& plan, const vec3<T>& pos_obj, const vec3<T>& nrm_
   vec3<T> sec(0);
   for (const LightPlan<T>& L : plan.lights) {
     LightEval<T>& e = r.light[L.index];
+    const bool forced = L.index == force.light;
     e.vp = lightVector(L.position_eye, r.position_eye, &e.distance);
     e.attenuation = attenuationFactor(L.positional, L.k0, L.k1, L.k2, e.distance);
-    e.spot = spotFactor(glm::dot(-e.vp, L.spot_dir_eye), L.cos_cutoff, L.spot_exponent, L.cutoff180);
+    const T minus_vp_dot_sd = glm::dot(-e.vp, L.spot_dir_eye);
+    e.spot = spotFactor(minus_vp_dot_sd, L.cos_cutoff, L.spot_exponent, L.cutoff180);
+    if (forced) {
+      if (force.attenuation == 0) e.attenuation = T(1);
+      if (force.attenuation == 1 && !L.positional) {
+        const vec3<T> to_p = vec3<T>(L.position_eye) - r.position_eye;
+        e.attenuation = attenuationFactor(true, L.k0, L.k1, L.k2, T(std::sqrt(glm::dot(to_p, to_p))));
+      }
+      if (force.spot == 0) e.spot = T(1);
+      if (force.spot == 1)
+        e.spot = spotFactor(minus_vp_dot_sd, L.cutoff180 ? T(-1) : L.cos_cutoff, L.spot_exponent, false);
+      if (force.cone == 0) e.spot = std::pow(std::max(minus_vp_dot_sd, T(0)), L.spot_exponent);
+      if (force.cone == 1) e.spot = T(0);
+    }
     e.n_dot_vp = glm::dot(n, e.vp);
     if (plan.phong) {
       e.h = reflectVector(n, e.vp);
@@ -127,10 +149,19 @@ Lit<T> evaluate(const Plan<T>& plan, const vec3<T>& pos_obj, const vec3<T>& nrm_
     }
     e.f = e.n_dot_vp > T(0) ? T(1) : T(0);
     const T att_spot = e.attenuation * e.spot;
+    T dif = std::max(e.n_dot_vp, T(0));
+    if (forced && force.diffuse >= 0) dif = force.diffuse == 0 ? e.n_dot_vp : T(0);
     e.ambient = L.has_ambient ? att_spot * (a_cm * L.ambient) : vec3<T>(0);
-    e.diffuse = L.has_diffuse ? att_spot * std::max(e.n_dot_vp, T(0)) * (d_cm * L.diffuse) : vec3<T>(0);
+    e.diffuse = L.has_diffuse ? att_spot * dif * (d_cm * L.diffuse) : vec3<T>(0);
     if (L.has_specular) {
       e.spec_factor = specularFactor(e.n_dot_vp, std::max(e.n_dot_h, T(0)), m.shininess);
+      if (forced && (force.f >= 0 || force.base >= 0 || force.zero_power >= 0)) {
+        if (force.f >= 0) e.f = T(force.f);
+        T base = std::max(e.n_dot_h, T(0));
+        if (force.base >= 0) base = force.base == 0 ? e.n_dot_h : T(0);
+        e.spec_factor = e.f > T(0) ? std::pow(base, m.shininess) : T(0);
+        if (force.zero_power >= 0 && e.f > T(0) && base == T(0)) e.spec_factor = T(force.zero_power);
+      }
       e.specular = att_spot * e.spec_factor * (s_cm * L.specular);
     } else {
       e.specular = vec3<T>(0);
@@ -140,7 +171,15 @@ Lit<T> evaluate(const Plan<T>& plan, const vec3<T>& pos_obj, const vec3<T>& nrm_
   }
   r.primary = vec4<T>(pri, alpha);
   r.secondary = sec;
-  if (plan.clamp) {
+  if (plan.clamp && (force.clamp_primary >= 0 || force.clamp_secondary >= 0 || force.clamp_sum >= 0 ||
+                     force.clamp_alpha >= 0)) {
+    vec3<T> c;
+    for (int ch = 0; ch < 3; ++ch) {
+      const T s = detail::clampBranch(pri[ch], force.clamp_primary) + detail::clampBranch(sec[ch], force.clamp_secondary);
+      c[ch] = force.clamp_sum == 0 ? T(1) : force.clamp_sum == 1 ? s : std::clamp(s, T(0), T(1));
+    }
+    r.color = vec4<T>(c, detail::clampBranch(alpha, force.clamp_alpha));
+  } else if (plan.clamp) {
     const vec3<T> c = glm::clamp(glm::clamp(pri, T(0), T(1)) + glm::clamp(sec, T(0), T(1)), T(0), T(1));
     r.color = vec4<T>(c, std::clamp(alpha, T(0), T(1)));
   } else {

@@ -237,6 +237,7 @@ int sweepCommand(const SweepArgs& a) {
   const std::string coverage_path =
       !a.coverage ? "" : a.coverage_csv.empty() ? a.out_dir + "/coverage.csv" : a.coverage_csv;
   if (a.coverage) writeFileAtomic(coverage_path, coverage::tableCsv(res.coverage));
+  if (a.coverage) writeFileAtomic(a.out_dir + "/coverage.json", coverage::tableJson(res.coverage).dump(1) + "\n");
 
   std::map<std::string, size_t> by_deviation;
   for (const CaseOutcome& c : res.cases)
@@ -357,8 +358,9 @@ GLP_REGISTER_COMMAND("sweep", 20, [](CLI::App& app) -> std::function<int()> {
                   "glparity merge reads it; docs/schemas.md)");
   sub->add_option("--coverage", a->coverage_csv,
                   "Count which side of each decision of the lighting equation the reference takes at the "
-                  "cases' samples, print the table and write it as CSV here (default OUT/coverage.csv; "
-                  "docs/coverage.md)")
+                  "cases' samples, where it is judged and where another side would change a judged term beyond "
+                  "its tolerance; print the table and write it as CSV here (default OUT/coverage.csv; "
+                  "OUT/coverage.json too; docs/coverage.md)")
       ->expected(0, 1);
   sub->add_option("--failures", a->failures, "Write the failures file here (default OUT/failures.txt; a FILE ending in .csv is written in deqp-runner's failures.csv form)");
   sub->add_option("--baseline", a->baseline,

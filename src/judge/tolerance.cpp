@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "core/format.hpp"
+#include "reference/exact.hpp"
 
 namespace glp {
 
@@ -100,6 +101,7 @@ std::vector<std::vector<LightSampleError>> lightErrors(const Scene& scene, const
     const dvec3 nn(s.nrm_obj[0][i], s.nrm_obj[1][i], s.nrm_obj[2][i]);
     const dvec4 c(s.color[0][i], s.color[1][i], s.color[2][i], s.color[3][i]);
     const ref::Lit<double> lit = ref::evaluate(plan, p, nn, c, s.front_facing[i] != 0);
+    const uint8_t normal_zeros = ref::exactNormalZeros(scene.eyeFromObject, nn);
     const double nlen = glm::length(lit.normal_eye);
     const double vlen = glm::length(lit.position_eye);
     const double shin = lit.back ? plan.back.shininess : plan.front.shininess;
@@ -125,13 +127,22 @@ std::vector<std::vector<LightSampleError>> lightErrors(const Scene& scene, const
       const double tau_vp = (kTransform * amp + (L.positional ? 1 : 0) + kNormTangential) * u;
       const double rho_vp = kNormRadial * u;
       const double cn = nlen > 0 ? nlen : 1;
+      // n·VP = 0 exactly in every float implementation: each product n_j·VP_j has a
+      // factor that is exactly 0 (reference/exact.hpp), so the dot's error bound,
+      // ∝ Σ|n_j·VP_j|, is 0 and f_i = 0 for everyone: nothing is ambiguous there.
+      const uint8_t vp_zeros = ref::exactLightVectorZeros(scene.state.eyeFromLight,
+                                                          scene.state.lights[size_t(L.index)].position,
+                                                          scene.eyeFromObject, p);
+      const bool exact_zero = !zero_normal && !on_vertex && e.n_dot_vp == 0 &&
+                              (normal_zeros | vp_zeros) == 7;
       // Diffuse factor and the specular switch f_i.
-      const double d_vp = cn * cosError(e.n_dot_vp / cn, rho_n + rho_vp, tau_n + tau_vp, u);
+      const double d_vp = exact_zero ? 0 : cn * cosError(e.n_dot_vp / cn, rho_n + rho_vp, tau_n + tau_vp, u);
       r.x_diff = std::max(e.n_dot_vp, 0.0);
       r.dx_diff = powDelta(e.n_dot_vp, 1, d_vp);
-      const bool near_step = std::abs(e.n_dot_vp) <= d_vp;
-      // f_i = 0 whatever the rounding: the light is decisively behind the surface.
-      const bool facing_off = !on_vertex && e.n_dot_vp < -d_vp;
+      const bool near_step = !exact_zero && std::abs(e.n_dot_vp) <= d_vp;
+      // f_i = 0 whatever the rounding: the light is decisively behind the surface, or
+      // exactly in its plane.
+      const bool facing_off = !on_vertex && (exact_zero || e.n_dot_vp < -d_vp);
       // Specular factor.
       double d_h;
       bool half_short = false;

@@ -74,8 +74,12 @@ std::vector<int> oneFeatureLevels(size_t feature, size_t level) {
   if (f == "normals.mode") set("normals.length", "long"), set("transform", "uniform_scale");
   if (f == "two_side") set("geometry", "hemisphere");
   // A directional light in the plane's own plane: n·VP = 0 at every sample, the
-  // specular switch's step (on a curved surface no sample lands that close to it).
-  if (f == "light.position" && fs[feature].levels.at(level).name == "grazing") set("geometry", "plane_back");
+  // specular switch's step (on a curved surface no sample lands that close to it). The
+  // view turns x and z only, so n·VP = 0 exactly for every float implementation and the
+  // samples are judged (docs/tolerance.md); shininess 0 makes f_i matter there: seen
+  // from behind, n·ĥ < 0, and f_i (n ⊙ ĥ)^0 is 0 or 1 as f_i is.
+  if (f == "light.position" && fs[feature].levels.at(level).name == "grazing")
+    set("geometry", "plane_back"), set("shininess", "s0");
   lv[feature] = int(level);
   return lv;
 }

@@ -1,46 +1,14 @@
 #include "tools/sweep/coverage.hpp"
+#include "tools/sweep/coverage_index.hpp"
 
-#include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <sstream>
 
-#include "reference/evaluate_samples.hpp"
-#include "reference/lighting.hpp"
-#include "reference/terms.hpp"
-#include "judge/tolerance.hpp"
 
 namespace glp::coverage {
 namespace {
 
-// Indices into decisions(); keep in its order.
-enum D : size_t {
-  kLightType,
-  kLightW,
-  kAttenuation,
-  kSpotCutoff,
-  kSpotCone,
-  kSpotFacing,
-  kSpotExponent,
-  kDiffuseNdotVP,
-  kSpecularNdotVP,
-  kSpecularNdotH,
-  kSpecularShininess,
-  kSpecularZeroBase,
-  kViewer,
-  kModel,
-  kFace,
-  kColorMaterial,
-  kColorMaterialFace,
-  kNormals,
-  kSeparateSpecular,
-  kClamp,
-  kClampPrimary,
-  kClampSecondary,
-  kClampSum,
-  kClampAlpha,
-  kDecisionCount
-};
+using namespace index;
 
 const char* const kModes[] = {"emission", "ambient", "diffuse", "specular", "ambient_and_diffuse"};
 const char* const kFaces[] = {"front", "back", "front_and_back"};
@@ -98,16 +66,24 @@ std::vector<Decision> makeDecisions() {
                   "clamp(c_pri) + clamp(c_sec) before the last clamp; separate specular and clamping on"};
   v[kClampAlpha] = {"clamp.alpha", {"above_1", "below_0", "inside"}, ps,
                     "the lit alpha (d_cm's alpha) before the clamp; clamping on"};
+  for (Decision& d : v) d.unobservable.assign(d.sides.size(), "");
+  auto why = [&](D d, const std::string& side, const char* reason) {
+    for (size_t k = 0; k < v[d].sides.size(); ++k)
+      if (v[d].sides[k] == side) v[d].unobservable[k] = reason;
+  };
+  why(kLightW, "one",
+      "same value on every side: at w = 1, P/w is P, so dividing or not gives the same VP and distance");
+  why(kSpotCone, "edge",
+      "float cannot decide: −VP·ŝ within its float error of cos cutoff (and the cosine itself rounds: "
+      "cos 90° is 6.1e-17 in double, −4.4e-8 in float), so a correct implementation may land inside or "
+      "outside and the light's terms are not judged there");
+  why(kSpotFacing, "behind",
+      "same value on every side: −VP·ŝ < 0 and |−VP·ŝ| < cos cutoff, outside the cone and its mirror "
+      "alike, so the spot factor is 0 whichever way the sign goes");
+  why(kDiffuseNdotVP, "zero",
+      "same value on every side: max(n·VP, 0) is continuous, so within the float error of n·VP = 0 "
+      "(or at n·VP = 0 exactly) the clamped and the unclamped branch differ by less than the tolerance");
   return v;
-}
-
-int clampSide(double v) { return v > 1 ? 0 : v < 0 ? 1 : 2; }
-
-/// Where a term of `light` sits in `terms`, or -1.
-int termIndex(const std::vector<TermId>& terms, TermKind kind, int light) {
-  for (size_t t = 0; t < terms.size(); ++t)
-    if (terms[t].kind == kind && terms[t].light == light) return int(t);
-  return -1;
 }
 
 }  // namespace
@@ -118,126 +94,19 @@ const std::vector<Decision>& decisions() {
 }
 
 Counts::Counts() {
-  for (const Decision& d : decisions()) samples.emplace_back(d.sides.size(), 0);
+  for (const Decision& d : decisions()) {
+    samples.emplace_back(d.sides.size(), 0);
+    judged.emplace_back(d.sides.size(), 0);
+    observable.emplace_back(d.sides.size(), 0);
+  }
 }
 
-Counts countDecisions(const Scene& scene, const SampleSet& s) {
-  Counts out;
-  auto& c = out.samples;
-  const LightingState& st = scene.state;
-  const ref::Plan<double> plan = ref::makePlan<double>(st, scene.eyeFromObject);
-  const size_t n = s.size();
-
-  // The bands of the tolerance model (the cone edge, n·VP = 0) depend on the geometry
-  // only, but it derives them for the terms a state has: with every light and material
-  // colour set to 1, every enabled light has all three terms.
-  Scene ones;
-  ones.eyeFromObject = scene.eyeFromObject;
-  ones.clipFromEye = scene.clipFromEye;
-  ones.width = scene.width;
-  ones.height = scene.height;
-  ones.state = st;
-  const dvec4 one(1, 1, 1, 1);
-  for (Light& L : ones.state.lights) L.ambient = L.diffuse = L.specular = one;
-  for (Material* m : {&ones.state.front, &ones.state.back}) m->ambient = m->diffuse = m->specular = one;
-  const ref::SampleEvaluation<double> ev = ref::evaluateSamples<double>(ones.state, ones.eyeFromObject, s);
-  const CaseTolerance tol = deriveTolerances(ones, s, ev);
-  // The n·VP = 0 band as geometry: the model marks the specular term only where the
-  // switch can change its value, so the band is read where nothing else decides it
-  // (shininess 0: (n·ĥ)^0 = 1; no cone: spot = 1).
-  Scene open = ones;
-  for (Light& L : open.state.lights) L.spot_cutoff = 180;
-  for (Material* m : {&open.state.front, &open.state.back}) m->shininess = 0;
-  const ref::SampleEvaluation<double> ev_open = ref::evaluateSamples<double>(open.state, open.eyeFromObject, s);
-  const CaseTolerance tol_open = deriveTolerances(open, s, ev_open);
-
-  struct LightBands {
-    const std::vector<uint8_t>* edge = nullptr;  // kNearSpotCutoff of the light's terms
-    const std::vector<uint8_t>* step = nullptr;  // kNearSpecularStep of its specular term
-  };
-  std::vector<LightBands> bands(plan.lights.size());
-  for (size_t l = 0; l < plan.lights.size(); ++l) {
-    const int a = termIndex(ev.terms, TermKind::Ambient, plan.lights[l].index);
-    const int sp = termIndex(ev.terms, TermKind::Specular, plan.lights[l].index);
-    if (a >= 0) bands[l].edge = &tol.ambiguous[size_t(a)];
-    if (sp >= 0) bands[l].step = &tol_open.ambiguous[size_t(sp)];
-  }
-
-  const int normals = plan.normalize ? (plan.rescale ? 3 : 1) : (plan.rescale ? 2 : 0);
-  int cm_side = 0;
-  if (st.color_material.enabled) cm_side = 1 + int(st.color_material.mode) * 3 + int(st.color_material.face);
-  bool any_specular = false;
-  for (const auto& L : plan.lights) any_specular = any_specular || L.has_specular;
-
-  for (size_t i = 0; i < n; ++i) {
-    const ref::vec3<double> p(s.pos_obj[0][i], s.pos_obj[1][i], s.pos_obj[2][i]);
-    const ref::vec3<double> nn(s.nrm_obj[0][i], s.nrm_obj[1][i], s.nrm_obj[2][i]);
-    const ref::vec4<double> col(s.color[0][i], s.color[1][i], s.color[2][i], s.color[3][i]);
-    const bool front_facing = s.front_facing[i] != 0;
-    const ref::Lit<double> lit = ref::evaluate(plan, p, nn, col, front_facing);
-    const ref::FaceMaterial<double>& m = lit.back ? plan.back : plan.front;
-
-    for (size_t l = 0; l < plan.lights.size(); ++l) {
-      const ref::LightPlan<double>& L = plan.lights[l];
-      const ref::LightEval<double>& e = lit.light[size_t(L.index)];
-      ++c[kLightType][L.positional ? 1 : 0];
-      if (L.positional) ++c[kLightW][L.position_eye.w == 1 ? 0 : 1];
-      ++c[kAttenuation][L.positional && !(L.k0 == 1 && L.k1 == 0 && L.k2 == 0) ? 1 : 0];
-      ++c[kSpotCutoff][L.cutoff180 ? 0 : 1];
-      if (!L.cutoff180) {
-        const double y = glm::dot(-e.vp, L.spot_dir_eye);
-        const bool edge = bands[l].edge && ((*bands[l].edge)[i] & kNearSpotCutoff);
-        const int cone = edge ? 1 : y >= L.cos_cutoff ? 0 : 2;
-        ++c[kSpotCone][size_t(cone)];
-        ++c[kSpotFacing][y >= 0 ? 0 : -y >= L.cos_cutoff ? 2 : 1];
-        if (cone == 0) ++c[kSpotExponent][L.spot_exponent == 0 ? 0 : 1];
-      }
-      const bool step = bands[l].step && ((*bands[l].step)[i] & kNearSpecularStep);
-      const int ndv = step ? 1 : e.n_dot_vp > 0 ? 0 : 2;
-      if (L.has_diffuse) ++c[kDiffuseNdotVP][size_t(ndv)];
-      if (L.has_specular) {
-        ++c[kSpecularNdotVP][size_t(ndv)];
-        ++c[kViewer][plan.local_viewer ? 1 : 0];
-        ++c[kModel][plan.phong ? 1 : 0];
-        if (ndv == 0) {
-          const bool base_positive = e.n_dot_h > 0;
-          ++c[kSpecularNdotH][base_positive ? 0 : 1];
-          ++c[kSpecularShininess][m.shininess == 0 ? 0 : 1];
-          if (!base_positive) ++c[kSpecularZeroBase][m.shininess == 0 ? 0 : 1];
-        }
-      }
-    }
-
-    ++c[kFace][(plan.two_side ? 2 : 0) + (front_facing ? 0 : 1)];
-    ++c[kColorMaterial][size_t(cm_side)];
-    if (st.color_material.enabled) {
-      const bool face_front = !lit.back;
-      const bool tracks = face_front ? faceHasFront(st.color_material.face) : faceHasBack(st.color_material.face);
-      ++c[kColorMaterialFace][tracks ? 0 : 1];
-    }
-    ++c[kNormals][size_t(normals)];
-    if (any_specular) ++c[kSeparateSpecular][plan.separate_specular ? 1 : 0];
-    ++c[kClamp][plan.clamp ? 0 : 1];
-    if (plan.clamp) {
-      for (int ch = 0; ch < 3; ++ch) {
-        const double pri = lit.primary[ch];
-        ++c[kClampPrimary][size_t(clampSide(pri))];
-        if (plan.separate_specular) {
-          const double sec = lit.secondary[ch];
-          ++c[kClampSecondary][size_t(clampSide(sec))];
-          const double sum = std::clamp(pri, 0.0, 1.0) + std::clamp(sec, 0.0, 1.0);
-          ++c[kClampSum][sum > 1 ? 0 : 1];
-        }
-      }
-      ++c[kClampAlpha][size_t(clampSide(lit.primary.w))];
-    }
-  }
-  return out;
-}
 
 Table::Table() {
   for (const Decision& d : decisions()) {
     samples.emplace_back(d.sides.size(), 0);
+    judged.emplace_back(d.sides.size(), 0);
+    observable.emplace_back(d.sides.size(), 0);
     cases.emplace_back(d.sides.size(), 0);
   }
 }
@@ -247,11 +116,35 @@ void Table::add(const Counts& c) {
   for (size_t d = 0; d < samples.size(); ++d)
     for (size_t k = 0; k < samples[d].size(); ++k) {
       samples[d][k] += c.samples[d][k];
-      if (c.samples[d][k] > 0) ++cases[d][k];
+      judged[d][k] += c.judged[d][k];
+      observable[d][k] += c.observable[d][k];
+      if (c.observable[d][k] > 0) ++cases[d][k];
     }
 }
 
-size_t Table::uncovered() const { return uncoveredSides().size(); }
+namespace {
+
+enum class Status { Observed, Unobserved, Unobservable };
+
+Status statusOf(const Table& t, size_t d, size_t k) {
+  if (t.observable[d][k] > 0) return Status::Observed;
+  return decisions()[d].unobservable[k].empty() ? Status::Unobserved : Status::Unobservable;
+}
+
+const char* statusName(Status s) {
+  return s == Status::Observed ? "observed" : s == Status::Unobserved ? "UNOBSERVED" : "unobservable";
+}
+
+std::vector<std::string> sidesWith(const Table& t, Status s) {
+  std::vector<std::string> out;
+  const auto& ds = decisions();
+  for (size_t d = 0; d < ds.size(); ++d)
+    for (size_t k = 0; k < ds[d].sides.size(); ++k)
+      if (statusOf(t, d, k) == s) out.push_back(ds[d].name + "/" + ds[d].sides[k]);
+  return out;
+}
+
+}  // namespace
 
 std::vector<std::string> Table::uncoveredSides() const {
   std::vector<std::string> out;
@@ -262,32 +155,67 @@ std::vector<std::string> Table::uncoveredSides() const {
   return out;
 }
 
+std::vector<std::string> Table::unobservedSides() const { return sidesWith(*this, Status::Unobserved); }
+
+std::vector<std::string> Table::unobservableSides() const { return sidesWith(*this, Status::Unobservable); }
+
 std::string tableText(const Table& t) {
   std::ostringstream o;
   const auto& ds = decisions();
-  char line[256];
-  std::snprintf(line, sizeof line, "%-24s %-32s %14s %7s  %s\n", "decision", "side", "samples", "cases", "counted per");
-  o << "decision coverage over " << t.case_count << " cases (docs/coverage.md):\n" << line;
+  char line[512];
+  std::snprintf(line, sizeof line, "%-24s %-32s %14s %14s %14s %7s  %s\n", "decision", "side", "samples", "judged",
+                "observable", "cases", "counted per");
+  o << "observable decision coverage over " << t.case_count << " cases (docs/coverage.md):\n" << line;
   for (size_t d = 0; d < ds.size(); ++d)
     for (size_t k = 0; k < ds[d].sides.size(); ++k) {
-      std::snprintf(line, sizeof line, "%-24s %-32s %14llu %7llu  %s%s\n", ds[d].name.c_str(), ds[d].sides[k].c_str(),
-                    static_cast<unsigned long long>(t.samples[d][k]), static_cast<unsigned long long>(t.cases[d][k]),
-                    ds[d].unit.c_str(), t.samples[d][k] == 0 ? "  UNCOVERED" : "");
+      const Status s = statusOf(t, d, k);
+      std::snprintf(line, sizeof line, "%-24s %-32s %14llu %14llu %14llu %7llu  %s%s\n", ds[d].name.c_str(),
+                    ds[d].sides[k].c_str(), static_cast<unsigned long long>(t.samples[d][k]),
+                    static_cast<unsigned long long>(t.judged[d][k]),
+                    static_cast<unsigned long long>(t.observable[d][k]),
+                    static_cast<unsigned long long>(t.cases[d][k]), ds[d].unit.c_str(),
+                    s == Status::Unobserved ? "  UNOBSERVED" : s == Status::Unobservable ? "  unobservable:" : "");
       o << line;
+      if (s == Status::Unobservable) o << "    " << ds[d].unobservable[k] << "\n";
     }
-  o << t.uncovered() << " uncovered decision sides\n";
+  o << t.unobserved() << " unobserved decision sides (" << t.unobservableSides().size()
+    << " unobservable, documented)\n";
   return o.str();
 }
 
 std::string tableCsv(const Table& t) {
   std::ostringstream o;
   const auto& ds = decisions();
-  o << "decision,side,unit,samples,cases,covered\n";
+  o << "decision,side,unit,samples,judged,observable,cases,status\n";
   for (size_t d = 0; d < ds.size(); ++d)
     for (size_t k = 0; k < ds[d].sides.size(); ++k)
-      o << ds[d].name << "," << ds[d].sides[k] << "," << ds[d].unit << "," << t.samples[d][k] << "," << t.cases[d][k]
-        << "," << (t.samples[d][k] > 0 ? "yes" : "UNCOVERED") << "\n";
+      o << ds[d].name << "," << ds[d].sides[k] << "," << ds[d].unit << "," << t.samples[d][k] << ","
+        << t.judged[d][k] << "," << t.observable[d][k] << "," << t.cases[d][k] << ","
+        << statusName(statusOf(t, d, k)) << "\n";
   return o.str();
+}
+
+nlohmann::json tableJson(const Table& t) {
+  using nlohmann::json;
+  const auto& ds = decisions();
+  json out = {{"cases", t.case_count}, {"decisions", json::array()}};
+  for (size_t d = 0; d < ds.size(); ++d) {
+    json sides = json::array();
+    for (size_t k = 0; k < ds[d].sides.size(); ++k) {
+      const Status s = statusOf(t, d, k);
+      sides.push_back({{"side", ds[d].sides[k]},
+                       {"samples", t.samples[d][k]},
+                       {"judged", t.judged[d][k]},
+                       {"observable", t.observable[d][k]},
+                       {"cases", t.cases[d][k]},
+                       {"status", statusName(s)},
+                       {"reason", s == Status::Unobservable ? json(ds[d].unobservable[k]) : json(nullptr)}});
+    }
+    out["decisions"].push_back({{"decision", ds[d].name}, {"unit", ds[d].unit}, {"what", ds[d].what}, {"sides", sides}});
+  }
+  out["unobserved"] = t.unobservedSides();
+  out["unobservable"] = t.unobservableSides();
+  return out;
 }
 
 }  // namespace glp::coverage

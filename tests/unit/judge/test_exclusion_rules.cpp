@@ -120,8 +120,9 @@ TEST(ExclusionRules, HalfVectorAboveTheThresholdIsJudged) {
 TEST(ExclusionRules, SpecularStepHidesNothingWhereBothSidesAreZero) {
   const std::string lm = R"("lights": [{"ambient": [0,0,0], "diffuse": [1,1,1], "specular": [1,1,1],
       "position": [1, 0, 0, 0]}], "material": {"specular": [1,1,1], "shininess": 10})";
-  // 0: n = (0,0,-1): h ∝ (1,0,1), n·ĥ = −0.71. 1: n = (0,0,1): n·ĥ = +0.71.
-  Rig rig(lm, {{kP, {0, 0, -1}}, {kP, {0, 0, 1}}});
+  // 0: n = (0,0,-1): h ∝ (1,0,1), n·ĥ = −0.71. 1: n = (2^-30, 0, 1): n·ĥ = +0.71 and
+  // n·VP = 2^-30, within the dot's float error of 0 (not exactly 0: n_x·VP_x ≠ 0).
+  Rig rig(lm, {{kP, {0, 0, -1}}, {kP, {0x1p-30, 0, 1}}});
   EXPECT_EQ(rig.bits("light0.specular", 0), 0);
   EXPECT_TRUE(rig.bits("light0.specular", 1) & kNearSpecularStep);
   EXPECT_EQ(rig.bits("light0.diffuse", 1), 0);
@@ -132,6 +133,60 @@ TEST(ExclusionRules, SpecularStepHidesNothingWhereBothSidesAreZero) {
   EXPECT_EQ(r.worst.sample, 0u);
   rig.plant("light0.diffuse", {1}, 0.25f);
   EXPECT_EQ(rig.result("light0.diffuse").status, Outcome::Fail) << "diffuse is judged at n·VP = 0";
+}
+
+// n·VP = 0 exactly in every float implementation (docs/tolerance.md, "Exactly decided
+// samples"): VP = (1, 0, 0) under the identity modelview and a normal with n_x = 0; each
+// product n_j·VP_j has a factor that is exactly 0, so the dot's error bound
+// ∝ Σ|n_j·VP_j| is 0 and f_i = 0 for everyone. The specular term and the Sum are judged
+// there, and a shader that takes f_i = 1 fails. A normal with n_x = 2^-30 is only near
+// the step (n_x·VP_x ≠ 0) and stays excluded.
+TEST(ExclusionRules, AnExactlyZeroNDotVPIsJudged) {
+  const std::string lm = R"("lights": [{"ambient": [0,0,0], "diffuse": [1,1,1], "specular": [1,1,1],
+      "position": [1, 0, 0, 0]}], "material": {"specular": [1,1,1], "shininess": 10})";
+  Rig rig(lm, {{kP, {0, 0, 1}}, {kP, {0, 0.6, 0.8}}, {kP, {0x1p-30, 0, 1}}});
+  for (size_t i : {0u, 1u}) {
+    EXPECT_EQ(rig.ev.n_dot_vp[0][i], 0.0) << i;
+    EXPECT_EQ(rig.bits("light0.specular", i), 0) << i;
+    EXPECT_EQ(rig.bits("sum", i), 0) << i;
+  }
+  EXPECT_TRUE(rig.bits("light0.specular", 2) & kNearSpecularStep);
+  // Sample 0: ĥ = (1, 0, 1)/√2, n·ĥ = 1/√2, so f_i = 1 would give (1/√2)^10 = 1/32.
+  rig.plant("light0.specular", {0}, 1.0f / 32);
+  rig.plant("light0.specular", {2}, 0.25f);
+  const TermComparison r = rig.result("light0.specular");
+  EXPECT_EQ(r.status, Outcome::Fail);
+  EXPECT_EQ(r.over, 3u) << "sample 0's three channels; sample 2 is excluded";
+  EXPECT_EQ(r.worst.sample, 0u);
+}
+
+// Orthogonal in exact arithmetic is not enough: the normal and the light both turned by
+// 30° about y (n = (sin, 0, cos), VP = (cos, 0, −sin)) give n·VP = 0 exactly, but every
+// product is non-zero and rounds in float, so the sample stays near the step. The rule
+// asks for the zeros themselves, under an axis-permuting modelview: an axis permutation
+// with signs (x → y, y → −z, z → x) keeps them.
+TEST(ExclusionRules, ExactZeroIsClaimedOnlyWhereEveryProductHasAZeroFactor) {
+  const std::string lm = R"("lights": [{"ambient": [0,0,0], "diffuse": [1,1,1], "specular": [1,1,1],
+      "position": [1, 0, 0, 0]}], "material": {"specular": [1,1,1], "shininess": 10})";
+  Rig rig(lm, {{kP, {0, 0, 1}}, {kP, {0, 1, 0}}});
+  const double c = std::cos(glm::radians(30.0)), s = std::sin(glm::radians(30.0));
+  const glm::dmat4 turn(glm::dvec4(c, 0, -s, 0), glm::dvec4(0, 1, 0, 0), glm::dvec4(s, 0, c, 0), glm::dvec4(0, 0, 0, 1));
+  auto relight = [&](const glm::dmat4& m) {
+    rig.scene.eyeFromObject = m;
+    rig.scene.state.eyeFromLight = m;
+    rig.ev = ref::evaluateSamples<double>(rig.scene.state, rig.scene.eyeFromObject, rig.s);
+    rig.tol = deriveTolerances(rig.scene, rig.s, rig.ev);
+  };
+  relight(turn);
+  EXPECT_LT(std::abs(rig.ev.n_dot_vp[0][0]), 1e-15);
+  EXPECT_TRUE(rig.bits("light0.specular", 0) & kNearSpecularStep);
+  // x → y, y → −z, z → x (orthogonal: the normals go by the same permutation): VP =
+  // (0, 1, 0), n_eye = (1, 0, 0) for sample 0 and (0, 0, −1) for sample 1.
+  relight(glm::dmat4(glm::dvec4(0, 1, 0, 0), glm::dvec4(0, 0, -1, 0), glm::dvec4(1, 0, 0, 0), glm::dvec4(0, 0, 0, 1)));
+  for (size_t i : {0u, 1u}) {
+    EXPECT_EQ(rig.ev.n_dot_vp[0][i], 0.0) << i;
+    EXPECT_EQ(rig.bits("light0.specular", i), 0) << i;
+  }
 }
 
 // The spot cone's edge (−VP·ŝ = cos cutoff): every term of the light is 0 outside and

@@ -9,6 +9,8 @@
 
 #include "tools/sweep/cases.hpp"
 #include "tools/sweep/coverage.hpp"
+#include "judge/tolerance.hpp"
+#include "reference/evaluate_samples.hpp"
 #include "test_sweep_util.hpp"
 
 namespace glp::coverage {
@@ -69,11 +71,28 @@ TEST(SweepCoverage, DecisionSidesAreUniquelyNamed) {
   }
 }
 
-TEST(SweepCoverage, TheDefaultCasesCoverEverySideOfEveryDecision) {
+// The documented sides that no sample can make observable (Decision::unobservable,
+// docs/coverage.md, "Sides no sample can make observable").
+const std::vector<std::string> kUnobservable = {"light.position_w/one", "spot.cone/edge", "spot.facing/behind",
+                                                "diffuse.n_dot_vp/zero"};
+
+TEST(SweepCoverage, TheDefaultCasesObserveEverySideOfEveryDecision) {
   const std::vector<cases::Case> all = cases::buildCatalogue(cases::CatalogueOptions{});
   const Table t = tableOf(all);
   EXPECT_EQ(t.case_count, all.size());
-  EXPECT_EQ(t.uncovered(), 0u) << "uncovered:" << joined(t.uncoveredSides()) << "\n" << tableText(t);
+  EXPECT_EQ(t.uncoveredSides().size(), 0u) << "uncovered:" << joined(t.uncoveredSides()) << "\n" << tableText(t);
+  EXPECT_EQ(t.unobserved(), 0u) << "unobserved:" << joined(t.unobservedSides()) << "\n" << tableText(t);
+  EXPECT_EQ(t.unobservableSides(), kUnobservable) << tableText(t);
+}
+
+TEST(SweepCoverage, EveryDocumentedUnobservableSideHasAReasonAndOnlyThose) {
+  std::vector<std::string> with_reason;
+  for (const Decision& d : decisions()) {
+    ASSERT_EQ(d.unobservable.size(), d.sides.size()) << d.name;
+    for (size_t k = 0; k < d.sides.size(); ++k)
+      if (!d.unobservable[k].empty()) with_reason.push_back(d.name + "/" + d.sides[k]);
+  }
+  EXPECT_EQ(with_reason, kUnobservable);
 }
 
 TEST(SweepCoverage, TheGeneratedFamiliesAloneCoverAllButTheArticlesModel) {
@@ -101,13 +120,14 @@ TEST(SweepCoverage, ASetMissingASideReportsItUncovered) {
   EXPECT_TRUE(has("light.type/directional")) << joined(un);
   EXPECT_FALSE(has("light.type/positional"));
   const std::string text = tableText(t);
-  EXPECT_NE(text.find(std::to_string(un.size()) + " uncovered decision sides\n"), std::string::npos) << text;
+  EXPECT_NE(text.find(std::to_string(t.unobserved()) + " unobserved decision sides ("), std::string::npos) << text;
   EXPECT_NE(text.find("behind_in_mirrored_cone"), std::string::npos);
   size_t marked = 0;
-  for (size_t p = 0; (p = text.find("UNCOVERED", p)) != std::string::npos; ++p) ++marked;
-  EXPECT_EQ(marked, un.size());
+  for (size_t p = 0; (p = text.find("  UNOBSERVED\n", p)) != std::string::npos; ++p) ++marked;
+  EXPECT_EQ(marked, t.unobserved());
+  EXPECT_GE(t.unobserved(), un.size()) << "an uncovered side is unobserved too";
   const std::string csv = tableCsv(t);
-  EXPECT_NE(csv.find("\nspot.facing,behind_in_mirrored_cone,sample x light,0,0,UNCOVERED\n"), std::string::npos)
+  EXPECT_NE(csv.find("\nspot.facing,behind_in_mirrored_cone,sample x light,0,0,0,0,UNOBSERVED\n"), std::string::npos)
       << csv;
 
   // A spot aimed away from the object covers it.
@@ -163,18 +183,53 @@ TEST(SweepCoverage, ASpotAimedAwayPutsTheObjectBehindItInTheMirroredCone) {
   EXPECT_EQ(count(c, "light.position_w", "one"), n);
 }
 
+// lighting.light.position.grazing: a directional light in the plane's own plane, seen
+// from behind (the view turns x and z: axis-permuting). n·VP = 0 exactly at every sample
+// in every float implementation (docs/tolerance.md, "Exactly decided samples"), so the
+// specular term is judged there, and f_i = 1 would light it: the zero side is observable.
+TEST(SweepCoverage, TheGrazingLevelSitsExactlyOnTheSwitchAndIsJudgedThere) {
+  cases::CatalogueOptions o;
+  o.corpus = false;
+  for (const cases::Case& c : cases::buildCatalogue(o)) {
+    if (c.name != "lighting.light.position.grazing") continue;
+    const Scene scene = cases::materialize(c);
+    const SampleSet s = rasterizeSamples(scene.mesh, scene.eyeFromObject, scene.clipFromEye, scene.width, scene.height);
+    const ref::SampleEvaluation<double> ev = ref::evaluateSamples<double>(scene.state, scene.eyeFromObject, s);
+    const CaseTolerance tol = deriveTolerances(scene, s, ev);
+    ASSERT_GT(s.size(), 100u);
+    size_t spec = ev.terms.size();
+    for (size_t t = 0; t < ev.terms.size(); ++t)
+      if (ev.terms[t].label() == "light0.specular") spec = t;
+    ASSERT_LT(spec, ev.terms.size());
+    for (size_t i = 0; i < s.size(); ++i) {
+      ASSERT_EQ(ev.n_dot_vp[0][i], 0.0) << i;
+      ASSERT_EQ(tol.ambiguous[spec][i], 0) << i;
+    }
+    const Counts k = countDecisions(scene, s);
+    EXPECT_EQ(count(k, "specular.n_dot_vp", "zero"), s.size());
+    EXPECT_EQ(k.observable[decisionIndex("specular.n_dot_vp")][sideIndex(decisionIndex("specular.n_dot_vp"), "zero")],
+              s.size());
+    return;
+  }
+  FAIL() << "no case lighting.light.position.grazing";
+}
+
 using SweepCoverageCli = sweep_test::TempDirTest;
 
 TEST_F(SweepCoverageCli, SweepCoveragePrintsTheTableAndWritesTheCsv) {
   const CliRun r = glparity("sweep --no-corpus --include 'lighting.baseline,lighting.spot.cutoff.c45' --backends "
                             "reference-float --coverage --out '" + path("o") + "'");
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(r.out.find("decision coverage over 2 cases"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find(" uncovered decision sides\n"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("UNCOVERED"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("observable decision coverage over 2 cases"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" unobserved decision sides ("), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("UNOBSERVED"), std::string::npos) << r.out;
   const std::string csv = readText(path("o/coverage.csv"));
-  EXPECT_EQ(csv.rfind("decision,side,unit,samples,cases,covered\n", 0), 0u) << csv;
-  EXPECT_NE(csv.find("\nspot.facing,behind_in_mirrored_cone,sample x light,0,0,UNCOVERED\n"), std::string::npos);
+  EXPECT_EQ(csv.rfind("decision,side,unit,samples,judged,observable,cases,status\n", 0), 0u) << csv;
+  EXPECT_NE(csv.find("\nspot.facing,behind_in_mirrored_cone,sample x light,0,0,0,0,UNOBSERVED\n"), std::string::npos);
+  const json cov = json::parse(readText(path("o/coverage.json")));
+  EXPECT_EQ(cov.at("cases"), 2);
+  EXPECT_EQ(cov.at("decisions").size(), decisions().size());
+  EXPECT_FALSE(cov.at("unobserved").empty());
 
   const CliRun named = glparity("sweep --no-corpus --include lighting.baseline --backends reference-float -q "
                                 "--coverage='" + path("cov.csv") + "' --out '" + path("p") + "'");
