@@ -4,7 +4,8 @@
   check_schemas.py BUILD_DIR
 
 Runs `run --json` (samples, --mode both, --mode mesh), `run --gl-errors --json`,
-`sweep --json --junit --csv` (passing, failing, flaky and skipped results), `stability --json`
+`sweep --json --junit --csv` (passing, failing, flaky and skipped results), `sweep --coverage`'s
+coverage.json, `stability --json`
 and `timing --json` on small inputs, and validates each file against docs/schemas/:
 JSON Schema 2020-12 for the JSON, XML Schema for the JUnit, the CSV row schema for every
 CSV row (the header in the schema's order). Then checks what a schema cannot: the JUnit's
@@ -200,6 +201,16 @@ def main():
             fail("s.csv: %d rows, the JSON counts %d results" % (len(rows) - 1, summary["total"]))
         if not errors_of(csv_schema, dict(zip(rows[0], rows[1][:-1]))):
             fail("sweep.csv.schema.json accepts a row without its last column")
+
+        # sweep --coverage: OUT/coverage.json, on two family cases.
+        cov_schema = load_schema("coverage.schema.json")
+        run(exe, ["sweep", "--no-corpus", "--include", "lighting.baseline,lighting.spot.cutoff.c45", "--backends",
+                  "reference-float", "--coverage", "--out", "cov", "-q"], tmp)
+        cov = read_json(os.path.join(tmp, "cov", "coverage.json"))
+        validate("coverage.json", cov_schema, cov)
+        if not cov.get("unobserved"):
+            fail("coverage.json: two cases meant to leave sides unobserved leave none")
+        refuses("coverage.json", cov_schema, cov, ["decisions", 0, "sides", 0, "observable"])
 
         # stability and timing, on their smallest inputs.
         run(exe, ["stability", "--backends", "reference-float", "--cases", "shininess-0,magnitude-position",

@@ -198,7 +198,7 @@ std::string tableCsv(const Table& t) {
 nlohmann::json tableJson(const Table& t) {
   using nlohmann::json;
   const auto& ds = decisions();
-  json out = {{"cases", t.case_count}, {"decisions", json::array()}};
+  json out = {{"schema_version", 1}, {"cases", t.case_count}, {"decisions", json::array()}};
   for (size_t d = 0; d < ds.size(); ++d) {
     json sides = json::array();
     for (size_t k = 0; k < ds[d].sides.size(); ++k) {

@@ -27,6 +27,7 @@
 
 #include "gl/backend_user_glsl.hpp"
 #include "tools/sweep/cases.hpp"
+#include "tools/sweep/coverage.hpp"
 #include "gl/common_isolate.hpp"
 #include "gl_skip.hpp"
 #include "gl/selection.hpp"
@@ -38,49 +39,118 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The term kind each planted bug changes: the sweep must fail some case on a term of
-// this kind. Every planted-bug shader in tests/user_glsl/ must be listed here (a new
-// one without an entry fails UserShader.EveryPlantedShaderHasAnExpectedKind).
-const std::map<std::string, TermKind>& expectedUserShaderKinds() {
-  static const std::map<std::string, TermKind> m = {
+// The term kind each planted bug changes (the sweep must fail some case on a term of
+// this kind), and the decision sides of docs/coverage.md it plants: where it takes the
+// wrong value ("" for a bug in a formula that no decision gates). Every planted-bug
+// shader in tests/user_glsl/ must be listed here (a new one without an entry fails
+// UserShader.EveryPlantedShaderHasAnExpectedKind), and every decision side must have a
+// shader (PlantedShaderTable.EveryDecisionSideHasAPlantedShader).
+struct Planted {
+  TermKind kind;
+  std::vector<std::string> sides;
+};
+
+const std::map<std::string, Planted>& plantedUserShaders() {
+  using K = TermKind;
+  static const std::map<std::string, Planted> m = {
+      // lights, attenuation
+      {"spot_directional_ignored", {K::Ambient, {"light.type/directional"}}},
+      {"light_position_retransformed", {K::Diffuse, {"light.type/positional"}}},
+      {"ignore_w", {K::Diffuse, {"light.position_w/other"}}},
+      {"attenuation_on_directional", {K::Ambient, {"light.attenuation/off"}}},
+      {"attenuation_linear_squared", {K::Ambient, {"light.attenuation/on"}}},
+      {"weak_light_dropped", {K::Ambient, {"light.attenuation/on"}}},
       // spot cone
-      {"spot_back_cone", TermKind::Ambient},
-      {"spot_cutoff_radians", TermKind::Ambient},
-      {"spot_cutoff_90_as_180", TermKind::Ambient},
-      {"spot_direction_sign", TermKind::Ambient},
-      {"spot_direction_unnormalized", TermKind::Ambient},
-      {"spot_directional_ignored", TermKind::Ambient},
-      {"spot_off_ambient", TermKind::Ambient},
-      // attenuation
-      {"attenuation_on_directional", TermKind::Ambient},
-      {"attenuation_linear_squared", TermKind::Ambient},
-      {"weak_light_dropped", TermKind::Ambient},
-      {"ignore_w", TermKind::Diffuse},
-      {"light_position_retransformed", TermKind::Diffuse},
+      {"spot_exponent_without_cone", {K::Ambient, {"spot.cutoff/180"}}},
+      {"spot_cutoff_90_as_180", {K::Ambient, {"spot.cutoff/cone"}}},
+      {"spot_direction_unnormalized", {K::Ambient, {"spot.cone/inside"}}},
+      {"spot_cutoff_radians", {K::Ambient, {"spot.cone/inside", "spot.cone/outside"}}},
+      {"spot_off_ambient", {K::Ambient, {"spot.cone/outside"}}},
+      {"spot_direction_sign", {K::Ambient, {"spot.facing/front"}}},
+      {"spot_back_cone", {K::Ambient, {"spot.facing/behind_in_mirrored_cone"}}},
+      {"spot_exponent_zero_as_one", {K::Ambient, {"spot.exponent/zero"}}},
+      {"spot_exponent_ignored", {K::Ambient, {"spot.exponent/nonzero"}}},
       // diffuse and specular
-      {"diffuse_unclamped", TermKind::Diffuse},
-      {"local_viewer_ignored", TermKind::Specular},
-      {"half_vector_unnormalized", TermKind::Specular},
-      {"phong_reflection", TermKind::Specular},
-      {"specular_base_unclamped", TermKind::Specular},
-      {"half_vector_zero_leak", TermKind::Specular},
-      {"pow_zero_zero", TermKind::Specular},
+      {"diffuse_squared", {K::Diffuse, {"diffuse.n_dot_vp/positive"}}},
+      {"diffuse_unclamped", {K::Diffuse, {"diffuse.n_dot_vp/negative"}}},
+      {"specular_times_n_dot_vp", {K::Specular, {"specular.n_dot_vp/positive"}}},
+      {"specular_switch_at_zero", {K::Specular, {"specular.n_dot_vp/zero"}}},
+      {"specular_without_facing_test", {K::Specular, {"specular.n_dot_vp/negative"}}},
+      {"half_vector_zero_leak", {K::Specular, {"specular.n_dot_vp/negative"}}},
+      {"half_vector_unnormalized", {K::Specular, {"specular.n_dot_h/positive"}}},
+      {"specular_base_unclamped", {K::Specular, {"specular.n_dot_h/nonpositive"}}},
+      {"shininess_zero_as_one", {K::Specular, {"specular.shininess/zero"}}},
+      {"shininess_off_by_one", {K::Specular, {"specular.shininess/nonzero"}}},
+      {"pow_zero_zero", {K::Specular, {"specular.zero_base/shininess_zero"}}},
+      {"pow_of_zero_one", {K::Specular, {"specular.zero_base/shininess_nonzero"}}},
+      {"viewer_always_local", {K::Specular, {"viewer/infinite"}}},
+      {"local_viewer_ignored", {K::Specular, {"viewer/local"}}},
+      {"phong_reflection", {K::Specular, {"specular.model/blinn"}}},
       // colour sum, emission, scene ambient, alpha
-      {"separate_specular_ignored", TermKind::Sum},
-      {"clamp_each_term", TermKind::Ambient},
-      {"emission_per_light", TermKind::Emission},
-      {"scene_ambient_times_diffuse", TermKind::SceneAmbient},
-      {"alpha_from_ambient", TermKind::Sum},
-      {"alpha_from_sum", TermKind::Sum},
-      // faces and colour material
-      {"two_side_front_material", TermKind::Diffuse},
-      {"two_side_front_normal", TermKind::Diffuse},
-      {"color_material_face_ignored", TermKind::Diffuse},
-      {"color_material_ambient_and_diffuse_as_diffuse", TermKind::Ambient},
+      {"separate_specular_always", {K::Sum, {"separate_specular/off"}}},
+      {"separate_specular_ignored", {K::Sum, {"separate_specular/on"}}},
+      {"outputs_clamped", {K::Sum, {"clamp/off"}}},
+      {"clamp_each_term", {K::Ambient, {""}}},
+      {"clamp_primary_above_1", {K::Sum, {"clamp.primary/above_1"}}},
+      {"clamp_primary_below_0", {K::Sum, {"clamp.primary/below_0"}}},
+      {"clamp_primary_inside", {K::Sum, {"clamp.primary/inside"}}},
+      {"clamp_secondary_above_1", {K::Sum, {"clamp.secondary/above_1"}}},
+      {"clamp_secondary_below_0", {K::Sum, {"clamp.secondary/below_0"}}},
+      {"clamp_secondary_inside", {K::Sum, {"clamp.secondary/inside"}}},
+      {"clamp_sum_above_1", {K::Sum, {"clamp.sum/above_1"}}},
+      {"clamp_sum_inside", {K::Sum, {"clamp.sum/inside"}}},
+      {"clamp_alpha_above_1", {K::Sum, {"clamp.alpha/above_1"}}},
+      {"clamp_alpha_below_0", {K::Sum, {"clamp.alpha/below_0"}}},
+      {"clamp_alpha_inside", {K::Sum, {"clamp.alpha/inside"}}},
+      {"emission_per_light", {K::Emission, {""}}},
+      {"scene_ambient_times_diffuse", {K::SceneAmbient, {""}}},
+      {"alpha_from_ambient", {K::Sum, {""}}},
+      {"alpha_from_sum", {K::Sum, {""}}},
+      // faces and colour material (a vertex shader does not see the facing: the one
+      // bug it can plant on one-sided lighting acts on both facings)
+      {"one_sided_back_material", {K::Diffuse, {"face/front_one_sided", "face/back_one_sided"}}},
+      {"two_side_front_normal_flipped", {K::Diffuse, {"face/front_two_sided"}}},
+      {"two_side_front_material", {K::Diffuse, {"face/back_two_sided"}}},
+      {"two_side_front_normal", {K::Diffuse, {"face/back_two_sided"}}},
+      {"color_material_off_tracks_diffuse", {K::Diffuse, {"color_material/off"}}},
+      {"color_material_emission_front_untracked", {K::Emission, {"color_material/emission/front"}}},
+      {"color_material_emission_back_untracked", {K::Emission, {"color_material/emission/back"}}},
+      {"color_material_emission_front_and_back_untracked", {K::Emission, {"color_material/emission/front_and_back"}}},
+      {"color_material_ambient_front_untracked", {K::Ambient, {"color_material/ambient/front"}}},
+      {"color_material_ambient_back_untracked", {K::Ambient, {"color_material/ambient/back"}}},
+      {"color_material_ambient_front_and_back_untracked", {K::Ambient, {"color_material/ambient/front_and_back"}}},
+      {"color_material_diffuse_front_untracked", {K::Diffuse, {"color_material/diffuse/front"}}},
+      {"color_material_diffuse_back_untracked", {K::Diffuse, {"color_material/diffuse/back"}}},
+      {"color_material_diffuse_front_and_back_untracked", {K::Diffuse, {"color_material/diffuse/front_and_back"}}},
+      {"color_material_specular_front_untracked", {K::Specular, {"color_material/specular/front"}}},
+      {"color_material_specular_back_untracked", {K::Specular, {"color_material/specular/back"}}},
+      {"color_material_specular_front_and_back_untracked", {K::Specular, {"color_material/specular/front_and_back"}}},
+      {"color_material_ambient_and_diffuse_front_untracked", {K::Diffuse, {"color_material/ambient_and_diffuse/front"}}},
+      {"color_material_ambient_and_diffuse_back_untracked", {K::Diffuse, {"color_material/ambient_and_diffuse/back"}}},
+      {"color_material_ambient_and_diffuse_front_and_back_untracked",
+       {K::Diffuse, {"color_material/ambient_and_diffuse/front_and_back"}}},
+      {"color_material_ambient_and_diffuse_as_diffuse", {K::Ambient, {"color_material/ambient_and_diffuse/front_and_back"}}},
+      {"color_material_ignored", {K::Diffuse, {"color_material.face_lit/tracks"}}},
+      {"color_material_face_ignored", {K::Diffuse, {"color_material.face_lit/keeps_material"}}},
       // normals
-      {"rescale_as_normalize", TermKind::Diffuse},
-      {"normalize_skipped_with_rescale", TermKind::Diffuse},
-      {"rescale_from_modelview", TermKind::Diffuse},
+      {"normals_always_normalized", {K::Diffuse, {"normals/neither"}}},
+      {"normalize_ignored", {K::Diffuse, {"normals/normalize"}}},
+      {"rescale_as_normalize", {K::Diffuse, {"normals/rescale"}}},
+      {"rescale_from_modelview", {K::Diffuse, {"normals/rescale"}}},
+      {"normalize_skipped_with_rescale", {K::Diffuse, {"normals/both"}}},
+  };
+  return m;
+}
+
+/// The decision sides no planted user shader can take the wrong value on, and why. (The
+/// sides no sample can make observable, coverage::Decision::unobservable, need none either.)
+const std::map<std::string, std::string>& sidesWithoutAPlantableShader() {
+  static const std::map<std::string, std::string> m = {
+      {"specular.model/phong",
+       "the article's R.V model has no GL counterpart: a user shader (every GL evaluator) is n/a on those cases"},
+      {"clamp/on",
+       "GL_CLAMP_VERTEX_COLOR clamps the shader's outputs after it runs, and no GLP_ define tells the shader "
+       "whether it is on: a value it gets wrong under clamping is as wrong without it"},
   };
   return m;
 }
@@ -133,8 +203,8 @@ std::string bugId(const std::string& name) { return "glsl-vertex-llvmpipe+bug-" 
 constexpr const char* kCleanGlsl = "glsl-vertex-llvmpipe";
 
 std::optional<TermKind> expectedKind(const std::string& evaluator) {
-  for (auto& [stem, kind] : expectedUserShaderKinds())
-    if (evaluator == userId(stem)) return kind;
+  for (auto& [stem, planted] : plantedUserShaders())
+    if (evaluator == userId(stem)) return planted.kind;
   for (auto& [name, kind] : expectedGlslBugKinds())
     if (evaluator == bugId(name)) return kind;
   return std::nullopt;
@@ -295,8 +365,8 @@ TEST(PlantedBugsDefaultSweep, EveryPlantedBugIsCaughtAndTheControlsPass) {
   GLP_REQUIRE_DEFAULT_SWEEP(d);
   for (const std::string& stem : plantedShaderStems()) {
     SCOPED_TRACE(stem + ".vert");
-    ASSERT_TRUE(expectedUserShaderKinds().count(stem)) << stem << ".vert has no expected term kind in this test";
-    expectCaught(d, userId(stem), expectedUserShaderKinds().at(stem));
+    ASSERT_TRUE(plantedUserShaders().count(stem)) << stem << ".vert has no expected term kind in this test";
+    expectCaught(d, userId(stem), plantedUserShaders().at(stem).kind);
   }
   for (const std::string& name : plantedBugNames()) {
     SCOPED_TRACE(name);
@@ -317,9 +387,40 @@ TEST(PlantedBugsDefaultSweep, EveryPlantedBugIsCaughtAndTheControlsPass) {
 
 TEST(UserShaderList, EveryExpectedKindHasItsShader) {
   const std::vector<std::string> stems = userShaderStems();
-  for (auto& [stem, kind] : expectedUserShaderKinds())
+  for (auto& [stem, planted] : plantedUserShaders())
     EXPECT_TRUE(std::count(stems.begin(), stems.end(), stem)) << "no tests/user_glsl/" << stem << ".vert";
-  EXPECT_GE(plantedShaderStems().size(), expectedUserShaderKinds().size());
+  EXPECT_GE(plantedShaderStems().size(), plantedUserShaders().size());
+}
+
+// Every side of every decision (docs/coverage.md) has a planted shader that takes the
+// wrong value there, except the sides no sample can make observable and the few that no
+// vertex shader can plant (with the reason); every side the table names exists.
+TEST(PlantedShaderTable, EveryDecisionSideHasAPlantedShader) {
+  std::set<std::string> all, planted;
+  std::vector<std::string> exempt_unobservable;
+  for (const coverage::Decision& d : coverage::decisions())
+    for (size_t k = 0; k < d.sides.size(); ++k) {
+      all.insert(d.name + "/" + d.sides[k]);
+      if (!d.unobservable[k].empty()) exempt_unobservable.push_back(d.name + "/" + d.sides[k]);
+    }
+  for (auto& [stem, p] : plantedUserShaders()) {
+    ASSERT_FALSE(p.sides.empty()) << stem;
+    for (const std::string& side : p.sides) {
+      if (side.empty()) continue;
+      EXPECT_TRUE(all.count(side)) << stem << " plants " << side << ", which is no decision side";
+      planted.insert(side);
+    }
+  }
+  for (auto& [side, why] : sidesWithoutAPlantableShader()) {
+    EXPECT_TRUE(all.count(side)) << side;
+    EXPECT_FALSE(why.empty()) << side;
+    EXPECT_FALSE(planted.count(side)) << side << " has a planted shader: drop it from the exemptions";
+  }
+  for (const std::string& side : all) {
+    const bool exempt = sidesWithoutAPlantableShader().count(side) ||
+                        std::count(exempt_unobservable.begin(), exempt_unobservable.end(), side);
+    EXPECT_TRUE(exempt || planted.count(side)) << "no planted shader takes the wrong value on " << side;
+  }
 }
 
 }  // namespace
