@@ -148,6 +148,21 @@ std::vector<Case> buildCatalogue(const CatalogueOptions& o) {
         if (light.enabled) light.position.z = -light.position.z;  // to the far side
       add("lighting.shininess.s0_backlit", g);
     }
+    // Colour material tracking the specular colour of one face only: the face that
+    // tracks shows its highlight in the vertex colour, the other keeps its material
+    // (the back face lit two-sided, on the open hemisphere's inside).
+    for (const char* face : {"front", "back"}) {
+      std::vector<int> lv = baseline;
+      auto level = [&](const char* feature, const char* value) {
+        for (size_t k = 0; k < fs.size(); ++k)
+          for (size_t l = 0; l < fs[k].levels.size(); ++l)
+            if (fs[k].name == feature && fs[k].levels[l].name == value) lv[k] = int(l);
+      };
+      level("color_material.mode", "specular");
+      level("color_material.face", face);
+      if (std::string(face) == "back") level("two_side", "on"), level("geometry", "hemisphere");
+      add(std::string("lighting.color_material.specular_") + face, generatedScene(lv, o.image));
+    }
     std::vector<int> counts;
     for (const Feature& ft : fs) counts.push_back(int(ft.levels.size()));
     const std::vector<std::vector<int>> rows = pairwiseRows(counts);
