@@ -286,9 +286,12 @@ Counts countDecisions(const Scene& scene, const SampleSet& s) {
     flip.flip_face = 1;
     count(kFace, size_t((plan.two_side ? 2 : 0) + (front_facing ? 0 : 1)), all_terms,
           [&] { return byForce(all_terms, flip); });
+    // A mode and face tracked: the other side is the material untracked (off); off: any
+    // mode and face tracking the vertex colour.
     count(kColorMaterial, size_t(cm_side), all_terms, [&] {
-      for (size_t k = 0; k < cm_alt.size(); ++k)
-        if (int(k) != cm_side && byPlan(all_terms, cm_alt[k])) return true;
+      if (cm_side != 0) return byPlan(all_terms, cm_alt[0]);
+      for (size_t k = 1; k < cm_alt.size(); ++k)
+        if (byPlan(all_terms, cm_alt[k])) return true;
       return false;
     });
     if (st.color_material.enabled) {
