@@ -174,7 +174,9 @@ std::string tableText(const Table& t) {
                     static_cast<unsigned long long>(t.judged[d][k]),
                     static_cast<unsigned long long>(t.observable[d][k]),
                     static_cast<unsigned long long>(t.cases[d][k]), ds[d].unit.c_str(),
-                    s == Status::Unobserved ? "  UNOBSERVED" : s == Status::Unobservable ? "  unobservable:" : "");
+                    s == Status::Unobserved     ? "  UNOBSERVED"
+                    : s == Status::Unobservable ? "  UNOBSERVED (unobservable, documented):"
+                                                : "");
       o << line;
       if (s == Status::Unobservable) o << "    " << ds[d].unobservable[k] << "\n";
     }

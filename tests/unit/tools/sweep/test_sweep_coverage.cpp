@@ -125,7 +125,18 @@ TEST(SweepCoverage, ASetMissingASideReportsItUncovered) {
   size_t marked = 0;
   for (size_t p = 0; (p = text.find("  UNOBSERVED\n", p)) != std::string::npos; ++p) ++marked;
   EXPECT_EQ(marked, t.unobserved());
-  EXPECT_GE(t.unobserved(), un.size()) << "an uncovered side is unobserved too";
+  // A documented side says so, with its reason on the next line.
+  for (size_t d = 0; d < decisions().size(); ++d)
+    for (size_t k = 0; k < decisions()[d].sides.size(); ++k)
+      if (!decisions()[d].unobservable[k].empty() && t.observable[d][k] == 0)
+        EXPECT_NE(text.find("UNOBSERVED (unobservable, documented):\n    " + decisions()[d].unobservable[k] + "\n"),
+                  std::string::npos)
+            << decisions()[d].name << "/" << decisions()[d].sides[k];
+  const std::vector<std::string> unobserved = t.unobservedSides(), unobservable = t.unobservableSides();
+  for (const std::string& side : un)
+    EXPECT_TRUE(std::count(unobserved.begin(), unobserved.end(), side) +
+                    std::count(unobservable.begin(), unobservable.end(), side) == 1)
+        << side << ": an uncovered side is unobserved (or documented unobservable) too";
   const std::string csv = tableCsv(t);
   EXPECT_NE(csv.find("\nspot.facing,behind_in_mirrored_cone,sample x light,0,0,0,0,UNOBSERVED\n"), std::string::npos)
       << csv;
