@@ -29,6 +29,7 @@ struct RunArgs {
   std::vector<std::string> scenes;
   std::string out_dir;  // images only when given
   bool no_images = false;
+  bool exr = false;
   std::string json_file;
   std::string backends;
   std::string mode = "samples";
@@ -110,7 +111,12 @@ int runCommand(const RunArgs& a) {
   gl::setPersistentWorkers(!a.no_workers);
   opt.jobs = gl::forkSafeThreads(a.jobs ? a.jobs : std::max(1u, std::thread::hardware_concurrency()));
   const std::string images_dir = a.no_images ? std::string() : a.out_dir;  // "" without --out
-  ImageWriter image_writer(images_dir);
+  // Written on threads of their own while later cases render; in the caller's threads
+  // where forked children could inherit a held allocator lock.
+  const unsigned cpus = std::max(1u, std::thread::hardware_concurrency());
+  ImageSet image_set;
+  image_set.exr = a.exr;
+  ImageWriter image_writer(images_dir, image_set, gl::forkSafeThreads(cpus) > 1 ? cpus : 0);
   if (!images_dir.empty()) opt.observer = &image_writer;
   if (!images_dir.empty()) {
     checkOutputDir(images_dir, "--out");
@@ -123,14 +129,27 @@ int runCommand(const RunArgs& a) {
   std::vector<CaseResult> cases;
   std::vector<MeshCaseResult> mesh_cases;
   const bool progress = progressToTerminal() && !a.quiet;
-  for (size_t i = 0; i < scenes.size(); ++i) {
-    if (progress)
-      std::fprintf(stderr, "\r[%zu/%zu] %s ...\x1b[K", i + 1, scenes.size(), scenes[i].name.c_str());
-    const std::string what = "checking the scene " + scenes[i].name + " of " + quotedPath(scenes[i].source_path) +
-                             (images_dir.empty() ? "" : " (images under " + quotedPath(images_dir) + ")");
-    if (samples_mode) cases.push_back(doing(what, [&] { return checkScene(scenes[i], backends, opt); }));
-    if (mesh_mode) mesh_cases.push_back(doing(what + " in mesh mode", [&] { return checkSceneMesh(scenes[i], backends); }));
+  std::string scene_files;
+  for (const std::string& p : paths) scene_files += (scene_files.empty() ? "" : ", ") + quotedPath(p);
+  const std::string images_note = images_dir.empty() ? "" : " (images under " + quotedPath(images_dir) + ")";
+  if (samples_mode) {
+    // Every case at once: each evaluator goes through the cases while the others do.
+    const size_t steps = scenes.size() * backends.size();
+    const std::function<void(size_t)> show = [&](size_t done) {
+      std::fprintf(stderr, "\r[%zu/%zu] evaluator x case ...\x1b[K", done, steps);
+    };
+    cases = doing("checking the scenes of " + scene_files + images_note,
+                  [&] { return checkScenes(scenes, backends, opt, progress ? show : nullptr); });
+    doing("writing the images under " + quotedPath(images_dir), [&] { image_writer.finish(); });
   }
+  if (mesh_mode)
+    for (size_t i = 0; i < scenes.size(); ++i) {
+      if (progress)
+        std::fprintf(stderr, "\r[%zu/%zu] %s (mesh) ...\x1b[K", i + 1, scenes.size(), scenes[i].name.c_str());
+      const std::string what = "checking the scene " + scenes[i].name + " of " + quotedPath(scenes[i].source_path) +
+                               " in mesh mode";
+      mesh_cases.push_back(doing(what, [&] { return checkSceneMesh(scenes[i], backends); }));
+    }
   if (progress) std::fprintf(stderr, "\r\x1b[K");
   const double wall_ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
 
@@ -158,7 +177,9 @@ int runCommand(const RunArgs& a) {
     const bool color = useColor(a.color);
     if (samples_mode) std::cout << (a.verbose ? formatTextReport(cases, false) : formatSummaryReport(cases, color));
     if (mesh_mode) std::cout << (samples_mode ? "\nmesh mode (the real triangles):\n" : "") << formatMeshText(mesh_cases);
-    if (!images_dir.empty()) std::cout << "images: " << images_dir << " (<scene>/<evaluator>/<term>.png, .exr, .error.png)\n";
+    if (!images_dir.empty())
+      std::cout << "images: " << images_dir << " (<scene>/<evaluator>/<term>.png, .error.png" << (a.exr ? ", .exr, .error.exr" : "")
+                << ")\n";
     if (!a.json_file.empty()) std::cout << "json: " << a.json_file << "\n";
     char line[256];
     std::snprintf(line, sizeof line,
@@ -186,8 +207,12 @@ GLP_REGISTER_COMMAND("run", 10, [](CLI::App& app) -> std::function<int()> {
       "run", "Check scenes (default: the article's bunny, scenes/default.json) against every evaluator, term by term");
   sub->add_option("scenes", a->scenes, "Scene files (JSON; see docs/scene-format.md)");
   sub->add_option("--out", a->out_dir,
-                  "Write the images here (per evaluator and term: PNG, EXR, error heat maps); none without it");
+                  "Write the images here (per evaluator and term: the value PNG and the error heat map; EXR too with "
+                  "--exr); none without it");
   sub->add_flag("--no-images", a->no_images, "Write no images, even with --out");
+  sub->add_flag("--exr", a->exr,
+                "With --out, also the float images: <term>.exr (unclamped values) and <term>.error.exr (|value - "
+                "reference|) beside each PNG");
   sub->add_option("--color", a->color,
                   "Verdicts in colour: auto (when stdout is a terminal and NO_COLOR is unset), always, never")
       ->check(CLI::IsMember({"auto", "always", "never"}))

@@ -12,7 +12,9 @@
 #include <vector>
 
 #include "cli/cli.hpp"
+#include "cli/text_wrap.hpp"
 #include "core/errors.hpp"
+#include "gl/common_worker.hpp"
 #include "core/provenance.hpp"
 #include "core/scene_json.hpp"
 
@@ -65,6 +67,31 @@ std::string unknownOption(const CLI::App& sub, int argc, char** argv) {
   return "";
 }
 
+/// CLI11's help, wrapped to the terminal (text_wrap.hpp).
+class WrappingFormatter : public CLI::Formatter {
+ public:
+  std::string make_help(const CLI::App* app, std::string name, CLI::AppFormatMode mode) const override {
+    return glp::cli::wrapText(CLI::Formatter::make_help(app, std::move(name), mode), glp::cli::terminalWidth());
+  }
+};
+
+/// The commands, one a line with what each does, for a bare `glparity`.
+std::string commandList(const CLI::App& app) {
+  std::string out = "glparity: a command is required. The commands:\n";
+  size_t w = 0;
+  const auto subs = app.get_subcommands([](const CLI::App*) { return true; });
+  for (const CLI::App* sub : subs) w = std::max(w, sub->get_name().size());
+  for (const CLI::App* sub : subs)
+    out += "  " + sub->get_name() + std::string(w + 2 - sub->get_name().size(), ' ') + sub->get_description() + "\n";
+  out += "Run glparity COMMAND --help for a command's options, glparity --help for the exit codes.\n";
+  return glp::cli::wrapText(out, glp::cli::terminalWidth());
+}
+
+/// Every command waits for the GL worker processes it started before it exits.
+struct ReapWorkersAtExit {
+  ~ReapWorkersAtExit() { glp::gl::stopWorkers(); }
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -74,6 +101,7 @@ int main(int argc, char** argv) {
                "against a double-precision reference of GL 2.1 section 2.14.1.\n"
                "Exit codes: 0 pass, 1 parity failure, 2 bad input or usage, 3 a requested evaluator unavailable,\n"
                "4 internal error (a bug: please report it)."};
+  app.formatter(std::make_shared<WrappingFormatter>());
   app.require_subcommand(1);
   app.set_version_flag("--version", "glparity " + toolVersion());
   setCommandLine(argc, argv);
@@ -89,9 +117,14 @@ int main(int argc, char** argv) {
     actions.emplace_back(sub, std::move(action));
   }
   if (const std::string e = unknownCommand(app, argc, argv); !e.empty()) {
-    std::cerr << "glparity: error: " << e << "\n";
+    std::cerr << wrapText("glparity: error: " + e, terminalWidth()) << "\n";
     return kExitBadInput;
   }
+  if (argc < 2) {
+    std::cerr << commandList(app);
+    return kExitBadInput;
+  }
+  const ReapWorkersAtExit reap_workers;
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -124,7 +157,7 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   } catch (const InputError& e) {
     std::cout.flush();
-    std::cerr << "glparity: error: " << e.what() << "\n";
+    std::cerr << wrapText(std::string("glparity: error: ") + e.what(), terminalWidth()) << "\n";
     return kExitBadInput;
   } catch (const BackendUnavailable& e) {
     std::cout.flush();

@@ -523,6 +523,11 @@ void stopWorkers() {
     std::lock_guard<std::mutex> lk(g_pool_mutex);
     idle.swap(g_idle);
   }
+  // Every worker told first (its socket closed: it exits), then each waited for, so that
+  // they end side by side.
+  for (auto& [id, list] : idle)
+    for (Worker& w : list)
+      if (w.fd >= 0) ::close(w.fd), w.fd = -1;
   for (auto& [id, list] : idle)
     for (Worker& w : list) retire(w, 1);
 }

@@ -2,6 +2,7 @@
 // selected evaluator and the per-term comparison. It writes nothing: an observer
 // (report/images.hpp's ImageWriter) sees the reference and each evaluator's output.
 #pragma once
+#include <functional>
 #include <string>
 #include <vector>
 #include "core/backend.hpp"
@@ -49,6 +50,16 @@ struct CheckData {
 /// one that throws BackendError while rendering as fail with the error. Never prints.
 CaseResult checkScene(const Scene& scene, const std::vector<Backend*>& backends,
                       const CheckOptions& options, CheckData* data = nullptr);
+
+/// checkScene for every scene, results in order, without a barrier between cases: each
+/// evaluator goes through the cases in order on one of options.jobs threads while the
+/// others go through theirs. The results are those of checkScene, case by case. The
+/// observer's reference() comes for every case before any evaluator(); `progress`, when
+/// given, is told (from any thread, one call at a time) how many evaluator × case steps
+/// are done, out of scenes.size() × backends.size().
+std::vector<CaseResult> checkScenes(const std::vector<Scene>& scenes, const std::vector<Backend*>& backends,
+                                    const CheckOptions& options,
+                                    const std::function<void(size_t)>& progress = nullptr);
 
 
 }  // namespace glp

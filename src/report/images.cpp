@@ -8,7 +8,9 @@
 #include <cstdint>
 #include <filesystem>
 #include <stdexcept>
+#include <memory>
 #include <system_error>
+#include <tuple>
 
 #include "report/heat_map.hpp"
 #include "report/image_module.hpp"
@@ -87,16 +89,18 @@ void writeExr(const fs::path& path, int w, int h, const std::vector<std::string>
 /// viewing) and <label>.exr (R, G, B, A = the lit alpha, mask).
 template <class V>
 void writeValueImages(const fs::path& dir, const std::string& label, const SampleSet& s,
-                      const V* values, std::vector<std::string>& written) {
+                      const V* values, bool exr_too, std::vector<std::string>& written) {
   const int w = s.width, h = s.height;
   const size_t npix = static_cast<size_t>(w) * static_cast<size_t>(h);
   std::vector<uint8_t> png(4 * npix, 0);
-  std::vector<float> exr(5 * npix, 0.f);
+  std::vector<float> exr(exr_too ? 5 * npix : 0, 0.f);
   for (size_t i = 0; i < s.size(); ++i) {
     if (!inImage(s, i)) continue;
     const size_t p = pixelOf(s, i);
-    for (int c = 0; c < 4; ++c) exr[5 * p + c] = static_cast<float>(values[4 * i + c]);
-    exr[5 * p + 4] = 1.f;
+    if (exr_too) {
+      for (int c = 0; c < 4; ++c) exr[5 * p + c] = static_cast<float>(values[4 * i + c]);
+      exr[5 * p + 4] = 1.f;
+    }
     for (int c = 0; c < 3; ++c) png[4 * p + c] = to8(static_cast<double>(values[4 * i + c]));
     png[4 * p + 3] = 255;
   }
@@ -104,6 +108,7 @@ void writeValueImages(const fs::path& dir, const std::string& label, const Sampl
   const fs::path exr_path = dir / (label + ".exr");
   writePng8(png_path, w, h, png, "glparity " + label + " (clamped to [0,1], alpha = coverage)");
   written.push_back(png_path.string());
+  if (!exr_too) return;
   writeExr(exr_path, w, h, {"R", "G", "B", "A", "mask"}, 3, exr,
            "glparity " + label + " (A = lit alpha, mask = 1 where a sample is)");
   written.push_back(exr_path.string());
@@ -167,7 +172,7 @@ std::string caseImageDir(const std::string& dir, const Scene& scene) {
 
 std::vector<std::string> writeReferenceImages(const std::string& dir, const Scene& scene,
                                               const SampleSet& samples,
-                                              const ref::SampleEvaluation<double>& ev) {
+                                              const ref::SampleEvaluation<double>& ev, const ImageSet& set) {
   checkDims(samples);
   if (ev.values.size() != ev.terms.size())
     throw std::invalid_argument("writeReferenceImages: evaluation has no values for every term");
@@ -176,7 +181,7 @@ std::vector<std::string> writeReferenceImages(const std::string& dir, const Scen
   for (size_t t = 0; t < ev.terms.size(); ++t) {
     if (ev.values[t].size() != 4 * samples.size())
       throw std::invalid_argument("writeReferenceImages: evaluation does not match the samples");
-    writeValueImages(out, sanitizeName(ev.terms[t].label()), samples, ev.values[t].data(), written);
+    writeValueImages(out, sanitizeName(ev.terms[t].label()), samples, ev.values[t].data(), set.exr, written);
   }
   return written;
 }
@@ -185,7 +190,7 @@ std::vector<std::string> writeEvaluatorImages(const std::string& dir, const Scen
                                               const SampleSet& samples,
                                               const ref::SampleEvaluation<double>& ev,
                                               const CaseTolerance& tol, const RenderOutput& out,
-                                              const std::string& backend_id) {
+                                              const std::string& backend_id, const ImageSet& set) {
   checkDims(samples);
   if (tol.terms.size() != ev.terms.size() || tol.ambiguous.size() != ev.terms.size() ||
       ev.values.size() != ev.terms.size())
@@ -203,13 +208,13 @@ std::vector<std::string> writeEvaluatorImages(const std::string& dir, const Scen
     const std::vector<double>& want = ev.values[t];
     if (got.size() != 4 * n || want.size() != 4 * n) continue;
     const std::string label = sanitizeName(ev.terms[t].label());
-    writeValueImages(dir_out, label, samples, got.data(), written);
+    writeValueImages(dir_out, label, samples, got.data(), set.exr, written);
 
     const ToleranceInfo& ti = tol.terms[t];
     const std::vector<uint8_t>& amb = tol.ambiguous[t];
     std::vector<HeatPixel> kind(npix, HeatPixel::NoSample);
     std::vector<double> heat_e(npix, 0.0);
-    std::vector<float> err(4 * npix, 0.f);
+    std::vector<float> err(set.exr ? 4 * npix : 0, 0.f);
     for (size_t i = 0; i < n; ++i) {
       if (!inImage(samples, i)) continue;
       const size_t p = pixelOf(samples, i);
@@ -218,7 +223,7 @@ std::vector<std::string> writeEvaluatorImages(const std::string& dir, const Scen
       for (int c = 0; c < 3; ++c) {
         const double r = want[4 * i + c], v = got[4 * i + c];
         const double d = std::abs(v - r);
-        err[4 * p + c] = static_cast<float>(d);
+        if (set.exr) err[4 * p + c] = static_cast<float>(d);
         ref_finite = ref_finite && std::isfinite(r);
         val_finite = val_finite && std::isfinite(v);
         if (!std::isfinite(d)) continue;
@@ -226,7 +231,7 @@ std::vector<std::string> writeEvaluatorImages(const std::string& dir, const Scen
         const double ec = d == 0 ? 0 : (tc > 0 ? d / tc : INFINITY);
         e = std::max(e, ec);
       }
-      err[4 * p + 3] = 1.f;
+      if (set.exr) err[4 * p + 3] = 1.f;
       if (!ref_finite) kind[p] = HeatPixel::Excluded;                    // unspecified: excluded
       else if (!val_finite) kind[p] = HeatPixel::NonFinite;              // NaN/Inf where the reference is finite
       else if (i < amb.size() && amb[i]) kind[p] = HeatPixel::Excluded;  // near a step: excluded
@@ -239,11 +244,51 @@ std::vector<std::string> writeEvaluatorImages(const std::string& dir, const Scen
                  {ev.terms[t].label() + ": error against the reference, largest of RGB", "evaluator " + backend_id},
                  scale);
     written.push_back(heat_path.string());
+    if (!set.exr) continue;
     writeExr(err_path, w, h, {"R", "G", "B", "mask"}, -1, err,
              "glparity " + label + " |" + backend_id + " - reference| per RGB, mask = 1 where a sample is");
     written.push_back(err_path.string());
   }
   return written;
 }
+
+ImageWriter::ImageWriter(std::string dir, ImageSet set, unsigned threads)
+    : dir_(std::move(dir)), set_(set), queue_(threads) {}
+
+ImageWriter::~ImageWriter() = default;
+
+std::string ImageWriter::reference(const Scene& scene, const SampleSet& samples,
+                                   const ref::SampleEvaluation<double>& ev) {
+  const std::string case_dir = caseImageDir(dir_, scene);
+  if (queue_.threads() == 0) {
+    writeReferenceImages(dir_, scene, samples, ev, set_);
+    return case_dir;
+  }
+  // The task outlives the caller's arguments: it keeps copies of what it writes. Only the
+  // scene's name names the folder: a scene of the same name stands in for it.
+  Scene named;
+  named.name = scene.name;
+  auto job = std::make_shared<std::tuple<Scene, SampleSet, ref::SampleEvaluation<double>>>(std::move(named), samples, ev);
+  queue_.submit([this, job] { writeReferenceImages(dir_, std::get<0>(*job), std::get<1>(*job), std::get<2>(*job), set_); });
+  return case_dir;
+}
+
+void ImageWriter::evaluator(const Scene& scene, const SampleSet& samples, const ref::SampleEvaluation<double>& ev,
+                            const CaseTolerance& tol, const RenderOutput& out, const std::string& id) {
+  if (queue_.threads() == 0) {
+    writeEvaluatorImages(dir_, scene, samples, ev, tol, out, id, set_);
+    return;
+  }
+  Scene named;
+  named.name = scene.name;
+  auto job = std::make_shared<std::tuple<Scene, SampleSet, ref::SampleEvaluation<double>, CaseTolerance, RenderOutput,
+                                         std::string>>(std::move(named), samples, ev, tol, out, id);
+  queue_.submit([this, job] {
+    auto& [sc, ss, e, t, o, i] = *job;
+    writeEvaluatorImages(dir_, sc, ss, e, t, o, i, set_);
+  });
+}
+
+void ImageWriter::finish() { queue_.wait(); }
 
 }  // namespace glp
