@@ -7,6 +7,7 @@
 
 #include "judge/check.hpp"
 #include "cli/cli.hpp"
+#include "cli/backends_probe.hpp"
 #include "core/errors.hpp"
 #include "core/parallel.hpp"
 #include "gl/backend_fixed.hpp"
@@ -261,7 +262,12 @@ GLP_REGISTER_COMMAND("backends", 90, [](CLI::App& app) -> std::function<int()> {
   CLI::App* sub = app.add_subcommand("backends", "List the evaluators of this build and whether each can run here");
   sub->add_option("--backends", *spec, "Only these (ids or globs)");
   sub->add_option("--implementation", *impls, kImplementationHelp);
-  return [spec, impls] {
+  auto probe = std::make_shared<ProbeMode>();
+  sub->add_flag("--refresh", probe->refresh,
+                "Probe every evaluator again (a GL context each) and rewrite the cache of what they said (" +
+                    std::string("$XDG_CACHE_HOME or ~/.cache: glparity/backends.json") + ")");
+  sub->add_flag("--no-cache", probe->no_cache, "Probe every evaluator and neither read nor write the cache");
+  return [spec, impls, probe] {
     // The grammar of every subcommand; an implementation's evaluators count as named.
     EvaluatorSelection sel = selectEvaluators(*spec, {}, "all", *impls);
     const bool listing_all = splitList(*spec).empty();
@@ -284,10 +290,7 @@ GLP_REGISTER_COMMAND("backends", 90, [](CLI::App& app) -> std::function<int()> {
         sel.backends.push_back(std::move(b));
         sel.requested.push_back(false);
       }
-    // Each probe makes a context in a child process of its own: side by side.
-    std::vector<std::optional<std::string>> reasons(sel.backends.size());
-    parallelFor(sel.backends.size(), gl::forkSafeThreads(std::max(1u, std::thread::hardware_concurrency())),
-                [&](size_t i) { reasons[i] = sel.backends[i]->unavailableReason(); });
+    const std::vector<std::optional<std::string>> reasons = probeBackends(sel.backends, impls->empty(), *probe);
     int missing = 0, width = 28;
     for (auto& b : sel.backends) width = std::max(width, int(b->id().size()));
     for (size_t i = 0; i < sel.backends.size(); ++i) {
@@ -308,6 +311,7 @@ GLP_REGISTER_COMMAND("backends", 90, [](CLI::App& app) -> std::function<int()> {
     std::printf("opt-in, by exact id only (not matched by globs):");
     for (auto& b : makeOptInBackends()) std::printf(" %s", b->id().c_str());
     std::printf("\n");
+    if (!probe->note.empty()) std::printf("%s\n", probe->note.c_str());
     std::printf("planted GLSL bugs (append +bug-<name> to a glsl-* id):");
     for (auto& n : plantedBugNames()) std::printf(" %s", n.c_str());
     std::printf("\n");

@@ -50,7 +50,7 @@ TEST_F(Cli, PassingRunExitsZeroWithJsonAndImages) {
   if (!haveGl("ff-osmesa-llvmpipe")) GLP_SKIP_WITHOUT_GL(reason_);
   const fs::path json = dir_ / "r.json", out = dir_ / "img";
   CliRun r = glparity("run '" + scene("directional.json") + "' --backends reference-float,ff-osmesa-llvmpipe --json '" +
-                   json.string() + "' --out '" + out.string() + "' --verbose");
+                   json.string() + "' --out '" + out.string() + "' --exr --verbose");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("light0.diffuse"), std::string::npos) << "--verbose shows every term: " << r.out;
   EXPECT_NE(r.out.find("inside the GL evaluators"), std::string::npos) << r.out;
@@ -77,7 +77,7 @@ TEST_F(Cli, PassingRunExitsZeroWithJsonAndImages) {
       EXPECT_EQ(res["light"], 0);
   }
   EXPECT_TRUE(terms.count("diffuse") && terms.count("specular") && terms.count("sum"));
-  // Images: per evaluator and term, PNG and EXR, and error maps.
+  // Images: per evaluator and term, PNG and (with --exr) EXR, and error maps.
   bool png = false, exr = false, err = false;
   for (auto& e : fs::recursive_directory_iterator(out)) {
     const std::string n = e.path().filename().string();
