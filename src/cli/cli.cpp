@@ -4,6 +4,9 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
+#include <cstring>
+#include <sstream>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -40,6 +43,20 @@ std::vector<Scene> loadScenes(const std::vector<std::string>& paths) {
     for (auto& s : doing("reading the scene file " + quotedPath(p), [&] { return loadSceneFile(p); }))
       all.push_back(std::move(s));
   return all;
+}
+
+std::string readTextFile(const std::string& path, const std::string& what) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw InputError(path, "", "cannot read the " + what + ": is a folder, not a file");
+  std::ifstream f(path, std::ios::binary);
+  if (!f) {
+    const int err = errno;
+    const std::string why = !fs::exists(path, ec) ? "no such file" : std::strerror(err);
+    throw InputError(path, "", "cannot read the " + what + ": " + why);
+  }
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
 }
 
 namespace {

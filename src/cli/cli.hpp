@@ -84,6 +84,10 @@ std::string defaultScenePath();
 std::vector<Scene> loadScenes(const std::vector<std::string>& paths);
 
 
+/// The whole file; InputError naming the path, `what` it was meant to be and why it cannot
+/// be read ("no such file", "is a folder", "permission denied", ...).
+std::string readTextFile(const std::string& path, const std::string& what);
+
 /// Writes `content` to `path` atomically (temporary file in the same directory,
 /// then rename); creates parent directories. Throws InputError naming the path.
 void writeFileAtomic(const std::string& path, const std::string& content);

@@ -1,4 +1,4 @@
-// glparity list [GLOB]: the case tree that `glparity sweep` runs.
+// glparity list [GLOB...]: the case tree that `glparity sweep` runs.
 #include <fnmatch.h>
 
 #include <cstdio>
@@ -13,7 +13,7 @@ namespace glp::cli {
 namespace {
 
 struct ListArgs {
-  std::string glob;
+  std::vector<std::string> globs;  // each may be a comma list, as sweep --include
   bool tree = false;
   size_t random = 0;
   uint64_t seed = 1;
@@ -45,10 +45,23 @@ int listCommand(const ListArgs& a) {
   o.random = a.random;
   o.seed = a.seed;
   std::vector<cases::Case> all = doing("reading the case catalogue", [&] { return cases::buildCatalogue(o); });
+  std::vector<std::string> globs;
+  for (const std::string& g : a.globs)
+    for (const std::string& one : splitList(g)) globs.push_back(one);
+  auto matches = [](const std::string& glob, const std::string& name) { return fnmatch(glob.c_str(), name.c_str(), 0) == 0; };
+  // A glob that selects nothing is a mistake, named on its own (as sweep --include does).
+  for (const std::string& g : globs) {
+    bool any = false;
+    for (const cases::Case& c : all) any = any || matches(g, c.name);
+    if (!any) throw InputError("glparity list", g, "matches no case (see glparity list --tree for the names)");
+  }
   std::vector<std::string> names;
-  for (const cases::Case& c : all)
-    if (a.glob.empty() || fnmatch(a.glob.c_str(), c.name.c_str(), 0) == 0) names.push_back(c.name);
-  if (names.empty()) throw InputError("glparity list", a.glob, "matches no case");
+  for (const cases::Case& c : all) {
+    bool in = globs.empty();
+    for (const std::string& g : globs) in = in || matches(g, c.name);
+    if (in) names.push_back(c.name);
+  }
+  if (names.empty()) throw InputError("glparity list", "", "the catalogue holds no case");
   if (!a.tree) {
     std::string out;
     for (const std::string& n : names) out += n + "\n";
@@ -80,7 +93,9 @@ int listCommand(const ListArgs& a) {
 GLP_REGISTER_COMMAND("list", 50, [](CLI::App& app) -> std::function<int()> {
   auto a = std::make_shared<ListArgs>();
   CLI::App* sub = app.add_subcommand("list", "Print the case tree of `glparity sweep` (corpus, lighting, pairwise, random)");
-  sub->add_option("glob", a->glob, "Only names matching this glob (e.g. 'lighting.spot.*')");
+  sub->add_option("globs", a->globs,
+                  "Only names matching one of these globs (several, or comma-separated as sweep --include; e.g. "
+                  "'lighting.spot.*,pairwise.*')");
   sub->add_flag("--tree", a->tree, "Indented tree with the number of cases under each node");
   sub->add_option("--random", a->random, "Also list N random states")->capture_default_str();
   sub->add_option("--seed", a->seed, "Seed of the random states")->capture_default_str();

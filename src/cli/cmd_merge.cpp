@@ -24,13 +24,7 @@ struct MergeArgs {
   bool quiet = false;
 };
 
-std::string readAll(const std::string& path, const std::string& what) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw InputError(path, "", "cannot read the " + what);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+std::string readAll(const std::string& path, const std::string& what) { return readTextFile(path, what); }
 
 sweep::ShardInput readShard(const std::string& input) {
   std::error_code ec;

@@ -178,9 +178,14 @@ int runCommand(const RunArgs& a) {
     const bool color = useColor(a.color);
     if (samples_mode) std::cout << (a.verbose ? formatTextReport(cases, false) : formatSummaryReport(cases, color));
     if (mesh_mode) std::cout << (samples_mode ? "\nmesh mode (the real triangles):\n" : "") << formatMeshText(mesh_cases);
-    if (!images_dir.empty())
-      std::cout << "images: " << images_dir << " (<scene>/<evaluator>/<term>.png, .error.png" << (a.exr ? ", .exr, .error.exr" : "")
+    if (!images_dir.empty()) {
+      // The folders as they are: one per case, named from the scene (its "/" made "_").
+      std::string folders;
+      for (const Scene& s : scenes) folders += (folders.empty() ? "" : ", ") + sanitizeName(s.name);
+      std::cout << "images: " << images_dir << " (a folder per case: " << folders
+                << "; in each, <evaluator>/<term>.png and <term>.error.png" << (a.exr ? ", .exr and .error.exr" : "")
                 << ")\n";
+    }
     if (!a.json_file.empty()) std::cout << "json: " << a.json_file << "\n";
     char line[256];
     std::snprintf(line, sizeof line,

@@ -44,13 +44,7 @@ struct SweepArgs {
   std::string tolerance = "strict";  // judge/tolerance_profile.hpp
 };
 
-std::string readFile(const std::string& path, const std::string& what) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw InputError(path, "", "cannot read the " + what);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+std::string readFile(const std::string& path, const std::string& what) { return readTextFile(path, what); }
 
 size_t parseCount(const std::string& text, const std::string& what) {
   size_t pos = 0;

@@ -87,6 +87,12 @@ std::string commandList(const CLI::App& app) {
   return glp::cli::wrapText(out, glp::cli::terminalWidth());
 }
 
+/// "glparity: error: MESSAGE", formatted for a terminal (text_wrap.hpp) when stderr is one.
+std::string errorText(const std::string& message) {
+  const std::string text = "glparity: error: " + message;
+  return glp::cli::wrapMessages(2) ? glp::cli::formatMessage(text, glp::cli::terminalWidth(2)) : text;
+}
+
 /// Every command waits for the GL worker processes it started before it exits.
 struct ReapWorkersAtExit {
   ~ReapWorkersAtExit() { glp::gl::stopWorkers(); }
@@ -117,7 +123,7 @@ int main(int argc, char** argv) {
     actions.emplace_back(sub, std::move(action));
   }
   if (const std::string e = unknownCommand(app, argc, argv); !e.empty()) {
-    std::cerr << wrapText("glparity: error: " + e, terminalWidth()) << "\n";
+    std::cerr << errorText(e) << "\n";
     return kExitBadInput;
   }
   if (argc < 2) {
@@ -157,7 +163,7 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   } catch (const InputError& e) {
     std::cout.flush();
-    std::cerr << wrapText(std::string("glparity: error: ") + e.what(), terminalWidth()) << "\n";
+    std::cerr << errorText(e.what()) << "\n";
     return kExitBadInput;
   } catch (const BackendUnavailable& e) {
     std::cout.flush();

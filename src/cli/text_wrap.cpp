@@ -4,7 +4,9 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <algorithm>
 #include <sstream>
+#include <vector>
 
 namespace glp::cli {
 namespace {
@@ -34,7 +36,8 @@ void wrapLine(const std::string& line, size_t width, std::string& out) {
     out += line;
     return;
   }
-  size_t hang = indent + 2;
+  // A line indented far already continues a column (a help entry's long default): it keeps it.
+  size_t hang = indent >= 8 ? indent : indent + 2;
   if (const size_t h = hangingStart(line, indent); h != std::string::npos && columns(line, 0, h) <= width / 2)
     hang = columns(line, 0, h);
   std::string current = line.substr(0, indent);
@@ -65,15 +68,15 @@ void wrapLine(const std::string& line, size_t width, std::string& out) {
 
 }  // namespace
 
-size_t terminalWidth() {
+size_t terminalWidth(int fd) {
   if (const char* c = std::getenv("COLUMNS"); c && *c) {
     char* end = nullptr;
     const long v = std::strtol(c, &end, 10);
     if (end && *end == '\0' && v >= 40 && v <= 10000) return static_cast<size_t>(v);
   }
-  if (::isatty(STDOUT_FILENO)) {
+  if (::isatty(fd)) {
     winsize ws{};
-    if (::ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_col >= 40) return ws.ws_col;
+    if (::ioctl(fd, TIOCGWINSZ, &ws) == 0 && ws.ws_col >= 40) return ws.ws_col;
   }
   return 100;
 }
@@ -91,6 +94,42 @@ std::string wrapText(const std::string& text, size_t width) {
     start = nl + 1;
   }
   return out;
+}
+
+bool wrapMessages(int fd) {
+  const char* c = std::getenv("COLUMNS");
+  return (c && *c) || ::isatty(fd);
+}
+
+std::string formatMessage(const std::string& message, size_t width) {
+  // Clauses separated by "; " outside parentheses and quotes.
+  std::vector<std::string> clauses;
+  int depth = 0;
+  bool quoted = false;
+  size_t start = 0;
+  for (size_t i = 0; i < message.size(); ++i) {
+    const char ch = message[i];
+    if (ch == '\'') quoted = !quoted;
+    else if (!quoted && ch == '(') ++depth;
+    else if (!quoted && ch == ')') depth = std::max(0, depth - 1);
+    else if (!quoted && depth == 0 && ch == ';' && i + 1 < message.size() && message[i + 1] == ' ') {
+      clauses.push_back(message.substr(start, i - start));
+      start = i + 2;
+    }
+  }
+  clauses.push_back(message.substr(start));
+  auto isList = [](const std::string& c) {
+    size_t commas = 0;
+    for (size_t p = c.find(", "); p != std::string::npos; p = c.find(", ", p + 2)) ++commas;
+    return commas >= 5;
+  };
+  std::string out = clauses[0];
+  for (size_t k = 1; k < clauses.size(); ++k) {
+    if (isList(clauses[k]) || columns(out) > width) out += ";\n  " + clauses[k];
+    else out += "; " + clauses[k];
+  }
+  // A wrapped line continues two columns past its own indent (a message has no column gap).
+  return wrapText(out, width);
 }
 
 }  // namespace glp::cli

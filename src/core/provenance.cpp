@@ -47,7 +47,8 @@ std::string mesaVersionOf(const std::string& gl_version) {
   const size_t at = gl_version.find("Mesa ");
   if (at == std::string::npos) return "";
   size_t end = at + 5;
-  while (end < gl_version.size() && gl_version[end] != ' ' && gl_version[end] != ')') ++end;
+  // "4.5 (Core Profile) Mesa 22.3.6, GLSL 4.50": the version ends at a space, ')' or ','.
+  while (end < gl_version.size() && gl_version[end] != ' ' && gl_version[end] != ')' && gl_version[end] != ',') ++end;
   return gl_version.substr(at + 5, end - at - 5);
 }
 

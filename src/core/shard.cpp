@@ -32,7 +32,7 @@ Shard checked(size_t index, size_t count, const std::string& index_name, const s
   if (index >= count)
     throw InputError(index_name, index_text,
                      "the shard index must be below the number of shards (" + count_name + " = " +
-                         std::to_string(count) + ")");
+                         std::to_string(count) + "): indices run from 0 to " + std::to_string(count - 1));
   return Shard{index, count, std::move(source)};
 }
 
@@ -52,7 +52,14 @@ Shard resolveShard(const ShardFlags& f, const Environment& env) {
     const std::optional<size_t> n = slash == std::string::npos ? std::nullopt : parseIndex(f.shard.substr(slash + 1));
     if (!i || !n) throw InputError(f.shard_name, f.shard, "expected I/N (I from 0 to N-1)");
     if (*n == 0) throw InputError(f.shard_name, f.shard, "the number of shards must be at least 1");
-    if (*i >= *n) throw InputError(f.shard_name, f.shard, "the shard index must be below the number of shards");
+    if (*i >= *n)
+      throw InputError(f.shard_name, f.shard,
+                       "shard indices run from 0: with " + std::to_string(*n) + " shards, I is 0 to " +
+                           std::to_string(*n - 1) + (*i == *n ? " (for a 1-based index such as GitLab's CI_NODE_INDEX, give " +
+                                                                    std::to_string(*i - 1) + "/" + std::to_string(*n) +
+                                                                    ", or leave " + f.shard_name +
+                                                                    " out and set CI_NODE_INDEX and CI_NODE_TOTAL)"
+                                                              : ""));
     return Shard{*i, *n, f.shard_name};
   }
   // 2. gtest's pair, as ctest and gtest-parallel set it (gtest refuses one without the other).

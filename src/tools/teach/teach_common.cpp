@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "core/errors.hpp"
+#include "core/scene_json.hpp"
 
 namespace glp::teach {
 
@@ -41,7 +42,15 @@ std::vector<Scene> pickVariants(std::vector<Scene> scenes, const std::string& va
     known += (known.empty() ? "" : ", ") + (variantName(s).empty() ? s.name : variantName(s));
     if (variantName(s) == variant || s.name == variant) out.push_back(std::move(s));
   }
-  if (out.empty()) throw InputError(file, "--variant " + variant, "no such variant (the file has: " + known + ")");
+  if (out.empty()) {
+    std::vector<std::string> names;
+    for (const Scene& s : scenes) names.push_back(variantName(s).empty() ? s.name : variantName(s));
+    const std::vector<std::string_view> views(names.begin(), names.end());
+    const std::string near = scene_detail::nearestName(variant, views);
+    throw InputError(file, "--variant " + variant,
+                     "no such variant" + (near.empty() ? std::string() : " (did you mean '" + near + "'?)") +
+                         "; the file has: " + known);
+  }
   return out;
 }
 

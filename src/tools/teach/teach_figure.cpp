@@ -16,6 +16,8 @@
 
 namespace glp::teach {
 
+namespace fs = std::filesystem;
+
 namespace {
 
 constexpr Rgb kWhite{1, 1, 1}, kBlack{0, 0, 0}, kPanelOff{0.85f, 0.85f, 0.85f}, kNoSample = kHeatNoSample;
@@ -143,7 +145,22 @@ std::string colorText255(const dvec4& c) {
   return "(" + k(c.x) + "," + k(c.y) + "," + k(c.z) + ")";
 }
 
+/// "directional towards (-1, 1, 1)" or "at (x, y, z)", as glLight(GL_POSITION) was given it.
+std::string positionText(const dvec4& p) {
+  auto v3 = [](double a, double b, double c) { return "(" + num(a) + ", " + num(b) + ", " + num(c) + ")"; };
+  if (p.w == 0) return "directional from " + v3(p.x, p.y, p.z);
+  return "positional at " + v3(p.x / p.w, p.y / p.w, p.z / p.w);
+}
+
 }  // namespace
+
+std::string figureTitle(const Scene& scene) {
+  const std::string stem = fs::path(scene.source_path).stem().string();
+  const std::string what = "the summands above, the sums below; then each GL evaluator's sum and its error";
+  // The default scene is the seed article's Figure 2; any other scene is only itself.
+  if (stem == "default") return "The seed article's Figure 2, recomputed (" + stem + ".json): " + what;
+  return "The scene " + stem + ": " + what;
+}
 
 FigureResult writeFigure(const std::vector<Scene>& variants, const std::vector<Backend*>& backends,
                          const std::string& out_dir) {
@@ -211,15 +228,17 @@ FigureResult writeFigure(const std::vector<Scene>& variants, const std::vector<B
 
   const Scene& s0 = variants.front();
   int y = kMargin;
-  cv.text(kMargin, y, "The seed article's Figure 2, recomputed: the summands above, the sums below; then each GL evaluator's sum and its error", 22);
+  cv.text(kMargin, y, figureTitle(s0), 22);
   y += 32;
-  std::string sub = "scene " + s0.source_path + ", " + std::to_string(cols.front().samples.size()) +
+  // The file's name, never its folder: the figure must not show the machine it was drawn on.
+  std::string sub = "scene " + fs::path(s0.source_path).filename().string() + ", " +
+                    std::to_string(cols.front().samples.size()) +
                     " samples; GL 2.1 §2.14.1 evaluated in double precision (the reference).";
   for (int i = 0; i < kMaxLights; ++i)
     if (s0.state.lights[size_t(i)].enabled) {
       const Light& L = s0.state.lights[size_t(i)];
-      sub += " Light " + std::to_string(i) + ": ambient " + colorText255(L.ambient) + ", diffuse " +
-             colorText255(L.diffuse) + ", specular " + colorText255(L.specular) + ".";
+      sub += " Light " + std::to_string(i) + ": " + positionText(L.position) + ", ambient " + colorText255(L.ambient) +
+             ", diffuse " + colorText255(L.diffuse) + ", specular " + colorText255(L.specular) + ".";
     }
   sub += " Material: ambient " + colorText255(s0.state.front.ambient) + ", diffuse " +
          colorText255(s0.state.front.diffuse) + ", specular " + colorText255(s0.state.front.specular) + " (of 255).";

@@ -23,6 +23,10 @@ struct FigureResult {
   std::vector<std::string> evaluators;  // the GL evaluator rows, in order
 };
 
+/// The figure's title: the seed article's Figure 2 for the default scene (default.json),
+/// else the scene file's name; never a folder.
+std::string figureTitle(const Scene& scene);
+
 /// Draws the contact sheet for `variants` (the scenes of one file, sharing mesh and
 /// camera) with the GL evaluators among `backends` (ids starting with "reference"
 /// are left out) into `out_dir`/figure2.png. Unavailable and n/a evaluators get their
