@@ -145,8 +145,9 @@ int registerTests(const std::vector<std::string>& args) {
   g_planted = {envOr("GLP_CASES_PLANT_CRASH"), envOr("GLP_CASES_PLANT_HANG")};
   std::vector<std::string> ids;
   for (const auto& b : sel.backends) ids.push_back(b->id());
+  const std::string out_dir = o.out_dir.empty() ? defaultOutDir(testing::GTEST_FLAG(output)) : o.out_dir;
   g_runner = std::make_unique<CaseRunner>(std::move(sel.backends),
-                                          CaseRunner::Options{o.out_dir, o.allow_known_deviations, o.timeout_s});
+                                          CaseRunner::Options{out_dir, o.allow_known_deviations, o.timeout_s});
   gl::setPersistentWorkers(o.workers);
   size_t position = 0;
   for (const Case& c : g_cases)

@@ -1,5 +1,9 @@
 #include "cases/options.hpp"
 
+#include <unistd.h>
+
+#include <filesystem>
+
 #include <cmath>
 #include <map>
 
@@ -32,7 +36,7 @@ const Spec kSpecs[] = {
      "scene folders (corpus.<stem>[.<variant>]) or files (file.<stem>[.<variant>]) to run instead of the case tree"},
     {Opt::Random, "random", "GLP_CASES_RANDOM", Kind::Count, "add N random states (random.s<seed>.*)"},
     {Opt::Seed, "seed", "GLP_CASES_SEED", Kind::Count, "seed of the random states (default 1)"},
-    {Opt::Out, "out", "GLP_CASES_OUT", Kind::Text, "folder of the reproducers, OUT/repro/ (default glparity-cases)"},
+    {Opt::Out, "out", "GLP_CASES_OUT", Kind::Text, "folder of the reproducers, OUT/repro/ (default: glparity-cases beside --gtest_output's file, else a temporary folder the failures name)"},
     {Opt::AllowDeviations, "allow-known-deviations", "GLP_CASES_ALLOW_KNOWN_DEVIATIONS", Kind::Switch,
      "a known, named deviation (docs/deviations.md) passes instead of failing"},
     {Opt::Timeout, "timeout", "GLP_CASES_TIMEOUT", Kind::Seconds, "seconds one render may take (default 60)"},
@@ -154,6 +158,21 @@ std::string casesOptionsHelp() {
   out += "Shards: --glp-shard, else GTEST_SHARD_INDEX/GTEST_TOTAL_SHARDS (gtest's own), else "
          "CI_NODE_INDEX/CI_NODE_TOTAL, else JOB_COMPLETION_INDEX with --glp-shard-count or GLP_SHARD_COUNT.\n";
   return out;
+}
+
+std::string defaultOutDir(const std::string& gtest_output) {
+  namespace fs = std::filesystem;
+  const size_t colon = gtest_output.find(':');
+  const std::string path = colon == std::string::npos ? std::string() : gtest_output.substr(colon + 1);
+  if (!path.empty()) {
+    if (path.back() == '/') return (fs::path(path) / "glparity-cases").string();
+    const fs::path parent = fs::path(path).parent_path();
+    return (parent.empty() ? fs::path("glparity-cases") : parent / "glparity-cases").string();
+  }
+  std::error_code ec;
+  fs::path tmp = fs::temp_directory_path(ec);
+  if (ec) tmp = "/tmp";
+  return (tmp / ("glparity-cases-" + std::to_string(::getpid()))).string();
 }
 
 }  // namespace glp::cases

@@ -19,7 +19,7 @@ struct CasesOptions {
   std::vector<std::string> scenes;       // --glp-scenes: folders or files; then only they run
   size_t random = 0;                     // --glp-random: random.* states
   uint64_t seed = 1;                     // --glp-seed (fixed: every listing of a runner agrees)
-  std::string out_dir = "glparity-cases";  // --glp-out: reproducers under OUT/repro/
+  std::string out_dir;  // --glp-out: reproducers under OUT/repro/; "" = not asked (defaultOutDir)
   bool allow_known_deviations = false;   // --glp-allow-known-deviations
   double timeout_s = 60;                 // --glp-timeout: seconds per render
   bool workers = true;                   // --glp-no-workers: a fresh child per render
@@ -34,5 +34,12 @@ CasesOptions parseCasesOptions(const std::vector<std::string>& args, const Envir
 
 /// The text of --glp-help.
 std::string casesOptionsHelp();
+
+/// Where the reproducers go when --glp-out and GLP_CASES_OUT are not given: a folder
+/// glparity-cases beside the report of `gtest_output` (gtest's --gtest_output, "xml:PATH"
+/// or "json:PATH"; PATH ending in '/' is a folder), else glparity-cases-<pid> in the
+/// temporary folder ($TMPDIR, /tmp). Never the working folder unasked; created only when a
+/// failure writes its reproducer, whose path the failure names.
+std::string defaultOutDir(const std::string& gtest_output);
 
 }  // namespace glp::cases

@@ -167,6 +167,7 @@ Explanation explainSample(const Scene& scene, const SampleSet& samples, size_t i
   ex.x = samples.px[i];
   ex.y = samples.py[i];
   ex.sample = i;
+  ex.sample_offset = scene.sample_at_center ? kPixelCentre : kSampleOffset;
   ex.front_facing = samples.front_facing[i] != 0;
 
   const ref::Plan<double> plan = ref::makePlan<double>(scene.state, scene.eyeFromObject);
@@ -275,6 +276,7 @@ std::string formatExplanation(const Explanation& e) {
   std::ostringstream o;
   o << "glparity explain: " << e.scene_name << " (" << e.scene_path << "), model " << e.model << "\n";
   o << "pixel (" << e.x << "," << e.y << "): " << kPixelConvention << "\n";
+  o << samplePositionText(e) << "\n";
   o << "sample " << e.sample << ", " << (e.front_facing ? "front" : "back")
     << "-facing; all values from the double reference of GL 2.1 §2.14.1\n";
   auto pad = [](std::string s, size_t w) {

@@ -35,6 +35,7 @@ struct EvaluatorAtPixel {
 struct Explanation {
   std::string scene_name, scene_path, model;
   int x = -1, y = -1;
+  double sample_offset = 0.75;  // where in the pixel the sample lies (kSampleOffset or kPixelCentre)
   size_t sample = 0;
   bool front_facing = true;
   std::vector<ExplainLine> lines;
@@ -66,8 +67,16 @@ void addEvaluators(Explanation& e, const Scene& scene, const SampleSet& samples,
 /// rules (tolerance.hpp) and the mesh-mode near-edge rule (kMeshNearEdge), "; "-joined.
 std::string exclusionReason(uint8_t bits);
 
-/// The text `glparity explain` prints.
+/// The text `glparity explain --full` prints: every line of the equation.
 std::string formatExplanation(const Explanation& e);
+
+/// The text `glparity explain` prints by default: per term its equation, the reference,
+/// the tolerance and each evaluator's value with its difference (max over RGB), after a
+/// header that says where the sample lies in the pixel and why.
+std::string formatShortExplanation(const Explanation& e);
+
+/// Where the sample lies in its pixel and why, in words.
+std::string samplePositionText(const Explanation& e);
 
 /// The same as JSON (`glparity explain --json`): scene, pixel, sample, lines[{key,
 /// symbol, what, value[], cite, note, light}], terms[{label, reference[], tolerance[],

@@ -4,6 +4,9 @@
 #include <map>
 
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
 
 #include "cases/options.hpp"
 #include "core/errors.hpp"
@@ -33,7 +36,7 @@ std::string refusedFor(const std::vector<std::string>& args, const Vars& vars = 
 TEST(CasesOptions, Defaults) {
   const CasesOptions o = parse({});
   EXPECT_EQ(o.backends, "");
-  EXPECT_EQ(o.out_dir, "glparity-cases");
+  EXPECT_EQ(o.out_dir, "") << "not asked: defaultOutDir decides, never the working folder";
   EXPECT_EQ(o.seed, 1u) << "fixed: a runner lists, then runs, and both must see the same random cases";
   EXPECT_EQ(o.random, 0u);
   EXPECT_EQ(o.timeout_s, 60);
@@ -81,7 +84,18 @@ TEST(CasesOptions, EveryVariableAndEveryFlag) {
   EXPECT_EQ(o.shard.shard_count, "4");
   EXPECT_TRUE(parse({"--glp-allow-known-deviations"}).allow_known_deviations) << "a switch alone is on";
   EXPECT_TRUE(parse({"--glp-help"}).help);
-  EXPECT_EQ(parse({}, {{"GLP_CASES_OUT", ""}}).out_dir, "glparity-cases") << "an empty variable is unset";
+  EXPECT_EQ(parse({}, {{"GLP_CASES_OUT", ""}}).out_dir, "") << "an empty variable is unset";
+}
+
+// Unasked, the reproducers go beside gtest's report, or into a temporary folder: never
+// into the working folder.
+TEST(CasesOptions, TheReproducersGoBesideTheReportOrIntoATemporaryFolder) {
+  EXPECT_EQ(defaultOutDir("xml:/results/run/report.xml"), "/results/run/glparity-cases");
+  EXPECT_EQ(defaultOutDir("json:/results/run/"), "/results/run/glparity-cases");
+  EXPECT_EQ(defaultOutDir("xml:report.xml"), "glparity-cases") << "a report in the working folder: beside it";
+  const std::string tmp = defaultOutDir("");
+  EXPECT_EQ(std::filesystem::path(tmp).parent_path(), std::filesystem::temp_directory_path()) << tmp;
+  EXPECT_NE(tmp.find("glparity-cases-" + std::to_string(::getpid())), std::string::npos) << tmp;
 }
 
 TEST(CasesOptions, BadValuesNameTheFlagOrVariable) {
