@@ -162,6 +162,22 @@ std::string figureTitle(const Scene& scene) {
   return "The scene " + stem + ": " + what;
 }
 
+std::string figureSubtitle(const Scene& s0, size_t samples) {
+  // The file's name, never its folder: the figure must not show the machine it was drawn on.
+  std::string sub = "scene " + fs::path(s0.source_path).filename().string() + ", " +
+                    std::to_string(samples) +
+                    " samples; GL 2.1 §2.14.1 evaluated in double precision (the reference).";
+  for (int i = 0; i < kMaxLights; ++i)
+    if (s0.state.lights[size_t(i)].enabled) {
+      const Light& L = s0.state.lights[size_t(i)];
+      sub += " Light " + std::to_string(i) + ": " + positionText(L.position) + ", ambient " + colorText255(L.ambient) +
+             ", diffuse " + colorText255(L.diffuse) + ", specular " + colorText255(L.specular) + ".";
+    }
+  sub += " Material: ambient " + colorText255(s0.state.front.ambient) + ", diffuse " +
+         colorText255(s0.state.front.diffuse) + ", specular " + colorText255(s0.state.front.specular) + " (of 255).";
+  return sub;
+}
+
 FigureResult writeFigure(const std::vector<Scene>& variants, const std::vector<Backend*>& backends,
                          const std::string& out_dir) {
   if (variants.empty()) throw InputError("figure", "", "the scene file has no scene");
@@ -230,18 +246,7 @@ FigureResult writeFigure(const std::vector<Scene>& variants, const std::vector<B
   int y = kMargin;
   cv.text(kMargin, y, figureTitle(s0), 22);
   y += 32;
-  // The file's name, never its folder: the figure must not show the machine it was drawn on.
-  std::string sub = "scene " + fs::path(s0.source_path).filename().string() + ", " +
-                    std::to_string(cols.front().samples.size()) +
-                    " samples; GL 2.1 §2.14.1 evaluated in double precision (the reference).";
-  for (int i = 0; i < kMaxLights; ++i)
-    if (s0.state.lights[size_t(i)].enabled) {
-      const Light& L = s0.state.lights[size_t(i)];
-      sub += " Light " + std::to_string(i) + ": " + positionText(L.position) + ", ambient " + colorText255(L.ambient) +
-             ", diffuse " + colorText255(L.diffuse) + ", specular " + colorText255(L.specular) + ".";
-    }
-  sub += " Material: ambient " + colorText255(s0.state.front.ambient) + ", diffuse " +
-         colorText255(s0.state.front.diffuse) + ", specular " + colorText255(s0.state.front.specular) + " (of 255).";
+  const std::string sub = figureSubtitle(s0, cols.front().samples.size());
   cv.textWrapped(kMargin, y, cv.width() - 2 * kMargin, sub, 14);
   y += 38;
   if (result.fit) {

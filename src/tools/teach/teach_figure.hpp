@@ -27,6 +27,10 @@ struct FigureResult {
 /// else the scene file's name; never a folder.
 std::string figureTitle(const Scene& scene);
 
+/// The line under the title: the scene file's name (never its folder), the number of
+/// samples, each enabled light's position and colours, the material's colours.
+std::string figureSubtitle(const Scene& scene, size_t samples);
+
 /// Draws the contact sheet for `variants` (the scenes of one file, sharing mesh and
 /// camera) with the GL evaluators among `backends` (ids starting with "reference"
 /// are left out) into `out_dir`/figure2.png. Unavailable and n/a evaluators get their

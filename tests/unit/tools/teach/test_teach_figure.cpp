@@ -13,6 +13,7 @@
 #include "cli_run.hpp"
 
 #include "core/errors.hpp"
+#include "core/scene.hpp"
 #include "gl_skip.hpp"
 #include "gl/selection.hpp"
 #include "tools/teach/teach_canvas.hpp"
@@ -41,6 +42,27 @@ int run(const std::string& args, std::string* out = nullptr) {
   const test::CliRun r = test::glparity(args);
   if (out) *out = r.out;
   return r.code;
+}
+
+// The figure is titled from its scene and shows the file's name, never its folder, and
+// where each light is.
+TEST(FigureText, TitledFromTheSceneWithTheFileNameAndTheLightPosition) {
+  const std::vector<Scene> def = loadSceneFile(defaultScene());
+  EXPECT_NE(figureTitle(def.front()).find("Figure 2"), std::string::npos) << figureTitle(def.front());
+  const std::string spot_path = std::string(GLP_SOURCE_DIR) + "/tests/scenes/spot_cutoff_15.json";
+  const std::vector<Scene> spot = loadSceneFile(spot_path);
+  const std::string title = figureTitle(spot.front());
+  EXPECT_NE(title.find("spot_cutoff_15"), std::string::npos) << title;
+  EXPECT_EQ(title.find("Figure 2"), std::string::npos) << "any other scene is only itself: " << title;
+  for (const Scene& s : {def.front(), spot.front()}) {
+    const std::string sub = figureSubtitle(s, 100);
+    EXPECT_EQ(sub.find(GLP_SOURCE_DIR), std::string::npos) << "no folder of this machine: " << sub;
+    EXPECT_NE(sub.find("scene " + fs::path(s.source_path).filename().string()), std::string::npos) << sub;
+  }
+  EXPECT_NE(figureSubtitle(def.front(), 100).find("Light 0: directional from (-1, 1, 1)"), std::string::npos)
+      << figureSubtitle(def.front(), 100);
+  EXPECT_NE(figureSubtitle(spot.front(), 100).find("Light 0: positional at ("), std::string::npos)
+      << figureSubtitle(spot.front(), 100);
 }
 
 TEST(Canvas, LabelsAreSpelledInAscii) {
