@@ -138,12 +138,13 @@ std::vector<CaseResult> checkScenes(const std::vector<Scene>& scenes, const std:
   std::vector<Prepared> prepared(scenes.size());
   for (size_t k = 0; k < scenes.size(); ++k) prepare(scenes[k], options, prepared[k]);
   // One task per evaluator, its cases in order (an evaluator's persistent worker renders
-  // one case at a time, as checkScene's would). The softpipe evaluators, the slowest by
-  // far, start first so that the longest chains do not begin last; the order of work
-  // changes no result.
+  // one case at a time, as checkScene's would). The longest chains start first, so that
+  // none begins last: the softpipe evaluators (the slowest by far), then the others, each
+  // group from the end of the list (the GLSL ones, per fragment last, take longer than the
+  // fixed-function ones). The order of work changes no result.
   std::vector<size_t> order;
   for (int pass = 0; pass < 2; ++pass)
-    for (size_t i = 0; i < backends.size(); ++i)
+    for (size_t i = backends.size(); i-- > 0;)
       if ((backends[i]->id().find("softpipe") != std::string::npos) == (pass == 0)) order.push_back(i);
   std::vector<std::vector<One>> done(scenes.size(), std::vector<One>(backends.size()));
   std::mutex m;
