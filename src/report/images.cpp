@@ -259,18 +259,12 @@ ImageWriter::~ImageWriter() = default;
 
 std::string ImageWriter::reference(const Scene& scene, const SampleSet& samples,
                                    const ref::SampleEvaluation<double>& ev) {
-  const std::string case_dir = caseImageDir(dir_, scene);
-  if (queue_.threads() == 0) {
-    writeReferenceImages(dir_, scene, samples, ev, set_);
-    return case_dir;
-  }
-  // The task outlives the caller's arguments: it keeps copies of what it writes. Only the
-  // scene's name names the folder: a scene of the same name stands in for it.
-  Scene named;
-  named.name = scene.name;
-  auto job = std::make_shared<std::tuple<Scene, SampleSet, ref::SampleEvaluation<double>>>(std::move(named), samples, ev);
-  queue_.submit([this, job] { writeReferenceImages(dir_, std::get<0>(*job), std::get<1>(*job), std::get<2>(*job), set_); });
-  return case_dir;
+  // Always here, in the caller's thread: the check asks for every case's reference before
+  // any evaluator renders (checkScenes), so the image library is set up (its first write
+  // reads its plugin catalogue) before any GL child is forked, and the few reference
+  // images cost little.
+  writeReferenceImages(dir_, scene, samples, ev, set_);
+  return caseImageDir(dir_, scene);
 }
 
 void ImageWriter::evaluator(const Scene& scene, const SampleSet& samples, const ref::SampleEvaluation<double>& ev,

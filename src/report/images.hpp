@@ -51,9 +51,10 @@ std::vector<std::string> writeEvaluatorImages(const std::string& dir, const Scen
                                               const std::string& backend_id, const ImageSet& set = {});
 
 /// The check's observer that writes the images of every case under one directory:
-/// DIR/<scene>/reference/..., DIR/<scene>/<evaluator>/... (caseImageDir). With `threads`
-/// > 0 it writes on threads of its own while the check goes on (each task with copies of
-/// what it writes); finish() waits for them and rethrows the first error (InputError
+/// DIR/<scene>/reference/..., DIR/<scene>/<evaluator>/... (caseImageDir). The reference's
+/// images are written inside reference(), in the caller's thread. With `threads` > 0 the
+/// evaluators' are written on threads of its own while the check goes on (each task with
+/// copies of what it writes); finish() waits for them and rethrows the first error (InputError
 /// naming the path). With 0 it writes inside each call. Callers whose threads fork GL
 /// children meanwhile pass 0 where gl::forkSafeThreads() allows only one thread.
 class ImageWriter : public CheckObserver {

@@ -1,6 +1,6 @@
 // ImageWriter on threads of its own writes the same files as in the caller's thread (the
 // PNGs byte for byte; the EXRs, whose header holds the time they were written, pixel for
-// pixel); a write that fails comes out of finish() naming the path.
+// pixel); a write that fails is an InputError naming the path.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -79,7 +79,9 @@ TEST(ImageWriterThreads, WritesTheSameFilesAsInTheCallersThread) {
   }
 }
 
-TEST(ImageWriterThreads, AWriteThatFailsComesOutOfFinishNamingThePath) {
+// (The reference's images come first, in the caller's thread: a folder that cannot be made
+// fails there; an evaluator's failed write comes out of finish() the same way.)
+TEST(ImageWriterThreads, AWriteThatFailsIsAnInputErrorNamingThePath) {
   Dir d;
   fs::create_directories(d.path);
   const fs::path file = d.path / "a-file";
