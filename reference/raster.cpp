@@ -24,6 +24,41 @@ void SampleSet::resize(size_t n) {
     if (!v.empty()) v.resize(n);
 }
 
+SampleSet SampleSet::cutOut(size_t i) const {
+  SampleSet o;
+  o.width = width;
+  o.height = height;
+  o.offset_x = offset_x;
+  o.offset_y = offset_y;
+  o.normal_type = normal_type;
+  o.color_type = color_type;
+  o.front_face_cw = front_face_cw;
+  o.point_size = point_size;
+  // nrm_int / color_int stay empty for float inputs: resize() keeps an empty one empty.
+  for (size_t k = 0; k < 3; ++k)
+    if (!nrm_int[k].empty()) o.nrm_int[k].resize(1);
+  for (size_t k = 0; k < 4; ++k)
+    if (!color_int[k].empty()) o.color_int[k].resize(1);
+  o.resize(1);
+  o.px[0] = px[i];
+  o.py[0] = py[i];
+  for (size_t k = 0; k < 3; ++k) {
+    o.pos_obj[k][0] = pos_obj[k][i];
+    o.nrm_obj[k][0] = nrm_obj[k][i];
+    o.tri_a_obj[k][0] = tri_a_obj[k][i];
+    o.tri_b_obj[k][0] = tri_b_obj[k][i];
+    if (i < bary[k].size()) o.bary[k][0] = bary[k][i];
+    if (!nrm_int[k].empty()) o.nrm_int[k][0] = nrm_int[k][i];
+  }
+  for (size_t k = 0; k < 4; ++k) {
+    o.color[k][0] = color[k][i];
+    if (!color_int[k].empty()) o.color_int[k][0] = color_int[k][i];
+  }
+  o.front_facing[0] = front_facing[i];
+  if (i < triangle.size()) o.triangle[0] = triangle[i];
+  return o;
+}
+
 namespace {
 
 struct Hit {

@@ -64,6 +64,10 @@ struct SampleSet {
   double drawShiftY() const { return kSampleOffset - offset_y; }
   size_t size() const { return px.size(); }
   void resize(size_t n);
+  /// The set of the one sample `i`, every per-sample field and every set-wide one (the
+  /// image, the offsets, the input types and their integers, glFrontFace, the point
+  /// size) copied: what an evaluator renders to show that sample alone.
+  SampleSet cutOut(size_t i) const;
 };
 
 /// Rasterizes `mesh` (depth-tested, no culling) into one sample per covered pixel,

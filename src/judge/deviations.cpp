@@ -194,22 +194,14 @@ float llvmpipeFixedFetch(float v) {
 double llvmpipeFixedArrayModel(const SampleContext& c) {
   const SampleSet& s = c.samples;
   const size_t i = c.sample;
-  SampleSet one;
-  one.width = s.width;
-  one.height = s.height;
-  one.offset_x = s.offset_x;
-  one.offset_y = s.offset_y;
-  one.resize(1);
-  one.px[0] = s.px[i];
-  one.py[0] = s.py[i];
-  one.front_facing[0] = s.front_facing[i];
+  SampleSet one = s.cutOut(i);
   for (int k = 0; k < 3; ++k) {
-    one.pos_obj[k][0] = llvmpipeFixedFetch(s.pos_obj[k][i]);
-    one.nrm_obj[k][0] = llvmpipeFixedFetch(s.nrm_obj[k][i]);
-    one.tri_a_obj[k][0] = llvmpipeFixedFetch(s.tri_a_obj[k][i]);
-    one.tri_b_obj[k][0] = llvmpipeFixedFetch(s.tri_b_obj[k][i]);
+    one.pos_obj[k][0] = llvmpipeFixedFetch(one.pos_obj[k][0]);
+    one.nrm_obj[k][0] = llvmpipeFixedFetch(one.nrm_obj[k][0]);
+    one.tri_a_obj[k][0] = llvmpipeFixedFetch(one.tri_a_obj[k][0]);
+    one.tri_b_obj[k][0] = llvmpipeFixedFetch(one.tri_b_obj[k][0]);
   }
-  for (int k = 0; k < 4; ++k) one.color[k][0] = llvmpipeFixedFetch(s.color[k][i]);
+  for (int k = 0; k < 4; ++k) one.color[k][0] = llvmpipeFixedFetch(one.color[k][0]);
   const auto ev = ref::evaluateSamples<double>(c.scene.state, c.scene.eyeFromObject, one, 1);
   if (c.term >= ev.terms.size() || !(ev.terms[c.term] == c.ev.terms[c.term])) return c.reference;
   return ev.values[c.term][size_t(c.channel)];

@@ -137,28 +137,6 @@ const ExplainLine* Explanation::line(const std::string& key) const {
   return nullptr;
 }
 
-SampleSet singleSample(const SampleSet& s, size_t i) {
-  SampleSet o;
-  o.width = s.width;
-  o.height = s.height;
-  o.offset_x = s.offset_x;
-  o.offset_y = s.offset_y;
-  o.resize(1);
-  o.px[0] = s.px[i];
-  o.py[0] = s.py[i];
-  for (int k = 0; k < 3; ++k) {
-    o.pos_obj[k][0] = s.pos_obj[k][i];
-    o.nrm_obj[k][0] = s.nrm_obj[k][i];
-    o.tri_a_obj[k][0] = s.tri_a_obj[k][i];
-    o.tri_b_obj[k][0] = s.tri_b_obj[k][i];
-    if (i < s.bary[k].size()) o.bary[k][0] = s.bary[k][i];
-  }
-  for (int k = 0; k < 4; ++k) o.color[k][0] = s.color[k][i];
-  o.front_facing[0] = s.front_facing[i];
-  if (i < s.triangle.size()) o.triangle[0] = s.triangle[i];
-  return o;
-}
-
 Explanation explainSample(const Scene& scene, const SampleSet& samples, size_t i) {
   Explanation ex;
   ex.scene_name = scene.name;
@@ -234,7 +212,7 @@ Explanation explainSample(const Scene& scene, const SampleSet& samples, size_t i
 
 void addEvaluators(Explanation& e, const Scene& scene, const SampleSet& samples, size_t i,
                    const std::vector<Backend*>& backends) {
-  const SampleSet one = singleSample(samples, i);
+  const SampleSet one = samples.cutOut(i);
   const std::vector<Pass> passes = makePasses(scene.state);
   for (Backend* b : backends) {
     EvaluatorAtPixel ep;

@@ -55,9 +55,6 @@ struct Explanation {
 /// The reference's equation at sample `i` of `samples` (rasterized from `scene`).
 Explanation explainSample(const Scene& scene, const SampleSet& samples, size_t i);
 
-/// A SampleSet holding only sample `i` (same image size), for rendering one pixel.
-SampleSet singleSample(const SampleSet& samples, size_t i);
-
 /// Renders the single sample with each backend (n/a, unavailable and failed ones are
 /// recorded with their reason, never thrown) and fills `e.evaluators`.
 void addEvaluators(Explanation& e, const Scene& scene, const SampleSet& samples, size_t i,

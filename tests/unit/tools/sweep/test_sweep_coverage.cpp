@@ -128,10 +128,11 @@ TEST(SweepCoverage, ASetMissingASideReportsItUncovered) {
   // A documented side says so, with its reason on the next line.
   for (size_t d = 0; d < decisions().size(); ++d)
     for (size_t k = 0; k < decisions()[d].sides.size(); ++k)
-      if (!decisions()[d].unobservable[k].empty() && t.observable[d][k] == 0)
+      if (!decisions()[d].unobservable[k].empty() && t.observable[d][k] == 0) {
         EXPECT_NE(text.find("UNOBSERVED (unobservable, documented):\n    " + decisions()[d].unobservable[k] + "\n"),
                   std::string::npos)
             << decisions()[d].name << "/" << decisions()[d].sides[k];
+      }
   const std::vector<std::string> unobserved = t.unobservedSides(), unobservable = t.unobservableSides();
   for (const std::string& side : un)
     EXPECT_TRUE(std::count(unobserved.begin(), unobserved.end(), side) +
