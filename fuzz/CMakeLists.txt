@@ -41,6 +41,7 @@ add_library(glparity_fuzz_code STATIC
   ${GLP_FUZZ_REFERENCE_SOURCES}
   ${GLP_ROOT}/src/core/scene.cpp
   ${GLP_ROOT}/src/core/scene_json.cpp
+  ${GLP_ROOT}/src/core/scene_fields.cpp
   ${GLP_ROOT}/src/core/scene_lighting.cpp
   ${GLP_ROOT}/src/core/scene_mesh.cpp
   ${GLP_ROOT}/src/core/data_dir.cpp
